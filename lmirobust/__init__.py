@@ -1,0 +1,43 @@
+"""lmirobust: discrete-time robust control, every problem solved by LMIs and by closed forms.
+
+The public API is listed in ``__all__``; see ``DESIGN.md`` for the conventions
+(discrete time only, lower LFT ``u = K y``, results as objects, every result
+verified before it is returned).
+"""
+
+from .analysis import h2_norm, hinf_norm
+from .exceptions import (
+    AssumptionError,
+    DimensionError,
+    InaccurateSolutionWarning,
+    InfeasibleError,
+    InputTypeError,
+    InvalidOptionError,
+    IterationLimitError,
+    LmiRobustError,
+    LmiRobustWarning,
+    SolverError,
+    TimebaseError,
+    VerificationError,
+    VerificationWarning,
+)
+from .results import CrossCheck, LoopMaps, NormResult, SolverInfo, SynthesisResult, VerificationReport
+from .systems import GeneralizedPlant, as_discrete, c2d, discretize_weight, feedback_loop, lft, spectral_radius
+from .verify import crosscheck, verify
+
+__version__ = "0.1.0"
+
+__all__ = [
+    # systems
+    "as_discrete", "c2d", "discretize_weight", "GeneralizedPlant", "lft", "feedback_loop", "spectral_radius",
+    # analysis
+    "hinf_norm", "h2_norm",
+    # verification
+    "verify", "crosscheck",
+    # results
+    "NormResult", "SynthesisResult", "VerificationReport", "CrossCheck", "SolverInfo", "LoopMaps",
+    # errors and warnings
+    "LmiRobustError", "DimensionError", "TimebaseError", "AssumptionError", "InputTypeError",
+    "InvalidOptionError", "InfeasibleError", "SolverError", "VerificationError", "IterationLimitError",
+    "LmiRobustWarning", "InaccurateSolutionWarning", "VerificationWarning",
+]

@@ -1,0 +1,221 @@
+r"""LMI route for analysis: discrete bounded-real lemma, H2 norm, Lyapunov stability.
+
+Bounded-real lemma (discrete)
+-----------------------------
+``A`` is stable and ``‖C (zI − A)⁻¹ B + D‖∞ < γ`` iff there is ``P ≻ 0`` with
+
+.. math::
+
+    \begin{bmatrix} AᵀPA − P & AᵀPB & Cᵀ \\ BᵀPA & BᵀPB − γI & Dᵀ \\ C & D & −γI \end{bmatrix} ≺ 0 .
+
+(The usual form with ``γ²`` and ``Pᵀ = P/γ``, after a Schur complement on the
+last block; it is linear in ``(P, γ)``, so minimising ``γ`` is one SDP.)
+
+H2 norm (discrete)
+------------------
+With the controllability Gramian bounded from above,
+``‖G‖₂² = min trace(W)`` subject to
+
+.. math::
+
+    \begin{bmatrix} P & AP & B \\ PAᵀ & P & 0 \\ Bᵀ & 0 & I \end{bmatrix} ≻ 0,\qquad
+    \begin{bmatrix} W & CP & D \\ PCᵀ & P & 0 \\ Dᵀ & 0 & I \end{bmatrix} ≻ 0,
+
+i.e. ``P ≻ APAᵀ + BBᵀ`` (so ``P ⪰`` the Gramian) and ``W ≻ CPCᵀ + DDᵀ``.
+
+Conditioning
+------------
+Interior-point solvers lose accuracy when the certificate spans many
+decades, which is what poles near the unit circle or badly scaled ``B``/``C``
+cause.  Before solving, the outputs are divided by ``s = max σ̄(G(e^{jθ}))``
+over a few frequencies (0, π, the pole angles), so the optimal γ is of order
+one, and the system is put in square-root balanced form
+(:func:`lmirobust._balance.balanced_realization`), so the Gramians - and the
+certificates - are the Hankel singular values.  States with Hankel value below
+``1e-12·σ₁`` are removed; their H∞ contribution ``2·Σσ_tail`` is *added* to the
+reported bound, so the value stays an upper bound for the system as given.
+Stability is decided from the eigenvalues of ``A`` (the LMIs are then
+feasible exactly for stable systems).  The certificate is checked by
+``eigvalsh`` before the value is returned; a solution that does not certify
+its γ raises ``SolverError`` instead of being returned.
+"""
+
+from __future__ import annotations
+
+import cvxpy as cp
+import numpy as np
+
+from .. import _validation as V
+from .._frequency import balanced_matrices, max_sigma_over, peak_candidates
+from .._balance import balanced_realization
+from ..exceptions import SolverError
+from ..results import NormResult
+from ._core import negdef, posdef, solve
+
+__all__ = ["hinf_norm_lmi", "h2_norm_lmi", "lyapunov_stability_lmi", "brl_matrix"]
+
+
+def brl_matrix(A, B, C, D, P, gamma):
+    """The bounded-real-lemma matrix (numpy or cvxpy operands), ≺ 0 iff the bound holds."""
+    bmat = cp.bmat if isinstance(P, cp.Expression) else np.block
+    m, p = B.shape[1], C.shape[0]
+    return bmat([
+        [A.T @ P @ A - P, A.T @ P @ B, C.T],
+        [B.T @ P @ A, B.T @ P @ B - gamma * np.eye(m), D.T],
+        [C, D, -gamma * np.eye(p)],
+    ])
+
+
+def _prepare(ss, rtol: float = 1e-12):
+    """``(Ab, Bb, Cb, Db, s, tail)``: balanced realization of ``G/s`` (module docstring), or ``None`` if unstable."""
+    A, B, C, D, _ = balanced_matrices(ss.A, ss.B, ss.C, ss.D)
+    if A.size and np.max(np.abs(np.linalg.eigvals(A))) >= 1.0:
+        return None
+    scale, _ = max_sigma_over(A, B, C, D, peak_candidates(A))
+    scale = scale if scale > 0 else 1.0
+    Ab, Bb, Cb, Db, _, tail = balanced_realization(A, B, C / scale, D / scale, rtol)
+    return Ab, Bb, Cb, Db, scale, tail
+
+
+def _certified_level(A, B, C, D, P, gamma) -> float:
+    """Smallest of ``γ·(1 + δ)``, δ ∈ {0, 1e-10, ..., 1e-6}, that the solver's ``P`` certifies."""
+    if np.min(np.linalg.eigvalsh(P)) <= 0:
+        raise SolverError("the bounded-real LMI solution has P not positive definite: the solver did not "
+                          "converge; use hinf_norm(method='pencil')")
+    for delta in (0.0, 1e-10, 1e-9, 1e-8, 1e-7, 1e-6):
+        level = gamma * (1 + delta)
+        if np.max(np.linalg.eigvalsh(sym_np(brl_matrix(A, B, C, D, P, level)))) <= 0:
+            return level
+    raise SolverError(f"the solver's bounded-real certificate does not prove γ = {gamma:.12g} (not even with a "
+                      "1e-6 relative slack): the problem is too ill-conditioned for the SDP solver; use "
+                      "hinf_norm(method='pencil')")
+
+
+def sym_np(M):
+    """Symmetric part of a numpy matrix."""
+    return (M + M.T) / 2
+
+
+def hinf_norm_lmi(sys, *, solver: str | None = None, margin: float = 0.0) -> NormResult:
+    """H∞ norm by minimising γ in the discrete bounded-real LMI.
+
+    Parameters
+    ----------
+    sys : system
+        Discrete-time system.
+    solver : str, optional
+        cvxpy solver (default clarabel).
+    margin : float
+        Strictness margin of the LMIs on the normalised problem.  The default
+        0 is deliberate: the infimum of γ is the same for the strict and the
+        non-strict LMI, and a fixed margin biases γ by about
+        ``margin/(1 − ρ(A)²)`` (5e-3 relative for the bilinear image of
+        ``1/(s + 1e-6)``).  Strictness is established afterwards: the returned
+        value is the smallest ``γ(1 + δ)``, ``δ ≤ 1e-6``, at which the solver's
+        ``P`` makes the LMI negative semidefinite by ``eigvalsh``.
+
+    Returns
+    -------
+    NormResult
+        ``value`` = certified γ (``inf`` when the system is not stable);
+        ``certificate = {"P", "realization", "truncation_bound", "gamma"}``: ``P``
+        satisfies the bounded-real LMI for ``realization = (A, B, C, D)`` (the
+        balanced form of the system) at ``γ − truncation_bound``.
+        ``frequency`` is ``None``: the LMI does not locate the peak.
+
+    Raises
+    ------
+    SolverError
+        The solver failed, or its answer does not certify its γ.
+    """
+    ss = V.discrete_system(sys)
+    prepared = _prepare(ss)
+    if prepared is None:
+        return NormResult(np.inf, None, "lmi", {"reason": "not stable: no bounded-real certificate exists"},
+                          "hinf", ss)
+    A, B, C, D, scale, tail = prepared
+    n = A.shape[0]
+    if n == 0:
+        value = (float(np.linalg.norm(D, 2)) + tail) * scale
+        return NormResult(value, None, "lmi", {"P": np.zeros((0, 0)), "realization": (A, B, C * scale, D * scale),
+                                               "truncation_bound": tail * scale, "gamma": value}, "hinf", ss)
+    P = cp.Variable((n, n), symmetric=True)
+    g = cp.Variable()
+    constraints = [posdef(P, margin), negdef(brl_matrix(A, B, C, D, P, g), margin)]
+    info = solve(cp.Problem(cp.Minimize(g), constraints), solver=solver, margin=margin,
+                 what="discrete bounded-real LMI")
+    level = _certified_level(A, B, C, D, sym_np(P.value), float(g.value))
+    # Multiplying the LMI for G/s by s shows that s·P certifies ‖G_r‖ < s·level.
+    value = (level + tail) * scale
+    certificate = {"P": sym_np(P.value) * scale, "realization": (A, B, C * scale, D * scale),
+                   "truncation_bound": tail * scale, "gamma": value}
+    return NormResult(value, None, "lmi", certificate, "hinf", ss, info)
+
+
+def h2_norm_lmi(sys, *, solver: str | None = None, margin: float = 0.0) -> NormResult:
+    """H2 norm by the Gramian-bound LMIs (module docstring).
+
+    Returns
+    -------
+    NormResult
+        ``value = sqrt(trace W)`` at the solver's optimum, plus the bound
+        ``sqrt(min(m, p))·2Σσ_tail`` of the removed states; ``inf`` if not
+        stable.  ``P ⪰ A P Aᵀ + B Bᵀ`` is checked by ``eigvalsh``, to a
+        tolerance that moves the value by about 1e-7 relative.  ``certificate = {"P", "realization", "truncation_bound"}``.
+
+    Raises
+    ------
+    SolverError
+        The solver failed or its ``P`` does not bound the Gramian.
+    """
+    ss = V.discrete_system(sys)
+    prepared = _prepare(ss)
+    if prepared is None:
+        return NormResult(np.inf, None, "lmi", {"reason": "not stable: no Gramian bound exists"}, "h2", ss)
+    A, B, C, D, scale, tail = prepared
+    n, m, p = A.shape[0], B.shape[1], C.shape[0]
+    tail_h2 = np.sqrt(min(m, p)) * tail
+    if n == 0:
+        value = (float(np.linalg.norm(D, "fro")) + tail_h2) * scale
+        return NormResult(value, None, "lmi", {"P": np.zeros((0, 0)), "realization": (A, B, C * scale, D * scale),
+                                               "truncation_bound": tail_h2 * scale}, "h2", ss)
+    P = cp.Variable((n, n), symmetric=True)
+    W = cp.Variable((p, p), symmetric=True)
+    gramian = cp.bmat([[P, A @ P, B], [P @ A.T, P, np.zeros((n, m))], [B.T, np.zeros((m, n)), np.eye(m)]])
+    output = cp.bmat([[W, C @ P, D], [P @ C.T, P, np.zeros((n, m))], [D.T, np.zeros((m, n)), np.eye(m)]])
+    info = solve(cp.Problem(cp.Minimize(cp.trace(W)), [posdef(gramian, margin), posdef(output, margin)]),
+                 solver=solver, margin=margin, what="discrete H2 LMI")
+    Pv = sym_np(P.value)
+    slack = Pv - A @ Pv @ A.T - B @ B.T
+    # A violation ε of the Gramian bound moves trace(CPCᵀ) by about ε·‖C‖_F²/(1 − ρ²); allow 1e-7 of the value.
+    rho = float(np.max(np.abs(np.linalg.eigvals(A))))
+    allowed = 1e-7 * (1 - rho**2) * max(float(np.trace(W.value)), 1e-300) / max(float(np.sum(C * C)), 1e-300)
+    if np.min(np.linalg.eigvalsh(sym_np(slack))) < -allowed:
+        raise SolverError("the H2 LMI solution does not bound the Gramian (P - APAᵀ - BBᵀ not ⪰ 0): the solver "
+                          "did not converge; use h2_norm(method='gramian')")
+    value = (float(np.sqrt(max(np.trace(W.value), 0.0))) + tail_h2) * scale
+    certificate = {"P": Pv, "realization": (A, B, C * scale, D * scale), "truncation_bound": tail_h2 * scale}
+    return NormResult(value, None, "lmi", certificate, "h2", ss, info)
+
+
+def lyapunov_stability_lmi(A, *, solver: str | None = None, margin: float = 1e-7):
+    """A Lyapunov certificate ``P ⪰ I`` with ``AᵀPA − P ⪯ −margin·I``, or ``InfeasibleError``.
+
+    ``A`` is Schur stable iff such a ``P`` exists.
+
+    Returns
+    -------
+    ndarray
+        The certificate ``P``.
+
+    Raises
+    ------
+    InfeasibleError
+        No certificate: ``A`` is not Schur stable.
+    """
+    A = V.real_matrix(A, "A", square=True)
+    n = A.shape[0]
+    P = cp.Variable((n, n), symmetric=True)
+    problem = cp.Problem(cp.Minimize(cp.trace(P)), [P >> np.eye(n), negdef(A.T @ P @ A - P, margin)])
+    solve(problem, solver=solver, margin=margin, what="Lyapunov stability LMI")
+    return P.value

@@ -1,0 +1,281 @@
+"""Result objects: every computation returns one of these, never a tuple.
+
+All are frozen dataclasses.  ``summary()`` gives a short human-readable text;
+``repr`` stays one line per object (matrices are shown by shape only).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+__all__ = [
+    "SolverInfo",
+    "NormResult",
+    "VerificationReport",
+    "CrossCheck",
+    "SynthesisResult",
+    "LoopMaps",
+]
+
+
+def _short(value: Any) -> str:
+    """One-line representation: arrays and systems by shape, floats with 6 digits."""
+    if isinstance(value, np.ndarray):
+        return f"<array {value.shape}>"
+    if hasattr(value, "nstates") and hasattr(value, "ninputs"):
+        return f"<{type(value).__name__} {value.noutputs}x{value.ninputs}, {value.nstates} states, dt={value.dt}>"
+    if isinstance(value, float):
+        return f"{value:.6g}"
+    if isinstance(value, dict):
+        return "{" + ", ".join(f"{k!r}: {_short(v)}" for k, v in value.items()) + "}"
+    if dataclasses.is_dataclass(value):
+        return f"<{type(value).__name__}>"
+    return repr(value)
+
+
+class _ReprMixin:
+    def __repr__(self) -> str:
+        parts = (f"{f.name}={_short(getattr(self, f.name))}" for f in dataclasses.fields(self) if f.repr)
+        return f"{type(self).__name__}({', '.join(parts)})"
+
+
+@dataclass(frozen=True, repr=False)
+class SolverInfo(_ReprMixin):
+    """What the SDP solver reported.
+
+    Attributes
+    ----------
+    solver : str
+        Solver name as cvxpy knows it (``"CLARABEL"``).
+    status : str
+        cvxpy status string (``"optimal"``, ``"optimal_inaccurate"``, ...).
+    objective : float
+        Optimal objective value as returned.
+    margin : float
+        Strictness margin ``eps`` used for strict LMIs (``M ≻ eps·I``).
+    solve_time : float
+        Wall-clock seconds spent in ``Problem.solve`` (compile + solve).
+    iterations : int or None
+        Interior-point iterations, when the solver reports them.
+    """
+
+    solver: str
+    status: str
+    objective: float
+    margin: float
+    solve_time: float
+    iterations: int | None = None
+
+
+@dataclass(frozen=True, repr=False)
+class NormResult(_ReprMixin):
+    """A system norm.
+
+    Attributes
+    ----------
+    value : float
+        The norm (``inf`` for an unstable system).
+    frequency : float or None
+        Frequency in rad/s where the H∞ peak is attained (``None`` for H2).
+    method : str
+        ``"pencil"``, ``"gramian"`` or ``"lmi"``.
+    certificate : dict
+        What proves the value: the BRL matrix ``P`` (LMI), the pencil bounds
+        ``lower``/``upper`` (pencil), the Gramian (H2).
+    norm : str
+        ``"hinf"`` or ``"h2"``.
+    system : control.StateSpace
+        The system the norm was computed for (used by :func:`lmirobust.verify`).
+    solver : SolverInfo or None
+        Solver details for the LMI route.
+    """
+
+    value: float
+    frequency: float | None
+    method: str
+    certificate: dict = field(default_factory=dict)
+    norm: str = "hinf"
+    system: Any = field(default=None, repr=False)
+    solver: SolverInfo | None = None
+
+    @property
+    def gamma(self) -> float:
+        """Alias of ``value``, so that norms and syntheses compare alike."""
+        return self.value
+
+    def summary(self) -> str:
+        where = "" if self.frequency is None else f" at {self.frequency:.6g} rad/s"
+        name = "H-infinity" if self.norm == "hinf" else "H2"
+        return f"{name} norm = {self.value:.10g}{where} (method: {self.method})"
+
+
+@dataclass(frozen=True, repr=False)
+class CrossCheck(_ReprMixin):
+    """The same problem solved by the LMI route and by the closed-form route.
+
+    Attributes
+    ----------
+    lmi, closed_form : result
+        The two results.
+    gamma_lmi, gamma_closed_form : float
+        Their γ (or norm value).
+    rel_gap : float
+        ``|γ_lmi − γ_cf| / max(|γ_lmi|, |γ_cf|)`` (0 when both are infinite).
+    agree : bool
+        ``rel_gap <= tol``.
+    tol : float
+        The tolerance used.
+    """
+
+    lmi: Any
+    closed_form: Any
+    gamma_lmi: float
+    gamma_closed_form: float
+    rel_gap: float
+    agree: bool
+    tol: float
+
+    @property
+    def riccati(self):
+        """Alias of ``closed_form``."""
+        return self.closed_form
+
+    def summary(self) -> str:
+        verdict = "agree" if self.agree else "DISAGREE"
+        return (
+            f"LMI γ = {self.gamma_lmi:.10g}, closed form γ = {self.gamma_closed_form:.10g}, "
+            f"relative gap {self.rel_gap:.2e} (tol {self.tol:.0e}): {verdict}"
+        )
+
+
+@dataclass(frozen=True, repr=False)
+class VerificationReport(_ReprMixin):
+    """Outcome of the independent checks of a result.
+
+    Attributes
+    ----------
+    passed : bool
+        All checks passed.
+    stable : bool
+        The relevant system (closed loop, or the analysed system) is stable.
+    spectral_radius : float
+        Its spectral radius.
+    claimed : float
+        The γ (or norm) the result claims.
+    achieved : float
+        The value recomputed independently.
+    certificate_min_eig : float or None
+        Smallest eigenvalue over the certificate matrices that must be ≻ 0.
+    residual : float or None
+        Largest relative residual (Riccati residual, or LMI violation).
+    messages : tuple of str
+        One line per check, failed ones first.
+    crosscheck : CrossCheck or None
+        The second route, when it was run.
+    """
+
+    passed: bool
+    stable: bool
+    spectral_radius: float
+    claimed: float
+    achieved: float
+    certificate_min_eig: float | None = None
+    residual: float | None = None
+    messages: tuple = ()
+    crosscheck: CrossCheck | None = None
+
+    def summary(self) -> str:
+        head = "verification PASSED" if self.passed else "verification FAILED"
+        lines = [f"{head}: claimed {self.claimed:.10g}, achieved {self.achieved:.10g}, "
+                 f"spectral radius {self.spectral_radius:.6g}"]
+        lines += [f"  - {m}" for m in self.messages]
+        if self.crosscheck is not None:
+            lines.append("  - " + self.crosscheck.summary())
+        return "\n".join(lines)
+
+
+@dataclass(frozen=True, repr=False)
+class SynthesisResult(_ReprMixin):
+    """A verified controller.
+
+    Attributes
+    ----------
+    controller : control.StateSpace
+        The controller, same sample time as the plant.
+    closed_loop : control.StateSpace
+        The closed loop whose norm ``gamma`` bounds.
+    gamma : float
+        The bound that the independent check confirms.
+    method : str
+        ``"lmi"`` or ``"riccati"``.
+    certificates : dict
+        Matrices that prove the bound (``X``, ``Y``, ``P``, ...).
+    solver : SolverInfo or None
+        Solver details (LMI route).
+    verification : VerificationReport or None
+        Filled in before the result reaches the user.
+    norm : str
+        ``"hinf"`` or ``"h2"``: which closed-loop norm ``gamma`` bounds.
+    """
+
+    controller: Any
+    closed_loop: Any
+    gamma: float
+    method: str
+    certificates: dict = field(default_factory=dict)
+    solver: SolverInfo | None = None
+    verification: VerificationReport | None = None
+    norm: str = "hinf"
+
+    def summary(self) -> str:
+        k = self.controller
+        lines = [f"{type(self).__name__}: γ = {self.gamma:.10g} (method: {self.method}), controller "
+                 f"{k.noutputs}x{k.ninputs} with {k.nstates} states"]
+        if self.verification is not None:
+            lines.append(self.verification.summary())
+        return "\n".join(lines)
+
+
+@dataclass(frozen=True, repr=False)
+class LoopMaps(_ReprMixin):
+    """The closed-loop maps of the feedback loop of ``G`` and ``K``.
+
+    The loop is ``u = sign·K y`` with ``y = G (u + d_i) + d``.  With
+    ``S = (I − sign·G K)⁻¹``:
+
+    Attributes
+    ----------
+    sign : int
+        ``-1`` (negative feedback) or ``+1`` (positive feedback, the thesis's
+        loop-shaping and IMC convention).
+    S : StateSpace
+        Output sensitivity, ``d → y``.
+    T : StateSpace
+        Complementary sensitivity ``G K S = sign·(S − I)``.
+    KS : StateSpace
+        ``K S``: ``d → K y`` (the control effort, before the sign).
+    GS : StateSpace
+        ``S G``: ``d_i → y``.
+    Si : StateSpace
+        Input sensitivity ``(I − sign·K G)⁻¹``: ``d_i → u + d_i``.
+    system : StateSpace
+        The whole loop from ``[d; d_i]`` to ``[y; K y; u + d_i]``.
+    spectral_radius : float
+        Of the closed-loop state matrix.
+    stable : bool
+        Internal stability (``spectral_radius < 1``).
+    """
+
+    sign: int
+    S: Any
+    T: Any
+    KS: Any
+    GS: Any
+    Si: Any
+    system: Any
+    spectral_radius: float
+    stable: bool

@@ -1,0 +1,195 @@
+r"""Closed-form route for system norms: symplectic pencil (H∞) and Lyapunov Gramians (H2).
+
+H∞ norm by the discrete symplectic pencil
+-----------------------------------------
+For ``G(z) = C (zI − A)⁻¹ B + D`` and ``γ > 0``, ``γ`` is a singular value of
+``G(e^{jθ})`` exactly when ``z = e^{jθ}`` is a generalized eigenvalue of the
+pencil ``M − zN`` below.  Derivation: ``G u = γ v`` and ``G~ v = γ u`` with
+``G~(z) = Bᵀ(z⁻¹I − Aᵀ)⁻¹Cᵀ + Dᵀ`` (``= G(z)*`` on the unit circle).  Put
+``x = (zI − A)⁻¹B u`` and ``q = (z⁻¹I − Aᵀ)⁻¹Cᵀ v``, i.e.
+
+.. math::
+
+    z x = A x + B u, \quad q = z (Aᵀ q + Cᵀ v), \quad
+    C x + D u − γ v = 0, \quad Bᵀ q + Dᵀ v − γ u = 0,
+
+which is ``(M − zN) ξ = 0`` for ``ξ = [x; q; u; v]`` with
+
+.. math::
+
+    M = \begin{bmatrix} A & 0 & B & 0\\ 0 & I & 0 & 0\\ C & 0 & D & −γI\\
+        0 & Bᵀ & −γI & Dᵀ \end{bmatrix},\qquad
+    N = \begin{bmatrix} I & 0 & 0 & 0\\ 0 & Aᵀ & 0 & Cᵀ\\ 0&0&0&0\\ 0&0&0&0\end{bmatrix}.
+
+This *extended* pencil (size ``2n + m + p``) needs no inverse of
+``γ²I − DᵀD`` and no inverse of ``A``, so ``D ≠ 0`` and poles at ``z = 0``
+(singular ``A``, infinite eigenvalues of the pencil) need no special case.
+
+The peak is found by the Bruinsma–Steinbuch iteration transposed to the unit
+circle (as in SLICOT AB13DD): start from the largest ``σ̄(G(e^{jθ}))`` over
+``θ ∈ {0, π}`` and the pole angles; at ``γ = (1 + 2·tol)·γ_lb`` take the
+unit-circle eigenvalues ``e^{jθ_i}`` of the pencil; ``σ̄`` exceeds ``γ`` between
+consecutive crossings, so the midpoints give a better lower bound.  The
+iteration converges quadratically and stops when the pencil has no eigenvalue
+on the unit circle, which proves ``γ_lb ≤ ‖G‖∞ ≤ (1 + 2·tol)·γ_lb``.
+
+A system whose state matrix has an eigenvalue on or outside the unit circle
+has an infinite H∞ norm (its realization is not stable); such systems return
+``inf``.  (MATLAB's ``norm(sys, inf)`` returns the L∞ norm of an unstable
+system instead.)
+
+H2 norm by the observability Gramian
+------------------------------------
+``‖G‖₂² = Σ_k ‖G_k‖_F² = trace(Bᵀ W_o B + DᵀD)`` with ``AᵀW_oA − W_o + CᵀC = 0``
+(the impulse response of a discrete system includes ``G_0 = D``).
+"""
+
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+import scipy.linalg as sla
+
+from .. import _validation as V
+from .._frequency import balanced_matrices, frequency_response, max_sigma_over, peak_candidates
+from ..exceptions import IterationLimitError, LmiRobustWarning
+from ..results import NormResult
+
+__all__ = ["hinf_norm_pencil", "h2_norm_gramian", "unit_circle_crossings", "UNIT_CIRCLE_TOL"]
+
+#: An eigenvalue λ of the pencil counts as on the unit circle when ||λ| − 1| < this.
+UNIT_CIRCLE_TOL = 1e-6
+
+
+def _unstable(A) -> bool:
+    return A.size > 0 and np.max(np.abs(np.linalg.eigvals(A))) >= 1.0
+
+
+def unit_circle_crossings(A, B, C, D, gamma: float, uc_tol: float = UNIT_CIRCLE_TOL,
+                          confirm: float | None = None) -> np.ndarray:
+    """Angles θ ∈ [0, π] (sorted) at which ``γ`` is a singular value of ``G(e^{jθ})``.
+
+    Computed from the QZ eigenvalues of the extended symplectic pencil of the
+    module docstring, built for ``G/γ`` (so the pencil's entries are of unit size).
+    With ``confirm = r``, a candidate is kept only if some singular value of
+    ``G(e^{jθ})`` is within ``r·γ`` of ``γ`` (this removes eigenvalues that lie
+    within ``uc_tol`` of the circle only because a pole does).
+    """
+    n, m, p = A.shape[0], B.shape[1], C.shape[0]
+    Cg, Dg = C / gamma, D / gamma
+    In, Im, Ip = np.eye(n), np.eye(m), np.eye(p)
+    Z = np.zeros
+    M = np.block([
+        [A, Z((n, n)), B, Z((n, p))],
+        [Z((n, n)), In, Z((n, m)), Z((n, p))],
+        [Cg, Z((p, n)), Dg, -Ip],
+        [Z((m, n)), B.T, -Im, Dg.T],
+    ])
+    N = np.block([
+        [In, Z((n, n)), Z((n, m)), Z((n, p))],
+        [Z((n, n)), A.T, Z((n, m)), Cg.T],
+        [Z((p + m, 2 * n + m + p))],
+    ])
+    alpha, beta = sla.eig(M, N, right=False, homogeneous_eigvals=True)
+    finite = np.abs(beta) > 1e-12 * np.abs(alpha)
+    lam = alpha[finite] / beta[finite]
+    on_circle = lam[np.abs(np.abs(lam) - 1.0) < uc_tol]
+    thetas = np.unique(np.round(np.abs(np.angle(on_circle)), 14))
+    if confirm is not None:
+        thetas = np.array([t for t in thetas if np.min(np.abs(
+            np.linalg.svd(frequency_response(A, B, C, D, t), compute_uv=False) - gamma)) <= confirm * gamma])
+    return thetas
+
+
+def hinf_norm_pencil(sys, tol: float = 1e-9, max_iter: int = 60) -> NormResult:
+    """H∞ norm of a discrete system by the symplectic-pencil iteration.
+
+    Parameters
+    ----------
+    sys : system
+        Discrete-time system (see :func:`lmirobust.as_discrete`).
+    tol : float
+        Relative accuracy: the result satisfies ``value ≤ ‖G‖∞ ≤ (1 + 2·tol)·value``.
+    max_iter : int
+        Iteration bound (the iteration converges quadratically; a handful of
+        steps is typical).
+
+    Returns
+    -------
+    NormResult
+        ``value`` (``inf`` when unstable), ``frequency`` in rad/s of the peak,
+        ``certificate = {"lower", "upper", "iterations", "theta"}`` where
+        ``upper`` is a level at which the pencil has no unit-circle eigenvalue.
+
+    Raises
+    ------
+    IterationLimitError
+        ``max_iter`` reached before the tolerance (does not happen in practice;
+        the message gives the bounds reached).
+    """
+    ss = V.discrete_system(sys)
+    tol = V.positive_float(tol, "tol")
+    dt = V.sample_time(ss)
+    A, B, C, D = (np.asarray(M, dtype=float) for M in (ss.A, ss.B, ss.C, ss.D))
+    if _unstable(A):
+        return NormResult(np.inf, None, "pencil", {"reason": "unstable"}, "hinf", ss)
+    A, B, C, D, _ = balanced_matrices(A, B, C, D)
+    lower, theta = max_sigma_over(A, B, C, D, peak_candidates(A))
+    if A.shape[0] == 0 or not np.any(B) or not np.any(C) or lower == 0.0:
+        value = float(np.linalg.norm(D, 2))
+        return NormResult(value, 0.0, "pencil", {"lower": value, "upper": value, "iterations": 0, "theta": 0.0},
+                          "hinf", ss)
+    for iteration in range(1, max_iter + 1):
+        level = (1.0 + 2.0 * tol) * lower
+        crossings = unit_circle_crossings(A, B, C, D, level)
+        if crossings.size == 0:
+            return NormResult(lower, theta / dt, "pencil",
+                              {"lower": lower, "upper": level, "iterations": iteration, "theta": theta}, "hinf", ss)
+        points = np.concatenate([crossings, [0.0, np.pi]])
+        points = np.unique(points)
+        midpoints = 0.5 * (points[:-1] + points[1:])
+        best, best_theta = max_sigma_over(A, B, C, D, midpoints)
+        if best <= lower:
+            # Crossings that no midpoint confirms are near-tangencies just above a sharp peak
+            # (|λ| − 1 ~ sqrt(2·tol/curvature)): the peak is found; prove an upper level.
+            upper = _proven_upper_level(A, B, C, D, lower, tol)
+            return NormResult(lower, theta / dt, "pencil",
+                              {"lower": lower, "upper": upper, "iterations": iteration, "theta": theta}, "hinf", ss)
+        lower, theta = best, best_theta
+    raise IterationLimitError(f"H∞ pencil iteration reached max_iter={max_iter} with lower bound {lower:.12g}; "
+                              "raise max_iter or tol")
+
+
+def _proven_upper_level(A, B, C, D, lower: float, tol: float) -> float:
+    """Smallest level ``(1 + 2·tol·10^k)·lower``, k = 1..7, with no confirmed unit-circle crossing."""
+    for k in range(1, 8):
+        level = (1.0 + 2.0 * tol * 10.0**k) * lower
+        if unit_circle_crossings(A, B, C, D, level, confirm=1e-3).size == 0:
+            return level
+    warnings.warn(f"the pencil still has unit-circle eigenvalues at {level:.12g}; the H∞ value {lower:.12g} is "
+                  "a lower bound attained at the reported frequency", LmiRobustWarning, stacklevel=3)
+    return np.inf
+
+
+def h2_norm_gramian(sys) -> NormResult:
+    """H2 norm of a discrete system from its observability Gramian.
+
+    ``‖G‖₂ = sqrt(trace(BᵀW_oB + DᵀD))``, ``AᵀW_oA − W_o + CᵀC = 0``, solved by
+    ``scipy.linalg.solve_discrete_lyapunov``.  ``inf`` for an unstable system.
+
+    Returns
+    -------
+    NormResult
+        ``certificate = {"Wo": W_o}``.
+    """
+    ss = V.discrete_system(sys)
+    A, B, C, D = (np.asarray(M, dtype=float) for M in (ss.A, ss.B, ss.C, ss.D))
+    if _unstable(A):
+        return NormResult(np.inf, None, "gramian", {"reason": "unstable"}, "h2", ss)
+    if A.shape[0] == 0:
+        return NormResult(float(np.linalg.norm(D, "fro")), None, "gramian", {"Wo": np.zeros((0, 0))}, "h2", ss)
+    Wo = sla.solve_discrete_lyapunov(A.T, C.T @ C)
+    Wo = (Wo + Wo.T) / 2
+    value = float(np.sqrt(max(np.trace(B.T @ Wo @ B) + np.sum(D * D), 0.0)))
+    return NormResult(value, None, "gramian", {"Wo": Wo}, "h2", ss)
