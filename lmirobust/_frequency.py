@@ -9,7 +9,18 @@ from __future__ import annotations
 import numpy as np
 import scipy.linalg as sla
 
-__all__ = ["balanced_matrices", "frequency_response", "sigma_max", "peak_candidates", "max_sigma_over"]
+__all__ = ["MARGINAL_TOL", "not_stable", "balanced_matrices", "frequency_response", "sigma_max", "peak_candidates", "max_sigma_over"]
+
+
+#: A pole with ``|λ| ≥ 1 − MARGINAL_TOL`` counts as on the unit circle (rounding puts the poles of a
+#: sampled undamped oscillator at ``|λ| = 1 − 1e-16``).
+MARGINAL_TOL = 1e-10
+
+
+def not_stable(A) -> bool:
+    """True when ``A`` has an eigenvalue with ``|λ| ≥ 1 − MARGINAL_TOL`` (on or outside the unit circle)."""
+    A = np.asarray(A, dtype=float)
+    return A.size > 0 and float(np.max(np.abs(np.linalg.eigvals(A)))) >= 1.0 - MARGINAL_TOL
 
 
 def balanced_matrices(A, B, C, D):

@@ -32,6 +32,8 @@ def _short(value: Any) -> str:
         return f"{value:.6g}"
     if isinstance(value, dict):
         return "{" + ", ".join(f"{k!r}: {_short(v)}" for k, v in value.items()) + "}"
+    if isinstance(value, (tuple, list)):
+        return "(" + ", ".join(_short(v) for v in value) + ")"
     if dataclasses.is_dataclass(value):
         return f"<{type(value).__name__}>"
     return repr(value)

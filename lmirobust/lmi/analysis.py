@@ -34,8 +34,8 @@ one, and the system is put in square-root balanced form
 certificates - are the Hankel singular values.  States with Hankel value below
 ``1e-12·σ₁`` are removed; their H∞ contribution ``2·Σσ_tail`` is *added* to the
 reported bound, so the value stays an upper bound for the system as given.
-Stability is decided from the eigenvalues of ``A`` (the LMIs are then
-feasible exactly for stable systems).  The certificate is checked by
+Stability is decided from the eigenvalues of ``A`` (``|λ| < 1 − 1e-10``; the
+LMIs are feasible exactly for stable systems).  The certificate is checked by
 ``eigvalsh`` before the value is returned; a solution that does not certify
 its γ raises ``SolverError`` instead of being returned.
 """
@@ -46,7 +46,7 @@ import cvxpy as cp
 import numpy as np
 
 from .. import _validation as V
-from .._frequency import balanced_matrices, max_sigma_over, peak_candidates
+from .._frequency import balanced_matrices, max_sigma_over, not_stable, peak_candidates
 from .._balance import balanced_realization
 from ..exceptions import SolverError
 from ..results import NormResult
@@ -69,7 +69,7 @@ def brl_matrix(A, B, C, D, P, gamma):
 def _prepare(ss, rtol: float = 1e-12):
     """``(Ab, Bb, Cb, Db, s, tail)``: balanced realization of ``G/s`` (module docstring), or ``None`` if unstable."""
     A, B, C, D, _ = balanced_matrices(ss.A, ss.B, ss.C, ss.D)
-    if A.size and np.max(np.abs(np.linalg.eigvals(A))) >= 1.0:
+    if not_stable(A):
         return None
     scale, _ = max_sigma_over(A, B, C, D, peak_candidates(A))
     scale = scale if scale > 0 else 1.0

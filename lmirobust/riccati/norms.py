@@ -34,7 +34,7 @@ iteration converges quadratically and stops when the pencil has no eigenvalue
 on the unit circle, which proves ``γ_lb ≤ ‖G‖∞ ≤ (1 + 2·tol)·γ_lb``.
 
 A system whose state matrix has an eigenvalue on or outside the unit circle
-has an infinite H∞ norm (its realization is not stable); such systems return
+(``|λ| ≥ 1 − 1e-10``, see :func:`lmirobust._frequency.not_stable`) has an infinite H∞ norm (its realization is not stable); such systems return
 ``inf``.  (MATLAB's ``norm(sys, inf)`` returns the L∞ norm of an unstable
 system instead.)
 
@@ -52,7 +52,7 @@ import numpy as np
 import scipy.linalg as sla
 
 from .. import _validation as V
-from .._frequency import balanced_matrices, frequency_response, max_sigma_over, peak_candidates
+from .._frequency import balanced_matrices, max_sigma_over, not_stable, peak_candidates, sigma_max
 from ..exceptions import IterationLimitError, LmiRobustWarning
 from ..results import NormResult
 
@@ -62,19 +62,11 @@ __all__ = ["hinf_norm_pencil", "h2_norm_gramian", "unit_circle_crossings", "UNIT
 UNIT_CIRCLE_TOL = 1e-6
 
 
-def _unstable(A) -> bool:
-    return A.size > 0 and np.max(np.abs(np.linalg.eigvals(A))) >= 1.0
-
-
-def unit_circle_crossings(A, B, C, D, gamma: float, uc_tol: float = UNIT_CIRCLE_TOL,
-                          confirm: float | None = None) -> np.ndarray:
+def unit_circle_crossings(A, B, C, D, gamma: float, uc_tol: float = UNIT_CIRCLE_TOL) -> np.ndarray:
     """Angles θ ∈ [0, π] (sorted) at which ``γ`` is a singular value of ``G(e^{jθ})``.
 
     Computed from the QZ eigenvalues of the extended symplectic pencil of the
     module docstring, built for ``G/γ`` (so the pencil's entries are of unit size).
-    With ``confirm = r``, a candidate is kept only if some singular value of
-    ``G(e^{jθ})`` is within ``r·γ`` of ``γ`` (this removes eigenvalues that lie
-    within ``uc_tol`` of the circle only because a pole does).
     """
     n, m, p = A.shape[0], B.shape[1], C.shape[0]
     Cg, Dg = C / gamma, D / gamma
@@ -95,11 +87,7 @@ def unit_circle_crossings(A, B, C, D, gamma: float, uc_tol: float = UNIT_CIRCLE_
     finite = np.abs(beta) > 1e-12 * np.abs(alpha)
     lam = alpha[finite] / beta[finite]
     on_circle = lam[np.abs(np.abs(lam) - 1.0) < uc_tol]
-    thetas = np.unique(np.round(np.abs(np.angle(on_circle)), 14))
-    if confirm is not None:
-        thetas = np.array([t for t in thetas if np.min(np.abs(
-            np.linalg.svd(frequency_response(A, B, C, D, t), compute_uv=False) - gamma)) <= confirm * gamma])
-    return thetas
+    return np.unique(np.round(np.abs(np.angle(on_circle)), 14))
 
 
 def hinf_norm_pencil(sys, tol: float = 1e-9, max_iter: int = 60) -> NormResult:
@@ -132,7 +120,7 @@ def hinf_norm_pencil(sys, tol: float = 1e-9, max_iter: int = 60) -> NormResult:
     tol = V.positive_float(tol, "tol")
     dt = V.sample_time(ss)
     A, B, C, D = (np.asarray(M, dtype=float) for M in (ss.A, ss.B, ss.C, ss.D))
-    if _unstable(A):
+    if not_stable(A):
         return NormResult(np.inf, None, "pencil", {"reason": "unstable"}, "hinf", ss)
     A, B, C, D, _ = balanced_matrices(A, B, C, D)
     lower, theta = max_sigma_over(A, B, C, D, peak_candidates(A))
@@ -162,10 +150,17 @@ def hinf_norm_pencil(sys, tol: float = 1e-9, max_iter: int = 60) -> NormResult:
 
 
 def _proven_upper_level(A, B, C, D, lower: float, tol: float) -> float:
-    """Smallest level ``(1 + 2·tol·10^k)·lower``, k = 1..7, with no confirmed unit-circle crossing."""
-    for k in range(1, 8):
+    """Smallest level ``(1 + 2·tol·10^k)·lower``, k = 0..7, with no confirmed unit-circle crossing.
+
+    A crossing at ``level`` means ``σ̄(G(e^{jθ})) ≥ level`` there; a candidate θ
+    where ``σ̄ < (lower + level)/2`` is an eigenvalue within the unit-circle
+    tolerance only because a lightly damped pole lies that close, not a
+    crossing, and is discarded.
+    """
+    for k in range(0, 8):
         level = (1.0 + 2.0 * tol * 10.0**k) * lower
-        if unit_circle_crossings(A, B, C, D, level, confirm=1e-3).size == 0:
+        half = 0.5 * (lower + level)
+        if not any(sigma_max(A, B, C, D, t) >= half for t in unit_circle_crossings(A, B, C, D, level)):
             return level
     warnings.warn(f"the pencil still has unit-circle eigenvalues at {level:.12g}; the H∞ value {lower:.12g} is "
                   "a lower bound attained at the reported frequency", LmiRobustWarning, stacklevel=3)
@@ -185,7 +180,7 @@ def h2_norm_gramian(sys) -> NormResult:
     """
     ss = V.discrete_system(sys)
     A, B, C, D = (np.asarray(M, dtype=float) for M in (ss.A, ss.B, ss.C, ss.D))
-    if _unstable(A):
+    if not_stable(A):
         return NormResult(np.inf, None, "gramian", {"reason": "unstable"}, "h2", ss)
     if A.shape[0] == 0:
         return NormResult(float(np.linalg.norm(D, "fro")), None, "gramian", {"Wo": np.zeros((0, 0))}, "h2", ss)

@@ -1,0 +1,69 @@
+"""The ``lmirobust`` console script."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+__all__ = ["main"]
+
+
+def _demo(args) -> int:
+    from .demo import demo_plants, format_table, run_demo
+
+    start = time.perf_counter()
+    plants = demo_plants()
+    rows = run_demo(plants)
+    print("lmirobust demo: each quantity by the closed-form route and by the LMI route\n")
+    print(format_table(rows))
+    failed = [r for r in rows if not r.verified]
+    print(f"\n{len(rows)} rows, {len(failed)} failed verification, {time.perf_counter() - start:.1f} s")
+    if args.plots:
+        _plots(plants, Path(args.plots))
+    return 1 if failed else 0
+
+
+def _plots(plants: dict, folder: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from .analysis import hinf_norm
+    from .plotting import sigma_plot
+
+    folder.mkdir(parents=True, exist_ok=True)
+    for index, (name, G) in enumerate(plants.items(), start=1):
+        fig = sigma_plot(G, hinf_norm(G), title=name)
+        path = folder / f"sigma_{index}.png"
+        fig.savefig(path, dpi=110)
+        plt.close(fig)
+        print(f"wrote {path}")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="lmirobust",
+        description="Discrete-time robust control: every problem solved by LMIs and by closed forms.")
+    from . import __version__
+    parser.add_argument("--version", action="version", version=f"lmirobust {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    demo = sub.add_parser("demo", help="solve the built-in examples by both routes and print the comparison table")
+    demo.add_argument("--plots", metavar="DIR", help="also write PNG figures (singular values, H∞ peak) to DIR")
+    demo.set_defaults(func=_demo)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if not getattr(args, "func", None):
+        parser.print_help()
+        return 2
+    return args.func(args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

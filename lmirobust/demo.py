@@ -1,0 +1,113 @@
+"""The main job behind ``lmirobust demo``: every quantity by both routes, side by side.
+
+Each row solves one problem on one built-in discrete plant by the closed-form
+route and by the LMI route, and shows their relative gap, the independent
+verification, and the times.  Later problem families add rows here.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import control
+import numpy as np
+
+from .analysis import h2_norm, hinf_norm
+from .casestudies import ifac1993_nominal
+from .systems import c2d
+from .verify import relative_gap, verify
+
+__all__ = ["demo_plants", "DemoRow", "run_demo", "format_table"]
+
+
+def _matlab_mimo_example() -> control.StateSpace:
+    """The 3-state, 2x2 example of python-control's norm tests, sampled (ZOH) at 0.1 s.
+
+    Its discrete H∞ norm 4.276759162964228 and H2 norm 0.707434962289554 were
+    computed in MATLAB (python-control ``sysnorm_test.py``).
+    """
+    A = np.array([[-1.017041847539126, -0.224182952826418, 0.042538079149249],
+                  [-0.310374015319095, -0.516461581407780, -0.119195790221750],
+                  [-1.452723568727942, 1.7995860837102088, -1.491935830615152]])
+    B = np.array([[0.312858596637428, -0.164879019209038],
+                  [-0.864879917324456, 0.627707287528727],
+                  [-0.030051296196269, 1.093265669039484]])
+    C = np.array([[1.109273297614398, 0.077359091130425, -1.113500741486764],
+                  [-0.863652821988714, -1.214117043615409, -0.006849328103348]])
+    return c2d(control.ss(A, B, C, np.zeros((2, 2))), 0.1, method="zoh")
+
+
+def _random_mimo(seed: int = 7, n: int = 8, m: int = 3, p: int = 2) -> control.StateSpace:
+    rng = np.random.default_rng(seed)
+    A = rng.standard_normal((n, n))
+    A *= 0.9 / np.max(np.abs(np.linalg.eigvals(A)))
+    return control.ss(A, rng.standard_normal((n, m)), rng.standard_normal((p, n)), rng.standard_normal((p, m)), 0.05)
+
+
+def demo_plants() -> dict:
+    """Built-in discrete plants: name → StateSpace."""
+    s = control.tf("s")
+    return {
+        "IFAC 1993 nominal (4.1), ZOH T=0.1": ifac1993_nominal(0.1),
+        "MIMO 2x2, 3 states (MATLAB ref.)": _matlab_mimo_example(),
+        "Skogestad W1, A=1e-4, Tustin T=0.1": c2d((s / 2 + 1) / (s + 1e-4), 0.1),
+        "random MIMO 2x3, 8 states, D!=0": _random_mimo(),
+    }
+
+
+@dataclass
+class DemoRow:
+    """One line of the demo table."""
+
+    system: str
+    quantity: str
+    closed_form: float
+    lmi: float
+    rel_gap: float
+    verified: bool
+    t_closed_form: float
+    t_lmi: float
+    reference: float | None = None
+
+
+def _timed(fn, *args, **kwargs):
+    start = time.perf_counter()
+    result = fn(*args, **kwargs)
+    return result, time.perf_counter() - start
+
+
+def _slycot_hinf(G):
+    try:
+        from slycot import ab13dd
+    except ImportError:
+        return None
+    n, m, p = G.nstates, G.ninputs, G.noutputs
+    gpeak, _ = ab13dd("D", "I", "N", "D", n, m, p, G.A, np.eye(n), G.B, G.C, G.D, 1e-12)
+    return float(gpeak)
+
+
+def run_demo(plants: dict | None = None) -> list[DemoRow]:
+    """Compute every row of the demo table."""
+    rows = []
+    for name, G in (plants or demo_plants()).items():
+        for quantity, fn, cf in (("H-inf norm", hinf_norm, "pencil"), ("H2 norm", h2_norm, "gramian")):
+            a, ta = _timed(fn, G, method=cf)
+            b, tb = _timed(fn, G, method="lmi")
+            report = verify(b)
+            ref = _slycot_hinf(G) if quantity == "H-inf norm" else None
+            rows.append(DemoRow(name, quantity, a.value, b.value, relative_gap(a.value, b.value), report.passed,
+                                ta, tb, ref))
+    return rows
+
+
+def format_table(rows: list[DemoRow]) -> str:
+    """The demo table as text."""
+    head = (f"{'system':38s} {'quantity':11s} {'closed form':>16s} {'LMI':>16s} {'rel. gap':>9s} "
+            f"{'verified':>8s} {'t_cf [ms]':>9s} {'t_lmi [ms]':>10s} {'SLICOT ab13dd':>16s}")
+    lines = [head, "-" * len(head)]
+    for r in rows:
+        ref = f"{r.reference:16.10g}" if r.reference is not None else f"{'':16s}"
+        lines.append(f"{r.system:38s} {r.quantity:11s} {r.closed_form:16.10g} {r.lmi:16.10g} {r.rel_gap:9.1e} "
+                     f"{'yes' if r.verified else 'NO':>8s} {1e3 * r.t_closed_form:9.1f} {1e3 * r.t_lmi:10.1f} {ref}")
+    return "\n".join(lines)

@@ -1,0 +1,65 @@
+"""Matplotlib figures.  Import this module only when plotting: matplotlib is loaded lazily."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from . import _validation as V
+from ._frequency import frequency_response
+
+__all__ = ["singular_values", "sigma_plot"]
+
+
+def singular_values(sys, omega) -> np.ndarray:
+    """Singular values of ``G(e^{jωT})`` at each ω (rad/s); shape ``(len(omega), min(p, m))``."""
+    ss = V.discrete_system(sys)
+    dt = V.sample_time(ss)
+    A, B, C, D = (np.asarray(M, dtype=float) for M in (ss.A, ss.B, ss.C, ss.D))
+    return np.array([np.linalg.svd(frequency_response(A, B, C, D, w * dt), compute_uv=False) for w in omega])
+
+
+def sigma_plot(sys, norm=None, omega=None, ax=None, title: str | None = None):
+    """Singular-value plot of a discrete system up to the Nyquist frequency, with the H∞ peak marked.
+
+    Parameters
+    ----------
+    sys : system
+        Discrete-time system.
+    norm : NormResult, optional
+        An H∞ result whose ``value`` and ``frequency`` are marked.
+    omega : array, optional
+        Frequencies in rad/s (default: 800 log-spaced points up to π/dt, plus the peak).
+    ax : matplotlib Axes, optional
+    title : str, optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    if ax is None:
+        import matplotlib.pyplot as plt
+        fig, ax = plt.subplots(figsize=(6.4, 4.0))
+    else:
+        fig = ax.figure
+    ss = V.discrete_system(sys)
+    nyquist = np.pi / V.sample_time(ss)
+    if omega is None:
+        omega = np.logspace(np.log10(nyquist) - 4, np.log10(nyquist), 800)
+        if norm is not None and norm.frequency:
+            omega = np.unique(np.append(omega, norm.frequency))
+    sv = singular_values(ss, omega)
+    ax.loglog(omega, sv, color="tab:blue", lw=1.2)
+    if norm is not None and np.isfinite(norm.value):
+        w = norm.frequency if norm.frequency else omega[0]
+        where = f"{norm.frequency:.4g} rad/s" if norm.frequency else "ω = 0 (DC)"
+        ax.plot([w], [norm.value], "o", color="tab:red", label=f"H∞ peak {norm.value:.6g} at {where}")
+        ax.axhline(norm.value, color="tab:red", lw=0.6, ls="--")
+        ax.legend(loc="best", fontsize=8)
+    ax.axvline(nyquist, color="0.5", lw=0.6, ls=":")
+    ax.set_xlabel("frequency ω [rad/s] (Nyquist π/T dotted)")
+    ax.set_ylabel(r"singular values $\sigma_i(G(e^{j\omega T}))$")
+    ax.grid(True, which="both", alpha=0.3)
+    if title:
+        ax.set_title(title)
+    fig.tight_layout()
+    return fig

@@ -1,0 +1,33 @@
+"""Shared fixtures and generators of test systems."""
+
+import control
+import numpy as np
+import pytest
+
+
+def random_stable(rng, n, m, p, radius=(0.1, 0.95), dt=0.1, feedthrough=True):
+    """A random stable discrete system with spectral radius drawn from ``radius``."""
+    A = rng.standard_normal((n, n))
+    A *= rng.uniform(*radius) / max(np.max(np.abs(np.linalg.eigvals(A))), 1e-12)
+    D = rng.standard_normal((p, m)) if feedthrough else np.zeros((p, m))
+    return control.ss(A, rng.standard_normal((n, m)), rng.standard_normal((p, n)), D, dt)
+
+
+@pytest.fixture
+def rng():
+    return np.random.default_rng(20261213)
+
+
+def slycot_hinf(G):
+    """H∞ norm by SLICOT AB13DD (discrete), or skip when slycot is absent."""
+    slycot = pytest.importorskip("slycot")
+    n, m, p = G.nstates, G.ninputs, G.noutputs
+    gpeak, fpeak = slycot.ab13dd("D", "I", "N", "D", n, m, p, G.A, np.eye(n), G.B, G.C, G.D, 1e-12)
+    return float(gpeak), float(fpeak)
+
+
+from hypothesis import settings  # noqa: E402
+
+# Reproducible property tests: the same examples on every machine and every run.
+settings.register_profile("lmirobust", derandomize=True, deadline=None)
+settings.load_profile("lmirobust")
