@@ -22,6 +22,7 @@ from .exceptions import (
     VerificationWarning,
 )
 from .results import CrossCheck, LoopMaps, NormResult, SolverInfo, SynthesisResult, VerificationReport
+from .synthesis import h2_syn, hinf_state_feedback, hinf_syn, lqg
 from .systems import GeneralizedPlant, as_discrete, c2d, discretize_weight, feedback_loop, lft, spectral_radius
 from .verify import crosscheck, verify
 
@@ -32,6 +33,8 @@ __all__ = [
     "as_discrete", "c2d", "discretize_weight", "GeneralizedPlant", "lft", "feedback_loop", "spectral_radius",
     # analysis
     "hinf_norm", "h2_norm",
+    # synthesis
+    "hinf_syn", "h2_syn", "hinf_state_feedback", "lqg",
     # verification
     "verify", "crosscheck",
     # results

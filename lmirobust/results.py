@@ -222,6 +222,12 @@ class SynthesisResult(_ReprMixin):
         Filled in before the result reaches the user.
     norm : str
         ``"hinf"`` or ``"h2"``: which closed-loop norm ``gamma`` bounds.
+    gamma_opt : float or None
+        The route's estimate of the optimal level (SDP optimum, or the bisection's
+        lowest accepted γ); ``gamma`` is at most a back-off above it.
+        :func:`lmirobust.crosscheck` compares these.
+    history : tuple
+        ``(γ, accepted, reason)`` per level tried by a γ-iteration.
     """
 
     controller: Any
@@ -232,6 +238,8 @@ class SynthesisResult(_ReprMixin):
     solver: SolverInfo | None = None
     verification: VerificationReport | None = None
     norm: str = "hinf"
+    gamma_opt: float | None = None
+    history: tuple = ()
 
     def summary(self) -> str:
         k = self.controller

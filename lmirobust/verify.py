@@ -122,8 +122,12 @@ def _verify_synthesis(result: SynthesisResult, tol: float, crosscheck: CrossChec
         failures.append(f"a certificate matrix is not positive semidefinite (min relative eigenvalue {min_eig:.2e})")
     residuals = result.certificates.get("residuals", {})
     residual = float(max(residuals.values())) if residuals else None
-    if residual is not None and residual > 1e-6:
-        failures.append(f"Riccati residual {residual:.2e} too large")
+    if residual is not None:
+        # Near the optimal γ the Z-Riccati equation is ill-conditioned; the controller is judged on its
+        # closed loop above, the residual only has to show that the equation was really solved.
+        if residual > 1e-2:
+            failures.append(f"Riccati residual {residual:.2e}: the equation was not solved")
+        notes.append(f"largest relative Riccati residual {residual:.2e}")
     if crosscheck is not None and not crosscheck.agree:
         failures.append("the two routes disagree: " + crosscheck.summary())
     return VerificationReport(passed=not failures, stable=rho < 1, spectral_radius=rho, claimed=result.gamma,
@@ -170,13 +174,21 @@ def enforce(result, report: VerificationReport, strict: bool = True):
     return result
 
 
+def _optimum(result) -> float:
+    """The γ two routes are compared on: ``gamma_opt`` when the result has one, else ``gamma``."""
+    opt = getattr(result, "gamma_opt", None)
+    return float(result.gamma if opt is None else opt)
+
+
 def crosscheck(fn, *args, rtol: float | None = None, **kwargs) -> CrossCheck:
     """Run ``fn`` by the LMI route and by the closed-form route and compare their γ.
 
     ``fn(*args, method="lmi", **kwargs)`` is compared with
     ``fn(*args, method=fn.closed_form_method, **kwargs)`` (``"riccati"`` for
     synthesis functions, ``"pencil"`` for :func:`hinf_norm`, ``"gramian"`` for
-    :func:`h2_norm`).
+    :func:`h2_norm`).  For syntheses the routes' optimum estimates
+    ``gamma_opt`` are compared (each controller's verified ``gamma`` may sit a
+    small back-off above it).
 
     Parameters
     ----------
@@ -201,7 +213,7 @@ def crosscheck(fn, *args, rtol: float | None = None, **kwargs) -> CrossCheck:
     closed_form = getattr(fn, "closed_form_method", "riccati")
     a = fn(*args, method="lmi", **kwargs)
     b = fn(*args, method=closed_form, **kwargs)
-    ga, gb = float(a.gamma), float(b.gamma)
+    ga, gb = _optimum(a), _optimum(b)
     if rtol is None:
         rtol = NORM_TOL if isinstance(a, NormResult) else SYNTHESIS_TOL
     gap = relative_gap(ga, gb)

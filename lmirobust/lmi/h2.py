@@ -1,0 +1,77 @@
+r"""LMI route for discrete-time H2 output-feedback synthesis (change of variables).
+
+The closed-loop H2 norm satisfies ``‖T‖₂² < trace W`` iff there is ``P ≻ 0`` with
+``P ≻ A_clᵀPA_cl + C_clᵀC_cl`` and ``W ≻ B_clᵀPB_cl + D_clᵀD_cl`` (observability
+Gramian bound; in discrete time ``D_cl = D11 + D12 D_K D21`` counts).  As LMIs
+(Schur complements):
+
+.. math::
+
+    \begin{bmatrix} P & A_{cl}ᵀP & C_{cl}ᵀ\\ PA_{cl} & P & 0 \\ C_{cl} & 0 & I\end{bmatrix} ≻ 0,\qquad
+    \begin{bmatrix} W & B_{cl}ᵀP & D_{cl}ᵀ\\ PB_{cl} & P & 0 \\ D_{cl} & 0 & I\end{bmatrix} ≻ 0.
+
+The change of variables of Scherer, Gahinet & Chilali (1997) linearises them:
+with ``P = [[Y, N], [Nᵀ, •]]``, ``P⁻¹ = [[X, M], [Mᵀ, •]]``, ``MNᵀ = I − XY``,
+``Π₁ = [[X, I], [Mᵀ, 0]]`` (so ``PΠ₁ = Π₂ = [[I, Y], [0, Nᵀ]]``) and the new
+variables ``Â = N A_K Mᵀ + N B_K C_2 X + Y B_2 C_K Mᵀ + Y(A + B_2 D_K C_2)X``,
+``B̂ = N B_K + Y B_2 D_K``, ``Ĉ = C_K Mᵀ + D_K C_2 X``, ``D̂ = D_K``, the
+congruences ``diag(Π₁, Π₁, I)`` and ``diag(I, Π₁, I)`` give
+
+.. math::
+
+    Π₂ᵀA_{cl}Π₁ = \begin{bmatrix} AX + B_2Ĉ & A + B_2D̂C_2 \\ Â & YA + B̂C_2\end{bmatrix},\quad
+    C_{cl}Π₁ = [C_1X + D_{12}Ĉ,\ C_1 + D_{12}D̂C_2],\quad
+    Π₂ᵀB_{cl} = \begin{bmatrix} B_1 + B_2D̂D_{21}\\ YB_1 + B̂D_{21}\end{bmatrix},
+
+and ``Π₁ᵀPΠ₁ = [[X, I], [I, Y]]`` (each product verified entry by entry in the
+derivation; see the tests for the numerical check).  The controller is rebuilt
+by inverting the change of variables with ``M, N`` from an SVD of ``I − XY``.
+"""
+
+from __future__ import annotations
+
+import cvxpy as cp
+import numpy as np
+
+from ..exceptions import SolverError
+from ._core import posdef, solve, sym
+
+__all__ = ["h2_output_feedback"]
+
+
+def h2_output_feedback(gp, *, solver: str | None = None, margin: float = 1e-9):
+    """Optimal H2 output feedback by the LMIs of the module docstring.
+
+    Returns
+    -------
+    (Ak, Bk, Ck, Dk, cost, certificates, solver_info)
+        ``cost = sqrt(trace W)`` at the optimum.
+    """
+    n, nw, nz, nu, ny = gp.nx, gp.nw, gp.nz, gp.nu, gp.ny
+    A, B1, B2, C1, C2, D11, D12, D21 = gp.A, gp.B1, gp.B2, gp.C1, gp.C2, gp.D11, gp.D12, gp.D21
+    X = cp.Variable((n, n), symmetric=True)
+    Y = cp.Variable((n, n), symmetric=True)
+    Ah, Bh, Ch, Dh = cp.Variable((n, n)), cp.Variable((n, ny)), cp.Variable((nu, n)), cp.Variable((nu, ny))
+    W = cp.Variable((nw, nw), symmetric=True)
+    I, Z = np.eye(n), np.zeros
+    XI = cp.bmat([[X, I], [I, Y]])
+    PiA = cp.bmat([[A @ X + B2 @ Ch, A + B2 @ Dh @ C2], [Ah, Y @ A + Bh @ C2]])
+    CPi = cp.hstack([C1 @ X + D12 @ Ch, C1 + D12 @ Dh @ C2])
+    PiB = cp.vstack([B1 + B2 @ Dh @ D21, Y @ B1 + Bh @ D21])
+    Dcl = D11 + D12 @ Dh @ D21
+    gram = cp.bmat([[XI, PiA.T, CPi.T], [PiA, XI, Z((2 * n, nz))], [CPi, Z((nz, 2 * n)), np.eye(nz)]])
+    cost = cp.bmat([[W, PiB.T, Dcl.T], [PiB, XI, Z((2 * n, nz))], [Dcl, Z((nz, 2 * n)), np.eye(nz)]])
+    info = solve(cp.Problem(cp.Minimize(cp.trace(W)), [posdef(gram, margin), posdef(cost, margin)]), solver=solver,
+                 margin=margin, what="discrete H2 synthesis LMI")
+    Xv, Yv = sym(X.value), sym(Y.value)
+    U, sv, Vt = np.linalg.svd(np.eye(n) - Xv @ Yv)
+    if sv[-1] <= 1e-13 * max(1.0, sv[0]):
+        raise SolverError("I − XY is singular at the H2 LMI optimum: cannot rebuild the controller")
+    M, N = U * np.sqrt(sv), Vt.T * np.sqrt(sv)
+    Dk = Dh.value
+    Ck = np.linalg.solve(M, (Ch.value - Dk @ C2 @ Xv).T).T
+    Bk = np.linalg.solve(N, Bh.value - Yv @ B2 @ Dk)
+    rest = Ah.value - N @ Bk @ C2 @ Xv - Yv @ B2 @ Ck @ M.T - Yv @ (A + B2 @ Dk @ C2) @ Xv
+    Ak = np.linalg.solve(M, np.linalg.solve(N, rest).T).T
+    value = float(np.sqrt(max(np.trace(W.value), 0.0)))
+    return Ak, Bk, Ck, Dk, value, {"X": Xv, "Y": Yv, "W": sym(W.value)}, info

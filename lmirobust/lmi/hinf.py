@@ -1,0 +1,311 @@
+r"""LMI route for discrete-time H∞ synthesis: output feedback and state feedback.
+
+Output feedback: projection (elimination) form
+----------------------------------------------
+Gahinet & Apkarian (1994), discrete time.  A full-order controller with
+``‖T_zw‖∞ < γ`` exists iff there are symmetric ``R, S`` with
+
+.. math::
+
+    \begin{bmatrix}N_R & 0\\0 & I\end{bmatrix}^T
+    \begin{bmatrix} ARAᵀ − R & ARC_1ᵀ & B_1\\ C_1RAᵀ & C_1RC_1ᵀ − γI & D_{11}\\ B_1ᵀ & D_{11}ᵀ & −γI\end{bmatrix}
+    \begin{bmatrix}N_R & 0\\0 & I\end{bmatrix} ≺ 0,
+
+.. math::
+
+    \begin{bmatrix}N_S & 0\\0 & I\end{bmatrix}^T
+    \begin{bmatrix} AᵀSA − S & AᵀSB_1 & C_1ᵀ\\ B_1ᵀSA & B_1ᵀSB_1 − γI & D_{11}ᵀ\\ C_1 & D_{11} & −γI\end{bmatrix}
+    \begin{bmatrix}N_S & 0\\0 & I\end{bmatrix} ≺ 0,
+    \qquad \begin{bmatrix} R & I\\ I & S\end{bmatrix} ⪰ 0,
+
+where ``N_R`` spans ``ker [B2ᵀ D12ᵀ]`` and ``N_S`` spans ``ker [C2 D21]``: the
+bounded-real lemma of the closed loop in its dual (``R`` = the plant block of
+``X_cl⁻¹``) and primal (``S`` = the plant block of ``X_cl``) forms, with the
+controller eliminated.  This form is chosen over the change-of-variables form
+because it scales better: its unknowns are ``R`` and ``S`` only
+(``n(n+1)`` scalars, against ``2n² + n(n_u + n_y) + n_u n_y + n(n+1)``) and its
+LMIs have size ``n + n_z + n_w − n_u`` and ``n + n_w + n_z − n_y`` (against
+``4n + n_w + n_z``); interior-point cost grows with both.
+
+Controller reconstruction
+-------------------------
+1. ``γ`` is minimised; then ``R, S`` are re-computed at ``γ_r = (1 + δ)γ`` as
+   the analytic-centre-like solution that maximises the margin ``t`` in
+   ``LMIs ⪯ −t I`` (bounded by ``‖R‖, ‖S‖ ≤ bound``), so the reconstruction
+   works on strictly feasible data.
+2. ``X_cl`` from ``R, S``: ``I − RS = M Nᵀ`` by an SVD, and ``X_cl`` solves
+   ``X_cl [[R, I], [Mᵀ, 0]] = [[I, S], [0, Nᵀ]]``.
+3. With ``X_cl`` fixed the closed-loop bounded-real LMI (Schur form, size
+   ``4n + n_w + n_z``) reads ``Ψ + ΓΘΛ + (ΓΘΛ)ᵀ ≺ 0`` in the controller
+   ``Θ = [[A_K, B_K], [C_K, D_K]]``.  After the congruence
+   ``diag(X_cl^{1/2}, X_cl^{-1/2}, I, I)`` (which turns ``∓X_cl^{±1}`` into ``∓I``)
+   a small SDP in ``Θ`` maximises the margin.  (The explicit central formula of
+   Iwasaki & Skelton 1994 was tried first: within 1e-3 of the optimum it needs
+   scalings of 1e9 and loses the bound on about half of the random test plants;
+   the SDP does not.)  The controller is then verified on the closed loop by the
+   pencil routine, independently of all this.
+
+State feedback
+--------------
+``u = Kx``: ``‖T‖∞ < γ`` iff there are ``Q ≻ 0`` and ``Y`` with
+
+.. math::
+
+    \begin{bmatrix} −Q & AQ + B_2Y & B_1 & 0\\ • & −Q & 0 & (C_1Q + D_{12}Y)ᵀ\\
+    • & • & −γI & D_{11}ᵀ\\ • & • & • & −γI\end{bmatrix} ≺ 0,\qquad K = YQ⁻¹
+
+(the bounded-real lemma of ``(A + B2K, B1, C1 + D12K, D11)`` with
+``Q = γP⁻¹``, Schur complement and congruence).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import cvxpy as cp
+import numpy as np
+import scipy.linalg as sla
+
+from ..exceptions import InfeasibleError, SolverError
+from ._core import negdef, solve, sym
+
+__all__ = ["HinfLmiSolution", "hinf_output_feedback", "hinf_state_feedback_lmi", "reconstruct_controller"]
+
+
+@dataclass
+class HinfLmiSolution:
+    """Controller matrices, γ and certificates from the LMI route."""
+
+    gamma: float
+    gamma_lmi: float
+    Ak: np.ndarray
+    Bk: np.ndarray
+    Ck: np.ndarray
+    Dk: np.ndarray
+    certificates: dict = field(default_factory=dict)
+    solver: object = None
+
+
+def _solvability(gp, gamma, margin):
+    """cvxpy variables and constraints of the projection conditions (``gamma``: number or Variable)."""
+    n, nw, nz = gp.nx, gp.nw, gp.nz
+    A, B1, C1, D11 = gp.A, gp.B1, gp.C1, gp.D11
+    NR = sla.null_space(np.hstack([gp.B2.T, gp.D12.T]))
+    NS = sla.null_space(np.hstack([gp.C2, gp.D21]))
+    R = cp.Variable((n, n), symmetric=True)
+    S = cp.Variable((n, n), symmetric=True)
+    dual = cp.bmat([[A @ R @ A.T - R, A @ R @ C1.T, B1],
+                    [C1 @ R @ A.T, C1 @ R @ C1.T - gamma * np.eye(nz), D11],
+                    [B1.T, D11.T, -gamma * np.eye(nw)]])
+    primal = cp.bmat([[A.T @ S @ A - S, A.T @ S @ B1, C1.T],
+                      [B1.T @ S @ A, B1.T @ S @ B1 - gamma * np.eye(nw), D11.T],
+                      [C1, D11, -gamma * np.eye(nz)]])
+    TR = sla.block_diag(NR, np.eye(nw))
+    TS = sla.block_diag(NS, np.eye(nz))
+    coupling = cp.bmat([[R, np.eye(n)], [np.eye(n), S]])
+    blocks = [TR.T @ dual @ TR, TS.T @ primal @ TS]
+    return R, S, blocks, coupling
+
+
+def _closed_loop_data(gp, Xcl, gamma):
+    """``Ψ, Γ, Λ`` of the closed-loop bounded-real LMI with ``X_cl`` fixed (module docstring)."""
+    n, nw, nz, nu, ny = gp.nx, gp.nw, gp.nz, gp.nu, gp.ny
+    A0 = sla.block_diag(gp.A, np.zeros((n, n)))
+    B0w = np.vstack([gp.B1, np.zeros((n, nw))])
+    C0z = np.hstack([gp.C1, np.zeros((nz, n))])
+    Xi = np.linalg.inv(Xcl)
+    Z = np.zeros
+    Psi = np.block([
+        [-sym(Xi), A0, B0w, Z((2 * n, nz))],
+        [A0.T, -Xcl, Z((2 * n, nw)), C0z.T],
+        [B0w.T, Z((nw, 2 * n)), -gamma * np.eye(nw), gp.D11.T],
+        [Z((nz, 2 * n)), C0z, gp.D11, -gamma * np.eye(nz)],
+    ])
+    B0 = np.block([[Z((n, n)), gp.B2], [np.eye(n), Z((n, nu))]])
+    C0 = np.block([[Z((n, n)), np.eye(n)], [gp.C2, Z((ny, n))]])
+    D0w = np.vstack([Z((n, nw)), gp.D21])
+    D12b = np.hstack([Z((nz, n)), gp.D12])
+    Gamma = np.vstack([B0, Z((2 * n, n + nu)), Z((nw, n + nu)), D12b])
+    Lam = np.hstack([Z((n + ny, 2 * n)), C0, D0w, Z((n + ny, nz))])
+    return sym(Psi), Gamma, Lam
+
+
+def _controller_sdp(Psi, Gamma, Lam, solver):
+    """``Θ`` maximising ``t`` in ``Ψ + ΓΘΛ + (ΓΘΛ)ᵀ ⪯ −tI`` (with ``‖Θ‖`` bounded); returns ``(Θ, λ_max)``."""
+    Theta = cp.Variable((Gamma.shape[1], Lam.shape[0]))
+    t = cp.Variable()
+    term = Gamma @ Theta @ Lam
+    size = Psi.shape[0]
+    bound = 1e3 * max(1.0, np.linalg.norm(Psi, 2))
+    constraints = [sym(Psi + term + term.T) << -t * np.eye(size), t <= 1.0, cp.norm(Theta, "fro") <= bound]
+    solve(cp.Problem(cp.Maximize(t), constraints), solver=solver, what="controller reconstruction LMI")
+    value = Theta.value
+    closed = Gamma @ value @ Lam
+    return value, float(np.max(np.linalg.eigvalsh(sym(Psi + closed + closed.T))))
+
+
+def reconstruct_controller(gp, R, S, gamma, solver=None):
+    """Controller matrices ``(A_K, B_K, C_K, D_K)`` from solvability data ``R, S`` at level ``gamma``.
+
+    Raises
+    ------
+    SolverError
+        ``R, S`` are not strictly feasible enough to rebuild a controller.
+    """
+    n = gp.nx
+    U, sv, Vt = np.linalg.svd(np.eye(n) - R @ S)
+    if sv[-1] <= 1e-12 * max(1.0, sv[0]):
+        raise SolverError("I − RS is singular: the LMI solution is on the boundary; cannot rebuild the controller")
+    M, N = U * np.sqrt(sv), Vt.T * np.sqrt(sv)
+    Pi1 = np.block([[R, np.eye(n)], [M.T, np.zeros((n, n))]])
+    Pi2 = np.block([[np.eye(n), S], [np.zeros((n, n)), N.T]])
+    Xcl = sym(np.linalg.solve(Pi1.T, Pi2.T).T)
+    Psi, Gamma, Lam = _closed_loop_data(gp, Xcl, gamma)
+    # Congruence W = diag(X^{1/2}, X^{-1/2}, I, I) turns the ±X blocks into ∓I (same LMI, entries of unit size).
+    w, V = np.linalg.eigh(Xcl)
+    Xh, Xih = (V * np.sqrt(w)) @ V.T, (V / np.sqrt(w)) @ V.T
+    W = sla.block_diag(Xh, Xih, np.eye(Psi.shape[0] - 4 * n))
+    Psi, Gamma, Lam = sym(W.T @ Psi @ W), W.T @ Gamma, Lam @ W
+    Theta, worst = _controller_sdp(Psi, Gamma, Lam, solver)
+    return Theta[:n, :n], Theta[:n, n:], Theta[n:, :n], Theta[n:, n:], Xcl, worst
+
+
+def hinf_output_feedback(gp, gamma: float | None = None, *, solver: str | None = None, margin: float = 1e-9,
+                         backoffs=(1e-5, 5e-5, 2e-4, 1e-3)) -> HinfLmiSolution:
+    """Full-order H∞ output feedback by the projection LMIs (module docstring).
+
+    Parameters
+    ----------
+    gp : GeneralizedPlant
+        The plant (``D22`` is handled by the caller through loop shifting).
+    gamma : float, optional
+        ``None``: minimise γ; a number: the controller at that level
+        (``InfeasibleError`` if the LMIs are infeasible there).
+    solver : str, optional
+        cvxpy solver (default clarabel).
+    margin : float
+        Strictness margin of the minimisation's LMIs.
+    backoffs : sequence of float
+        Relative back-offs ``δ`` above the optimum tried, in order, for the
+        reconstruction (the first that gives strictly feasible data wins).
+
+    Returns
+    -------
+    HinfLmiSolution
+        ``gamma`` is the level of the reconstruction, ``gamma_lmi`` the SDP optimum.
+
+    Notes
+    -----
+    The minimisation runs twice: the second time in the state coordinates that
+    balance the first solution's ``R`` and ``S`` (:func:`_lmi_balanced`), which
+    is where the centring SDP and the reconstruction also work.  The controller's
+    input-output map does not depend on the plant's state coordinates.
+    """
+    info = None
+    if gamma is None:
+        first = _minimise_gamma(gp, solver, margin)
+        gp = _lmi_balanced(gp, first[1], first[2])
+        gamma_lmi, R0, S0, info = _minimise_gamma(gp, solver, margin)
+        levels = [gamma_lmi * (1.0 + b) for b in backoffs]
+        bound = 10.0 * max(np.linalg.norm(R0, 2), np.linalg.norm(S0, 2), 1.0)
+    else:
+        gamma_lmi = float(gamma)
+        levels = [gamma_lmi]
+        bound = 1e8 * max(1.0, gamma_lmi)
+    last_error = None
+    for level in levels:  # the first back-off whose data rebuild a controller wins
+        try:
+            R, S = _centred_solution(gp, level, solver, margin, bound)
+            Ak, Bk, Ck, Dk, Xcl, worst = reconstruct_controller(gp, R, S, level, solver)
+            if worst >= 0:
+                raise SolverError(f"the rebuilt controller violates the closed-loop LMI by {worst:.2e}")
+        except (SolverError, InfeasibleError) as exc:
+            last_error = exc
+            continue
+        return HinfLmiSolution(level, gamma_lmi, Ak, Bk, Ck, Dk, {"R": R, "S": S, "X_cl": Xcl}, info)
+    if gamma is not None and isinstance(last_error, InfeasibleError):
+        raise last_error
+    raise SolverError(f"could not rebuild a controller from the LMI solution at γ = {levels[-1]:.10g}: {last_error}")
+
+
+def _minimise_gamma(gp, solver, margin):
+    """``(γ_opt, R, S, SolverInfo)`` of the projection LMIs."""
+    g = cp.Variable()
+    R, S, blocks, coupling = _solvability(gp, g, margin)
+    constraints = [negdef(b, margin) for b in blocks] + [sym(coupling) >> 0]
+    info = solve(cp.Problem(cp.Minimize(g), constraints), solver=solver, margin=margin,
+                 what="H∞ synthesis LMI (projection form)")
+    return float(g.value), sym(R.value), sym(S.value), info
+
+
+def _lmi_balanced(gp, R, S):
+    """The plant in state coordinates where the solvability matrices ``R`` and ``S`` are equal and diagonal.
+
+    ``R`` transforms as ``T⁻¹RT⁻ᵀ`` and ``S`` as ``TᵀST``; with ``R = LLᵀ`` and
+    ``LᵀSL = UΣ²Uᵀ``, ``T = LUΣ^{-1/2}`` makes both ``Σ``.  Near the optimum
+    the first solve's ``R`` and ``S`` spread over several decades in opposite
+    directions, which stalls the interior-point method (measured: γ 3e-5 too
+    high on a random 5-state plant); the same SDP in balanced coordinates
+    reaches the Riccati optimum to 1e-8.
+    """
+    from ..systems import GeneralizedPlant
+
+    w, V = np.linalg.eigh(R)
+    floor = 1e-12 * max(np.max(w), 1e-300)
+    L = V * np.sqrt(np.clip(w, floor, None))
+    s2, U = np.linalg.eigh(sym(L.T @ S @ L))
+    s2 = np.clip(s2, 1e-12 * max(np.max(s2), 1e-300), None)
+    T = L @ U * s2[None, :] ** -0.25
+    if not np.all(np.isfinite(T)) or np.linalg.cond(T) > 1e10:
+        return gp
+    Ti = np.linalg.inv(T)
+    return GeneralizedPlant.from_blocks(Ti @ gp.A @ T, Ti @ gp.B1, Ti @ gp.B2, gp.C1 @ T, gp.C2 @ T, gp.D11,
+                                        gp.D12, gp.D21, gp.D22, gp.dt)
+
+
+def _centred_solution(gp, gamma, solver, margin, bound):
+    """``R, S`` at fixed γ with the largest margin ``t`` and ``R, S ⪯ bound·I``, or ``InfeasibleError``.
+
+    The bound keeps ``X_cl`` well conditioned: without it the margin is bought
+    with ``‖R‖ → ∞`` and ``I − RS`` spreads over nine decades.
+    """
+    t = cp.Variable()
+    R, S, blocks, coupling = _solvability(gp, gamma, margin)
+    n = gp.nx
+    constraints = [sym(b) << -t * np.eye(b.shape[0]) for b in blocks]
+    constraints += [sym(coupling) >> t * np.eye(2 * n), R << bound * np.eye(n), S << bound * np.eye(n), t <= 1.0]
+    solve(cp.Problem(cp.Maximize(t), constraints), solver=solver, margin=margin, gamma=gamma,
+          what=f"H∞ synthesis LMI at γ = {gamma:.10g}")
+    if t.value is None or t.value <= 0:
+        raise InfeasibleError(f"the H∞ synthesis LMIs are infeasible at γ = {gamma:.10g} (best margin {t.value})",
+                              gamma=gamma, status="infeasible")
+    return sym(R.value), sym(S.value)
+
+
+def hinf_state_feedback_lmi(A, B1, B2, C1, D11, D12, gamma: float | None = None, *, solver: str | None = None,
+                            margin: float = 1e-9):
+    """Static H∞ state feedback ``u = Kx`` by the LMI of the module docstring.
+
+    Returns
+    -------
+    (K, gamma, certificates, solver_info)
+        ``gamma`` is the level the LMI certifies (minimised if ``None``).
+    """
+    n, nw, nz, nu = A.shape[0], B1.shape[1], C1.shape[0], B2.shape[1]
+    Q = cp.Variable((n, n), symmetric=True)
+    Y = cp.Variable((nu, n))
+    g = cp.Variable() if gamma is None else float(gamma)
+    Z = np.zeros
+    lmi = cp.bmat([
+        [-Q, A @ Q + B2 @ Y, B1, Z((n, nz))],
+        [(A @ Q + B2 @ Y).T, -Q, Z((n, nw)), (C1 @ Q + D12 @ Y).T],
+        [B1.T, Z((nw, n)), -g * np.eye(nw), D11.T],
+        [Z((nz, n)), C1 @ Q + D12 @ Y, D11, -g * np.eye(nz)],
+    ])
+    constraints = [negdef(lmi, margin), sym(Q) >> margin * np.eye(n)]
+    objective = cp.Minimize(g) if gamma is None else cp.Minimize(cp.trace(Q))
+    info = solve(cp.Problem(objective, constraints), solver=solver, margin=margin, gamma=gamma,
+                 what="H∞ state-feedback LMI")
+    Qv = sym(Q.value)
+    K = np.linalg.solve(Qv.T, Y.value.T).T
+    return K, (float(g.value) if gamma is None else float(gamma)), {"Q": Qv, "P": np.linalg.inv(Qv)}, info

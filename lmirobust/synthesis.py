@@ -1,0 +1,387 @@
+"""Public synthesis functions: H∞ and H2 output feedback, H∞ state feedback, LQG.
+
+Each function solves by ``method="lmi"`` (default) or ``method="riccati"``,
+returns a :class:`SynthesisResult`, and verifies it before returning: closed
+loop stable, closed-loop norm recomputed by the pencil (H∞) or Gramian (H2)
+routine and ``≤ γ(1 + tol)``, certificates positive semidefinite.  With
+``check=True`` the LMI route is also cross-checked against the Riccati route
+(their optimal γ must agree to :data:`lmirobust.verify.SYNTHESIS_TOL`, H2
+costs to 1e-6); ``method="riccati"`` runs the LMI too only with
+``check="full"``.  ``check=False`` skips the second route, never the
+closed-loop checks.  Controllers close the lower LFT ``u = K y`` (no sign).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import control
+import numpy as np
+
+from . import _validation as checks
+from ._assumptions import check_hinf_plant, check_rank, check_stabilizable, check_unit_circle_rank
+from .exceptions import AssumptionError, DimensionError, InfeasibleError, InvalidOptionError
+from .lmi.h2 import h2_output_feedback
+from .lmi.hinf import hinf_output_feedback, hinf_state_feedback_lmi
+from .results import CrossCheck, SynthesisResult
+from .riccati.h2 import h2_controller
+from .riccati.hinf import central_controller, gamma_iteration, loop_shift, parrott_lower_bound, state_feedback
+from .riccati.norms import h2_norm_gramian, hinf_norm_pencil
+from .systems import GeneralizedPlant, lft, spectral_radius
+from .verify import SYNTHESIS_TOL, enforce, relative_gap, verify
+
+__all__ = ["hinf_syn", "h2_syn", "hinf_state_feedback", "lqg"]
+
+H2_TOL = 1e-6
+_METHODS = ("lmi", "riccati")
+
+
+def _without_d22(gp: GeneralizedPlant) -> GeneralizedPlant:
+    """The plant with ``D22 = 0`` (loop shifting puts ``D22`` back into the controller)."""
+    return GeneralizedPlant.from_blocks(gp.A, gp.B1, gp.B2, gp.C1, gp.C2, gp.D11, gp.D12, gp.D21,
+                                        np.zeros_like(gp.D22), gp.dt)
+
+
+def _controller(gp, Ak, Bk, Ck, Dk) -> control.StateSpace:
+    Ak, Bk, Ck, Dk = loop_shift(Ak, Bk, Ck, Dk, gp.D22)
+    return control.StateSpace(Ak, Bk, Ck, Dk, gp.dt)
+
+
+def _check_options(method, check, gamma):
+    checks.choice(method, "method", _METHODS)
+    if check not in (True, False, "full"):
+        raise InvalidOptionError(f"check={check!r} is not one of True, False, 'full'")
+    return None if gamma is None else checks.positive_float(gamma, "gamma")
+
+
+# --- H∞ output feedback ----------------------------------------------------------------------------------
+
+def _hinf_level(gp, design, level):
+    """The Riccati central controller at ``level`` if its closed loop is stable with norm ≤ level."""
+    central = central_controller(design, level)
+    if not central.ok:
+        return None, central.reason
+    K = _controller(gp, central.Ak, central.Bk, central.Ck, central.Dk)
+    closed = lft(gp, K)
+    if spectral_radius(closed.A) >= 1:
+        return None, "the central controller does not stabilise the closed loop"
+    achieved = hinf_norm_pencil(closed).value
+    if not achieved <= level * (1 + 1e-8):
+        return None, f"the closed-loop norm {achieved:.10g} exceeds γ"
+    return (K, closed, central), None
+
+
+def _hinf_riccati(gp, gamma, rtol, max_iter, progress):
+    design = _without_d22(gp)
+    if gamma is not None:
+        found, reason = _hinf_level(gp, design, gamma)
+        if found is None:
+            best = gamma_iteration(lambda g: _hinf_level(gp, design, g), parrott_lower_bound(gp), rtol=1e-4,
+                                   max_iter=max_iter).gamma
+            raise InfeasibleError(f"γ = {gamma:.10g} is below the optimum ({reason}); the smallest achievable γ is "
+                                  f"about {best:.8g}", gamma=gamma, status=reason)
+        K, closed, central = found
+        return SynthesisResult(K, closed, gamma, "riccati", central.certificates, gamma_opt=None)
+    it = gamma_iteration(lambda g: _hinf_level(gp, design, g), parrott_lower_bound(gp), rtol=rtol,
+                         max_iter=max_iter, progress=progress, label="H∞ γ-iteration")
+    K, closed, central = it.controller
+    return SynthesisResult(K, closed, it.gamma, "riccati", central.certificates, gamma_opt=it.gamma,
+                           history=it.history)
+
+
+def _hinf_lmi(gp, gamma, solver):
+    design = _without_d22(gp)
+    try:
+        sol = hinf_output_feedback(design, gamma, solver=solver)
+    except InfeasibleError as exc:
+        if gamma is None:
+            raise
+        best = hinf_output_feedback(design, None, solver=solver).gamma_lmi
+        raise InfeasibleError(f"γ = {gamma:.10g} is below the optimum (the synthesis LMIs are infeasible); the "
+                              f"smallest achievable γ is about {best:.8g}", gamma=gamma, status=exc.status) from exc
+    K = _controller(gp, sol.Ak, sol.Bk, sol.Ck, sol.Dk)
+    return SynthesisResult(K, lft(gp, K), sol.gamma, "lmi", sol.certificates, sol.solver,
+                           gamma_opt=sol.gamma_lmi if gamma is None else None)
+
+
+def _route_crosscheck(primary, other, tol) -> CrossCheck:
+    lmi, cf = (primary, other) if primary.method == "lmi" else (other, primary)
+    ga = lmi.gamma_opt if lmi.gamma_opt is not None else lmi.gamma
+    gb = cf.gamma_opt if cf.gamma_opt is not None else cf.gamma
+    gap = relative_gap(ga, gb)
+    return CrossCheck(lmi=lmi, closed_form=cf, gamma_lmi=ga, gamma_closed_form=gb, rel_gap=gap, agree=gap <= tol,
+                      tol=tol)
+
+
+def _finish(primary, run_other, method, check, tol, strict, verify_tol=None):
+    crosscheck = None
+    if (check is True and method == "lmi") or check == "full":
+        crosscheck = _route_crosscheck(primary, run_other(), tol)
+    return enforce(primary, verify(primary, tol=verify_tol, crosscheck=crosscheck), strict)
+
+
+def hinf_syn(P, nmeas: int, ncon: int, method: str = "lmi", gamma: float | None = None, *, check=True,
+             strict: bool = True, rtol: float = 1e-6, max_iter: int = 200, progress: bool = False,
+             solver: str | None = None) -> SynthesisResult:
+    """Discrete-time H∞ output-feedback synthesis (thesis §2.4.4, eqs. 2.74–2.91).
+
+    Parameters
+    ----------
+    P : system or GeneralizedPlant
+        Discrete generalized plant ``[w; u] → [z; y]``.
+    nmeas, ncon : int
+        Number of measurements (last outputs) and controls (last inputs).
+    method : {"lmi", "riccati"}
+        ``"lmi"``: projection LMIs (Gahinet & Apkarian) minimised by clarabel,
+        controller rebuilt from the LMI solution; ``"riccati"``: central
+        controller from the X- and Z-Riccati equations, γ by bisection.
+    gamma : float, optional
+        ``None``: the (near-)optimal controller; a number: the controller at that
+        level (``InfeasibleError`` below the optimum, with the optimum in the message).
+    check : {True, False, "full"}
+        See the module docstring.
+    strict : bool
+        A failed verification raises ``VerificationError`` (``False``: warns).
+    rtol : float
+        Relative tolerance of the Riccati γ-iteration.
+    max_iter : int
+        Bound on the levels the γ-iteration tries.
+    progress : bool
+        tqdm progress bar for the γ-iteration.
+    solver : str, optional
+        cvxpy solver for the LMI route (default clarabel).
+
+    Returns
+    -------
+    SynthesisResult
+        ``controller`` (``u = K y``), ``closed_loop`` (``w → z``), ``gamma`` (the
+        verified bound), ``gamma_opt`` (the route's optimum estimate),
+        ``certificates`` (``X``, ``Z``, ``Y`` or ``R``, ``S``, ``X_cl``),
+        ``history`` (γ-iteration), ``verification``.
+
+    Raises
+    ------
+    AssumptionError
+        (A, B2) not stabilisable, (C2, A) not detectable, D12/D21 rank
+        deficient, a unit-circle zero (A4/A5).
+    InfeasibleError
+        ``gamma`` below the optimum.
+    VerificationError
+        An independent check failed.
+
+    Examples
+    --------
+    >>> import control, numpy as np, lmirobust as lr
+    >>> P = control.ss([[0.5]], [[1.0, 1.0]], [[1.0], [1.0]], [[0.0, 1.0], [1.0, 0.0]], 1.0)
+    >>> res = lr.hinf_syn(P, 1, 1, method="riccati")
+    >>> bool(res.verification.passed)
+    True
+    """
+    gp = GeneralizedPlant(P, nmeas, ncon)
+    gamma = _check_options(method, check, gamma)
+    check_hinf_plant(gp)
+    run = {"riccati": lambda: _hinf_riccati(gp, gamma, rtol, max_iter, progress),
+           "lmi": lambda: _hinf_lmi(gp, gamma, solver)}
+    primary = run[method]()
+    other = "riccati" if method == "lmi" else "lmi"
+    return _finish(primary, run[other], method, check, SYNTHESIS_TOL, strict)
+
+
+hinf_syn.closed_form_method = "riccati"
+
+
+# --- H2 output feedback -----------------------------------------------------------------------------------
+
+def _h2_riccati(gp):
+    try:
+        ctrl = h2_controller(_without_d22(gp))
+    except ValueError as exc:
+        raise InfeasibleError(f"no H2-optimal controller: {exc}", status="riccati") from exc
+    K = _controller(gp, ctrl.Ak, ctrl.Bk, ctrl.Ck, ctrl.Dk)
+    closed = lft(gp, K)
+    cost = h2_norm_gramian(closed).value
+    return SynthesisResult(K, closed, cost * (1 + 1e-12), "riccati", ctrl.certificates, norm="h2", gamma_opt=cost)
+
+
+def _h2_lmi(gp, solver):
+    Ak, Bk, Ck, Dk, cost, certificates, info = h2_output_feedback(_without_d22(gp), solver=solver)
+    K = _controller(gp, Ak, Bk, Ck, Dk)
+    return SynthesisResult(K, lft(gp, K), cost, "lmi", certificates, info, norm="h2", gamma_opt=cost)
+
+
+def h2_syn(P, nmeas: int, ncon: int, method: str = "lmi", *, check=True, strict: bool = True,
+           solver: str | None = None) -> SynthesisResult:
+    """Discrete-time H2-optimal output feedback (thesis §2.3, 2.19–2.34).
+
+    ``gamma`` of the result is the closed-loop H2 norm (``sqrt`` of the LQG cost
+    for unit-intensity white ``w``); the discrete-time optimum has a feedthrough
+    ``D_K`` (the controller uses the current measurement).
+
+    Parameters
+    ----------
+    P, nmeas, ncon, method, check, strict, solver
+        As in :func:`hinf_syn`; the routes must agree to 1e-6.
+
+    Returns
+    -------
+    SynthesisResult
+        With ``norm="h2"``; certificates ``X``, ``Y`` (Riccati) or ``X``, ``Y``,
+        ``W`` (LMI).
+    """
+    gp = GeneralizedPlant(P, nmeas, ncon)
+    _check_options(method, check, None)
+    check_hinf_plant(gp)
+    run = {"riccati": lambda: _h2_riccati(gp), "lmi": lambda: _h2_lmi(gp, solver)}
+    primary = run[method]()
+    other = "riccati" if method == "lmi" else "lmi"
+    return _finish(primary, run[other], method, check, H2_TOL, strict, verify_tol=1e-6)
+
+
+h2_syn.closed_form_method = "riccati"
+
+
+def lqg(G, Q, R, W, V, method: str = "lmi", *, check=True, strict: bool = True, solver: str | None = None):
+    """Discrete LQG controller: ``x⁺ = Ax + Bu + w``, ``y = Cx + Du + v``, cost ``E[xᵀQx + uᵀRu]``.
+
+    Solved as the H2 problem (2.19) with ``z = [Q^{1/2}x; R^{1/2}u]`` and
+    ``[w; v] = [W^{1/2}; V^{1/2}]·(unit white noise)``; the controller is the
+    Kalman predictor/filter with the LQR gain (and the discrete-time
+    feedthrough from the current measurement).
+
+    Parameters
+    ----------
+    G : system
+        Discrete plant with ``n`` states, ``m`` inputs, ``p`` outputs.
+    Q : (n, n) positive semidefinite
+    R : (m, m) positive definite
+    W : (n, n) positive semidefinite (process noise covariance)
+    V : (p, p) positive definite (measurement noise covariance)
+    method, check, strict, solver
+        As in :func:`h2_syn`.
+
+    Returns
+    -------
+    SynthesisResult
+        ``controller`` with ``u = K y`` (the LQR gain appears with its sign:
+        ``u = −K_lqr x̂``), ``gamma`` = sqrt of the optimal cost; certificates
+        add ``K_lqr`` and ``L_kalman`` (predictor gain).
+    """
+    Gs = checks.discrete_system(G, "G")
+    n, m, p = Gs.nstates, Gs.ninputs, Gs.noutputs
+    Q = _psd(Q, "Q", n)
+    R = _psd(R, "R", m, definite=True)
+    W = _psd(W, "W", n)
+    Vn = _psd(V, "V", p, definite=True)
+    root = _psd_root
+    B1 = np.hstack([root(W), np.zeros((n, p))])
+    D21 = np.hstack([np.zeros((p, n)), root(Vn)])
+    C1 = np.vstack([root(Q), np.zeros((m, n))])
+    D12 = np.vstack([np.zeros((n, m)), root(R)])
+    gp = GeneralizedPlant.from_blocks(Gs.A, B1, Gs.B, C1, Gs.C, np.zeros((n + m, n + p)), D12, D21, Gs.D, Gs.dt)
+    res = h2_syn(gp, p, m, method=method, check=check, strict=strict, solver=solver)
+    A, B, C = (np.asarray(M, float) for M in (Gs.A, Gs.B, Gs.C))
+    from .riccati.h2 import kalman_gains, lqr_gain
+    F, _, _ = lqr_gain(A, B, Q, R)
+    L, _, _ = kalman_gains(A, C, W, Vn)
+    extra = {"K_lqr": None if F is None else -F, "L_kalman": L}
+    return dataclasses.replace(res, certificates={**res.certificates, **extra})
+
+
+
+def _psd(M, name, size, definite=False):
+    M = checks.real_matrix(M, name, shape=(size, size))
+    if np.linalg.norm(M - M.T) > 1e-10 * max(1.0, np.linalg.norm(M)):
+        raise AssumptionError(f"{name} must be symmetric")
+    low = np.min(np.linalg.eigvalsh((M + M.T) / 2))
+    if low < -1e-12 * max(1.0, np.linalg.norm(M)) or (definite and low <= 0):
+        raise AssumptionError(f"{name} must be positive {'definite' if definite else 'semidefinite'} "
+                                f"(smallest eigenvalue {low:.3e})")
+    return (M + M.T) / 2
+
+
+def _psd_root(M):
+    w, U = np.linalg.eigh(M)
+    return (U * np.sqrt(np.clip(w, 0.0, None))) @ U.T
+
+
+# --- H∞ state feedback -------------------------------------------------------------------------------------
+
+def _sf_blocks(P, ncon):
+    ss = checks.discrete_system(P, "P")
+    if isinstance(ncon, bool) or not isinstance(ncon, (int, np.integer)) or not 1 <= ncon < ss.ninputs:
+        raise DimensionError(f"ncon={ncon!r} is out of range for P, which has {ss.ninputs} inputs: it must be "
+                               f"between 1 and {ss.ninputs - 1}, so that at least one input is a disturbance w")
+    nw = ss.ninputs - ncon
+    A, B, C, D = (np.asarray(M, float) for M in (ss.A, ss.B, ss.C, ss.D))
+    return ss, A, B[:, :nw], B[:, nw:], C, D[:, :nw], D[:, nw:]
+
+
+def _sf_result(ss, A, B1, B2, C1, D11, D12, K, gamma, method, certificates, info=None, gamma_opt=None, history=()):
+    n = A.shape[0]
+    controller = control.StateSpace(np.zeros((0, 0)), np.zeros((0, n)), np.zeros((K.shape[0], 0)), K, ss.dt)
+    closed = control.StateSpace(A + B2 @ K, B1, C1 + D12 @ K, D11, ss.dt)
+    return SynthesisResult(controller, closed, gamma, method, certificates, info, gamma_opt=gamma_opt,
+                           history=history)
+
+
+def hinf_state_feedback(P, ncon: int, method: str = "lmi", gamma: float | None = None, *, check=True,
+                        strict: bool = True, rtol: float = 1e-6, max_iter: int = 200, solver: str | None = None):
+    """Static H∞ state feedback ``u = K x`` (thesis §3.2.1, 3.11–3.20).
+
+    Parameters
+    ----------
+    P : system
+        Discrete plant ``[w; u] → z`` whose state is measured; the last ``ncon``
+        inputs are controls.
+    ncon : int
+    method, gamma, check, strict, rtol, max_iter, solver
+        As in :func:`hinf_syn`.
+
+    Returns
+    -------
+    SynthesisResult
+        ``controller`` is the static gain ``K`` (a StateSpace with no states and
+        ``D = K``, input ``x``); ``closed_loop = (A + B2K, B1, C1 + D12K, D11)``;
+        the Riccati route also returns the full-information law (3.20) in
+        ``certificates["K_full_information"]``.
+    """
+    ss, A, B1, B2, C1, D11, D12 = _sf_blocks(P, ncon)
+    gamma = _check_options(method, check, gamma)
+    check_stabilizable(A, B2)
+    check_rank(D12, "column", "D12", "some control direction is free of cost: add a control weight to z")
+    check_unit_circle_rank(A, B2, C1, D12, "column", "[A − zI, B2; C1, D12]",
+                           "a zero on the unit circle from u to z (assumption A4): the optimal γ is not attained")
+
+    def riccati():
+        def level_ok(g):
+            sf = state_feedback(A, B1, B2, C1, D11, D12, g)
+            if not sf.ok:
+                return None, sf.reason
+            closed = control.StateSpace(A + B2 @ sf.K, B1, C1 + D12 @ sf.K, D11, ss.dt)
+            value = hinf_norm_pencil(closed).value
+            if spectral_radius(closed.A) >= 1 or not value <= g * (1 + 1e-8):
+                return None, f"the closed-loop norm {value:.10g} exceeds γ"
+            return sf, None
+        if gamma is not None:
+            sf, reason = level_ok(gamma)
+            if sf is None:
+                raise InfeasibleError(f"γ = {gamma:.10g} is below the state-feedback optimum ({reason})",
+                                      gamma=gamma, status=reason)
+            return _sf_result(ss, A, B1, B2, C1, D11, D12, sf.K, gamma, "riccati", sf.certificates)
+        lower = float(np.linalg.norm(D11, 2))
+        it = gamma_iteration(level_ok, lower, rtol=rtol, max_iter=max_iter, label="state-feedback γ-iteration")
+        return _sf_result(ss, A, B1, B2, C1, D11, D12, it.controller.K, it.gamma, "riccati",
+                          it.controller.certificates, gamma_opt=it.gamma, history=it.history)
+
+    def lmi():
+        K, g, certificates, info = hinf_state_feedback_lmi(A, B1, B2, C1, D11, D12, gamma, solver=solver)
+        return _sf_result(ss, A, B1, B2, C1, D11, D12, K, g, "lmi", certificates, info,
+                          gamma_opt=g if gamma is None else None)
+
+    run = {"riccati": riccati, "lmi": lmi}
+    primary = run[method]()
+    other = "riccati" if method == "lmi" else "lmi"
+    return _finish(primary, run[other], method, check, SYNTHESIS_TOL, strict)
+
+
+hinf_state_feedback.closed_form_method = "riccati"
