@@ -6,6 +6,7 @@ verified before it is returned).
 """
 
 from .analysis import h2_norm, hinf_norm
+from .design import mixsyn, mixsyn_plant, performance_weight
 from .exceptions import (
     AssumptionError,
     DimensionError,
@@ -34,7 +35,7 @@ __all__ = [
     # analysis
     "hinf_norm", "h2_norm",
     # synthesis
-    "hinf_syn", "h2_syn", "hinf_state_feedback", "lqg",
+    "hinf_syn", "h2_syn", "hinf_state_feedback", "lqg", "mixsyn", "mixsyn_plant", "performance_weight",
     # verification
     "verify", "crosscheck",
     # results

@@ -72,10 +72,12 @@ def check_unit_circle_rank(A, B, C, D, kind: str, name: str, meaning: str) -> No
     alpha, beta = sla.eig(Q.T @ top, Q.T @ E, right=False, homogeneous_eigvals=True)
     finite = np.abs(beta) > 1e-12 * np.abs(alpha)
     for z in alpha[finite] / beta[finite]:
-        if abs(abs(z) - 1.0) < 1e-6:
-            M = top - z * E
+        # An exact unit-circle zero (an integrator) is computed within ~1e-12 of the circle; a weight
+        # pole at 1 - 1e-7 (the thesis's 1/(s + 1e-6)) is a legitimate zero *inside* and must pass.
+        if abs(abs(z) - 1.0) < 1e-9:
+            M = top - (z / abs(z)) * E
             sv = np.linalg.svd(M, compute_uv=False)
-            if sv[-1] < 1e-8 * max(1.0, sv[0]):
+            if sv[-1] < 1e-10 * max(1.0, sv[0]):
                 raise AssumptionError(f"{name} loses rank at z = {z:.6g} on the unit circle: {meaning}")
 
 

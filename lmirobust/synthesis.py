@@ -20,12 +20,12 @@ import numpy as np
 
 from . import _validation as checks
 from ._assumptions import check_hinf_plant, check_rank, check_stabilizable, check_unit_circle_rank
-from .exceptions import AssumptionError, DimensionError, InfeasibleError, InvalidOptionError
+from .exceptions import AssumptionError, DimensionError, InfeasibleError, InvalidOptionError, SolverError
 from .lmi.h2 import h2_output_feedback
 from .lmi.hinf import hinf_output_feedback, hinf_state_feedback_lmi
 from .results import CrossCheck, SynthesisResult
 from .riccati.h2 import h2_controller
-from .riccati.hinf import central_controller, gamma_iteration, loop_shift, parrott_lower_bound, state_feedback
+from .riccati.hinf import NUMERICAL, central_controller, gamma_iteration, loop_shift, parrott_lower_bound, state_feedback
 from .riccati.norms import h2_norm_gramian, hinf_norm_pencil
 from .systems import GeneralizedPlant, lft, spectral_radius
 from .verify import SYNTHESIS_TOL, enforce, relative_gap, verify
@@ -40,6 +40,36 @@ def _without_d22(gp: GeneralizedPlant) -> GeneralizedPlant:
     """The plant with ``D22 = 0`` (loop shifting puts ``D22`` back into the controller)."""
     return GeneralizedPlant.from_blocks(gp.A, gp.B1, gp.B2, gp.C1, gp.C2, gp.D11, gp.D12, gp.D21,
                                         np.zeros_like(gp.D22), gp.dt)
+
+
+def _preconditioned(gp: GeneralizedPlant):
+    """The plant with balanced states and unit-norm control and measurement channels, and the map back.
+
+    Exact transformations: a diagonal state similarity (``scipy.linalg.matrix_balance``),
+    ``u = S_u ũ`` with ``S_u`` normalising the columns of ``[B2; D12]`` and ``ỹ = S_y y``
+    normalising the rows of ``[C2 D21]``.  ``z`` and ``w`` are left alone (only a common
+    factor would keep γ).  A controller ``K̃`` of the scaled plant gives ``K = S_u K̃ S_y``.
+    """
+    import scipy.linalg as sla
+
+    _, (t, _) = sla.matrix_balance(gp.A, permute=False, separate=True) if gp.nx else (None, (np.ones(0), None))
+    col = np.linalg.norm(np.vstack([gp.B2, gp.D12]), axis=0)
+    row = np.linalg.norm(np.hstack([gp.C2, gp.D21]), axis=1)
+    Su = np.diag(1.0 / np.where(col > 0, col, 1.0))
+    Sy = np.diag(1.0 / np.where(row > 0, row, 1.0))
+    Ti, T = np.diag(1.0 / t), np.diag(t)
+    scaled = GeneralizedPlant.from_blocks(Ti @ gp.A @ T, Ti @ gp.B1, Ti @ gp.B2 @ Su, gp.C1 @ T, Sy @ gp.C2 @ T,
+                                          gp.D11, gp.D12 @ Su, Sy @ gp.D21, Sy @ gp.D22 @ Su, gp.dt)
+
+    def unscale(K):
+        return control.StateSpace(K.A, K.B @ Sy, Su @ K.C, Su @ K.D @ Sy, K.dt)
+    return scaled, unscale
+
+
+def _in_original(result, gp, unscale):
+    """A result designed on the preconditioned plant, expressed for the plant as given."""
+    K = unscale(result.controller)
+    return dataclasses.replace(result, controller=K, closed_loop=lft(gp, K))
 
 
 def _controller(gp, Ak, Bk, Ck, Dk) -> control.StateSpace:
@@ -64,10 +94,10 @@ def _hinf_level(gp, design, level):
     K = _controller(gp, central.Ak, central.Bk, central.Ck, central.Dk)
     closed = lft(gp, K)
     if spectral_radius(closed.A) >= 1:
-        return None, "the central controller does not stabilise the closed loop"
+        return None, f"{NUMERICAL} the central controller does not stabilise the closed loop"
     achieved = hinf_norm_pencil(closed).value
     if not achieved <= level * (1 + 1e-8):
-        return None, f"the closed-loop norm {achieved:.10g} exceeds γ"
+        return None, f"{NUMERICAL} the closed-loop norm {achieved:.10g} exceeds γ"
     return (K, closed, central), None
 
 
@@ -91,17 +121,25 @@ def _hinf_riccati(gp, gamma, rtol, max_iter, progress):
 
 def _hinf_lmi(gp, gamma, solver):
     design = _without_d22(gp)
+    tried = []
     try:
-        sol = hinf_output_feedback(design, gamma, solver=solver)
+        for sol in hinf_output_feedback(design, gamma, solver=solver):
+            K = _controller(gp, sol.Ak, sol.Bk, sol.Ck, sol.Dk)
+            closed = lft(gp, K)
+            achieved = hinf_norm_pencil(closed).value if spectral_radius(closed.A) < 1 else np.inf
+            tried.append((sol.gamma, achieved))
+            if achieved <= sol.gamma * (1 + 1e-8):
+                return SynthesisResult(K, closed, sol.gamma, "lmi", sol.certificates, sol.solver,
+                                       gamma_opt=sol.gamma_lmi if gamma is None else None)
     except InfeasibleError as exc:
         if gamma is None:
             raise
-        best = hinf_output_feedback(design, None, solver=solver).gamma_lmi
+        best = next(hinf_output_feedback(design, None, solver=solver)).gamma_lmi
         raise InfeasibleError(f"γ = {gamma:.10g} is below the optimum (the synthesis LMIs are infeasible); the "
                               f"smallest achievable γ is about {best:.8g}", gamma=gamma, status=exc.status) from exc
-    K = _controller(gp, sol.Ak, sol.Bk, sol.Ck, sol.Dk)
-    return SynthesisResult(K, lft(gp, K), sol.gamma, "lmi", sol.certificates, sol.solver,
-                           gamma_opt=sol.gamma_lmi if gamma is None else None)
+    raise SolverError("the LMI route could not rebuild a controller that achieves its γ "
+                      f"(levels and closed-loop norms tried: {tried}); the plant is too ill-conditioned for the SDP "
+                      "solver at this accuracy: use method='riccati'")
 
 
 def _route_crosscheck(primary, other, tol) -> CrossCheck:
@@ -180,8 +218,9 @@ def hinf_syn(P, nmeas: int, ncon: int, method: str = "lmi", gamma: float | None 
     gp = GeneralizedPlant(P, nmeas, ncon)
     gamma = _check_options(method, check, gamma)
     check_hinf_plant(gp)
-    run = {"riccati": lambda: _hinf_riccati(gp, gamma, rtol, max_iter, progress),
-           "lmi": lambda: _hinf_lmi(gp, gamma, solver)}
+    scaled, unscale = _preconditioned(gp)
+    run = {"riccati": lambda: _in_original(_hinf_riccati(scaled, gamma, rtol, max_iter, progress), gp, unscale),
+           "lmi": lambda: _in_original(_hinf_lmi(scaled, gamma, solver), gp, unscale)}
     primary = run[method]()
     other = "riccati" if method == "lmi" else "lmi"
     return _finish(primary, run[other], method, check, SYNTHESIS_TOL, strict)
@@ -231,7 +270,9 @@ def h2_syn(P, nmeas: int, ncon: int, method: str = "lmi", *, check=True, strict:
     gp = GeneralizedPlant(P, nmeas, ncon)
     _check_options(method, check, None)
     check_hinf_plant(gp)
-    run = {"riccati": lambda: _h2_riccati(gp), "lmi": lambda: _h2_lmi(gp, solver)}
+    scaled, unscale = _preconditioned(gp)
+    run = {"riccati": lambda: _in_original(_h2_riccati(scaled), gp, unscale),
+           "lmi": lambda: _in_original(_h2_lmi(scaled, solver), gp, unscale)}
     primary = run[method]()
     other = "riccati" if method == "lmi" else "lmi"
     return _finish(primary, run[other], method, check, H2_TOL, strict, verify_tol=1e-6)

@@ -171,61 +171,70 @@ def reconstruct_controller(gp, R, S, gamma, solver=None):
 
 
 def hinf_output_feedback(gp, gamma: float | None = None, *, solver: str | None = None, margin: float = 1e-9,
-                         backoffs=(1e-5, 5e-5, 2e-4, 1e-3)) -> HinfLmiSolution:
-    """Full-order H∞ output feedback by the projection LMIs (module docstring).
+                         backoffs=(1e-5, 1e-4, 1e-3)):
+    """Candidate full-order H∞ controllers from the projection LMIs (module docstring), best first.
 
     Parameters
     ----------
     gp : GeneralizedPlant
         The plant (``D22`` is handled by the caller through loop shifting).
     gamma : float, optional
-        ``None``: minimise γ; a number: the controller at that level
+        ``None``: minimise γ; a number: controllers at that level
         (``InfeasibleError`` if the LMIs are infeasible there).
     solver : str, optional
         cvxpy solver (default clarabel).
     margin : float
         Strictness margin of the minimisation's LMIs.
     backoffs : sequence of float
-        Relative back-offs ``δ`` above the optimum tried, in order, for the
-        reconstruction (the first that gives strictly feasible data wins).
+        Relative back-offs ``δ`` above the optimum for the reconstruction.
 
-    Returns
-    -------
+    Yields
+    ------
     HinfLmiSolution
-        ``gamma`` is the level of the reconstruction, ``gamma_lmi`` the SDP optimum.
+        ``gamma`` is the level of the reconstruction, ``gamma_lmi`` the SDP
+        optimum.  The caller keeps the first whose closed loop verifies.
 
     Notes
     -----
-    The minimisation runs twice: the second time in the state coordinates that
-    balance the first solution's ``R`` and ``S`` (:func:`_lmi_balanced`), which
-    is where the centring SDP and the reconstruction also work.  The controller's
-    input-output map does not depend on the plant's state coordinates.
+    The minimisation runs twice, the second time in the state coordinates that
+    balance the first solution's ``R`` and ``S`` (:func:`_lmi_balanced`).  Which
+    is more accurate depends on the plant (measured: balancing turns a 3e-5
+    error into 1e-8 on random plants, but makes a mixed-sensitivity plant with a
+    weight pole at ``z = 1 − 1e-3`` *inaccurate*), so the optimum is the smaller
+    γ of the solves that clarabel reports ``optimal``, and reconstruction is
+    tried in both coordinate systems.  A controller's input-output map does not
+    depend on the plant's state coordinates.
     """
-    info = None
     if gamma is None:
         first = _minimise_gamma(gp, solver, margin)
-        gp = _lmi_balanced(gp, first[1], first[2])
-        gamma_lmi, R0, S0, info = _minimise_gamma(gp, solver, margin)
+        balanced = _lmi_balanced(gp, first[1], first[2])
+        second = _minimise_gamma(balanced, solver, margin)
+        solves = sorted([(first, gp), (second, balanced)], key=lambda item: (item[0][3].status != "optimal",
+                                                                             item[0][0]))
+        gamma_lmi, info = solves[0][0][0], solves[0][0][3]
         levels = [gamma_lmi * (1.0 + b) for b in backoffs]
-        bound = 10.0 * max(np.linalg.norm(R0, 2), np.linalg.norm(S0, 2), 1.0)
+        tries = [(plant, 10.0 * max(np.linalg.norm(sol[1], 2), np.linalg.norm(sol[2], 2), 1.0))
+                 for sol, plant in solves]
     else:
-        gamma_lmi = float(gamma)
+        gamma_lmi, info = float(gamma), None
         levels = [gamma_lmi]
-        bound = 1e8 * max(1.0, gamma_lmi)
-    last_error = None
-    for level in levels:  # the first back-off whose data rebuild a controller wins
-        try:
-            R, S = _centred_solution(gp, level, solver, margin, bound)
-            Ak, Bk, Ck, Dk, Xcl, worst = reconstruct_controller(gp, R, S, level, solver)
-            if worst >= 0:
-                raise SolverError(f"the rebuilt controller violates the closed-loop LMI by {worst:.2e}")
-        except (SolverError, InfeasibleError) as exc:
-            last_error = exc
-            continue
-        return HinfLmiSolution(level, gamma_lmi, Ak, Bk, Ck, Dk, {"R": R, "S": S, "X_cl": Xcl}, info)
-    if gamma is not None and isinstance(last_error, InfeasibleError):
-        raise last_error
-    raise SolverError(f"could not rebuild a controller from the LMI solution at γ = {levels[-1]:.10g}: {last_error}")
+        tries = [(gp, 1e8 * max(1.0, gamma_lmi))]
+    infeasible = None
+    for level in levels:
+        for plant, bound in tries:
+            try:
+                R, S = _centred_solution(plant, level, solver, margin, bound)
+                Ak, Bk, Ck, Dk, Xcl, worst = reconstruct_controller(plant, R, S, level, solver)
+            except InfeasibleError as exc:
+                infeasible = exc
+                continue
+            except (SolverError, np.linalg.LinAlgError):
+                continue
+            if worst < 1e-5:
+                yield HinfLmiSolution(level, gamma_lmi, Ak, Bk, Ck, Dk,
+                                      {"R": R, "S": S, "X_cl": Xcl, "lmi_violation": worst}, info)
+    if gamma is not None and infeasible is not None:
+        raise infeasible
 
 
 def _minimise_gamma(gp, solver, margin):
@@ -250,6 +259,8 @@ def _lmi_balanced(gp, R, S):
     """
     from ..systems import GeneralizedPlant
 
+    if not (np.all(np.isfinite(R)) and np.all(np.isfinite(S))):
+        return gp
     w, V = np.linalg.eigh(R)
     floor = 1e-12 * max(np.max(w), 1e-300)
     L = V * np.sqrt(np.clip(w, floor, None))

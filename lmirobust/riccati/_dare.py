@@ -16,6 +16,7 @@ not raised, because the γ-iteration probes infeasible levels on purpose.
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -94,7 +95,9 @@ def _refine(A, B, Q, R, S, X, residual_tol, steps: int = 4):
         if A.size and np.max(np.abs(np.linalg.eigvals(Ac))) >= 1.0:
             break
         try:
-            Xn = sym(sla.solve_discrete_lyapunov(Ac.T, sym(Q + F.T @ R @ F + S @ F + F.T @ S.T)))
+            with warnings.catch_warnings():   # an ill-conditioned step is simply not taken (residual test below)
+                warnings.simplefilter("ignore", sla.LinAlgWarning)
+                Xn = sym(sla.solve_discrete_lyapunov(Ac.T, sym(Q + F.T @ R @ F + S @ F + F.T @ S.T)))
         except (np.linalg.LinAlgError, ValueError):
             break
         Dn, Fn, rn = _gain_and_residual(A, B, Q, R, S, Xn)

@@ -103,7 +103,7 @@ def _full_information(A, B1, B2, C1, D11, D12, gamma, tol):
     if _min_eig(X) < -tol * scale:
         return None, f"X∞ is not positive semidefinite (min eigenvalue {_min_eig(X):.3e})"
     D22 = Delta[nw:, nw:]
-    if _min_eig(D22) <= tol * max(1.0, np.linalg.norm(D22, 2)):
+    if _min_eig(D22) <= tol * np.linalg.norm(D22, 2):
         return None, "J-factorization condition fails: D12ᵀD12 + B2ᵀX∞B2 is not positive definite"
     nabla = sym(Delta[:nw, nw:] @ np.linalg.solve(D22, Delta[nw:, :nw]) - Delta[:nw, :nw])
     if _min_eig(nabla) <= tol * gamma**2:
@@ -205,9 +205,10 @@ def central_controller(gp, gamma: float, *, tol: float = _DEF_TOL) -> CentralCon
         return _fail(gamma, "Z∞ is not positive semidefinite (equivalently ρ(X∞Y∞) ≥ γ² or Y∞ ⋡ 0)", X=fi["X"])
     Re = sol.Delta
     Ryy, Rzy, Rzz = Re[:ny, :ny], Re[ny:, :ny], Re[ny:, ny:]
-    if _min_eig(Ryy) <= tol * max(1.0, np.linalg.norm(Ryy, 2)):
+    if _min_eig(Ryy) <= tol * np.linalg.norm(Ryy, 2):
         return _fail(gamma, "J-factorization condition fails: D21D21ᵀ + C̃Z∞C̃ᵀ is not positive definite")
-    if _min_eig(-(Rzz - Rzy @ np.linalg.solve(Ryy, Rzy.T))) <= tol:
+    schur = -(Rzz - Rzy @ np.linalg.solve(Ryy, Rzy.T))
+    if _min_eig(schur) <= tol * max(np.linalg.norm(schur, 2), 1e-300):
         return _fail(gamma, "J-factorization condition of the filtering equation fails")
     Theta = np.linalg.solve(Ryy.T, Rzy.T).T
     G = np.linalg.solve(Ryy.T, (At @ Z @ Ct.T + Bt @ Dt.T).T).T
@@ -290,6 +291,10 @@ def parrott_lower_bound(gp) -> float:
     return max(bounds)
 
 
+#: Prefix of an ``accept`` reason that is a numerical failure, not an infeasibility proof.
+NUMERICAL = "numerical:"
+
+
 @dataclass
 class GammaIteration:
     """Outcome of the bisection: the best accepted level, its controller and the history."""
@@ -309,6 +314,9 @@ def gamma_iteration(accept, lower: float, *, rtol: float = 1e-6, max_iter: int =
     accept : callable
         ``accept(γ) -> (object or None, reason)``: the controller at γ, or None.
         The caller's ``accept`` must check the closed loop (stable, norm ≤ γ).
+        A reason starting with :data:`NUMERICAL` (existence conditions held,
+        closed loop failed) is not taken as a lower bound until it repeats
+        three times in a row; the level moves towards the accepted one instead.
     lower : float
         A guaranteed lower bound (≥ 0).
     rtol : float
@@ -324,7 +332,7 @@ def gamma_iteration(accept, lower: float, *, rtol: float = 1e-6, max_iter: int =
     """
     from ..exceptions import InfeasibleError, IterationLimitError
 
-    history, best, hi = [], None, None
+    history, best, hi, strikes = [], None, None, 0
     lo = max(lower, 0.0)
     level = max(10.0 * lo, 1.0)
     bar = None
@@ -338,10 +346,17 @@ def gamma_iteration(accept, lower: float, *, rtol: float = 1e-6, max_iter: int =
             if bar is not None:
                 bar.update(1)
                 bar.set_postfix(gamma=f"{level:.8g}", ok=controller is not None)
+            numerical = controller is None and str(reason).startswith(NUMERICAL)
+            strikes = strikes + 1 if numerical else 0
             if controller is not None:
                 best, hi = controller, level
                 if hi <= lo:          # accepted below a rejected level: keep only the guaranteed bound
                     lo = max(lower, 0.0)
+            elif numerical and hi is not None and strikes < 3:
+                # The existence conditions held but the closed loop failed: a numerical accident near the
+                # optimum, not a proof that the level is infeasible. Try closer to the accepted level.
+                level = float(np.sqrt(level * hi))
+                continue
             else:
                 lo = max(lo, level)
             if hi is None:

@@ -1,0 +1,6 @@
+"""Generalized-plant builders: mixed sensitivity (more design procedures follow)."""
+
+from .mixsyn import mixsyn, mixsyn_plant
+from .weights import performance_weight
+
+__all__ = ["mixsyn", "mixsyn_plant", "performance_weight"]

@@ -1,0 +1,144 @@
+"""H∞ / H2 synthesis: both routes against each other, SLICOT SB10DD, python-control LQG, hard plants, bad input."""
+
+import control
+import numpy as np
+import pytest
+
+import lmirobust as lr
+from lmirobust.casestudies import ifac1993_nominal
+
+
+def random_plant(rng, n, nw=2, nu=1, nz=2, ny=1, d22=False):
+    A = rng.standard_normal((n, n))
+    A *= rng.uniform(0.5, 1.3) / np.max(np.abs(np.linalg.eigvals(A)))
+    D = rng.standard_normal((nz + ny, nw + nu))
+    if not d22:
+        D[nz:, nw:] = 0
+    return control.ss(A, rng.standard_normal((n, nw + nu)), rng.standard_normal((nz + ny, n)), D, 1.0)
+
+
+PLANTS = [random_plant(np.random.default_rng(seed), 2 + seed % 6, d22=bool(seed % 2)) for seed in range(12)]
+
+
+@pytest.mark.parametrize("index", range(len(PLANTS)))
+def test_hinf_routes_agree(index):
+    P = PLANTS[index]
+    res = lr.hinf_syn(P, 1, 1)                       # LMI, cross-checked against the Riccati route
+    cc = res.verification.crosscheck
+    assert res.verification.passed and cc.rel_gap <= 1e-4, cc.summary()
+    assert lr.hinf_norm(res.closed_loop).value <= res.gamma * (1 + 1e-8)
+
+
+def test_riccati_gamma_equals_bisection_over_slycot_sb10dd():
+    slycot = pytest.importorskip("slycot")
+    for P in PLANTS[:6:2]:                           # D22 = 0 plants
+        n, m, p = P.nstates, P.ninputs, P.noutputs
+
+        def feasible(g):
+            try:
+                out = slycot.sb10dd(n, m, p, 1, 1, g, P.A, P.B, P.C, P.D)
+            except Exception:
+                return False
+            K = control.ss(*out[1:5], 1.0)
+            closed = lr.lft(P, K, 1, 1)              # accept only a stable closed loop with norm <= γ
+            return lr.spectral_radius(closed.A) < 1 and lr.hinf_norm(closed).value <= g * (1 + 1e-8)
+        lo, hi = 1e-3, 1e4
+        while hi / lo - 1 > 1e-8:
+            mid = np.sqrt(lo * hi)
+            lo, hi = (lo, mid) if feasible(mid) else (mid, hi)
+        ours = lr.hinf_syn(P, 1, 1, method="riccati", rtol=1e-8).gamma
+        assert ours == pytest.approx(hi, rel=1e-5)
+
+
+def test_central_controller_equals_sb10dd_at_fixed_gamma():
+    slycot = pytest.importorskip("slycot")
+    P = PLANTS[0]
+    g = 1.2 * lr.hinf_syn(P, 1, 1, method="riccati").gamma
+    out = slycot.sb10dd(P.nstates, P.ninputs, P.noutputs, 1, 1, g, P.A, P.B, P.C, P.D)
+    theirs = lr.hinf_norm(lr.lft(P, control.ss(*out[1:5], 1.0), 1, 1)).value
+    ours = lr.hinf_syn(P, 1, 1, method="riccati", gamma=g)
+    assert lr.hinf_norm(ours.closed_loop).value == pytest.approx(theirs, rel=1e-7)
+
+
+def test_gamma_below_optimum_is_infeasible_with_the_optimum_in_the_message():
+    P = PLANTS[2]
+    opt = lr.hinf_syn(P, 1, 1, method="riccati").gamma
+    with pytest.raises(lr.InfeasibleError, match="below the optimum.*smallest achievable") as err:
+        lr.hinf_syn(P, 1, 1, method="riccati", gamma=0.9 * opt)
+    assert err.value.gamma == pytest.approx(0.9 * opt)
+
+
+@pytest.mark.parametrize("index", [1, 3, 4])
+def test_h2_routes_agree(index):
+    res = lr.h2_syn(PLANTS[index], 1, 1)
+    assert res.verification.crosscheck.rel_gap <= 1e-6
+    assert lr.h2_norm(res.closed_loop).value <= res.gamma * (1 + 1e-6)
+
+
+def test_lqg_equals_python_control_gains():
+    rng = np.random.default_rng(3)
+    G = control.ss(rng.standard_normal((3, 3)) * 0.5, rng.standard_normal((3, 1)), rng.standard_normal((1, 3)), 0, 0.1)
+    Q, R, W, V = np.eye(3), 0.5 * np.eye(1), 0.1 * np.eye(3), 0.01 * np.eye(1)
+    res = lr.lqg(G, Q, R, W, V)
+    K, _, _ = control.dlqr(G.A, G.B, Q, R)
+    L, _, _ = control.dlqe(G.A, np.eye(3), G.C, W, V)
+    assert np.allclose(res.certificates["K_lqr"], K, rtol=1e-8)
+    assert np.allclose(res.certificates["L_kalman"], L, rtol=1e-8)
+    assert res.verification.crosscheck.rel_gap <= 1e-6
+
+
+@pytest.mark.parametrize("index", [0, 5, 7])
+def test_state_feedback_routes_agree(index):
+    P = PLANTS[index]
+    Psf = control.ss(P.A, P.B, P.C[:2], P.D[:2], 1.0)
+    res = lr.hinf_state_feedback(Psf, 1)
+    assert res.verification.passed and res.verification.crosscheck.rel_gap <= 1e-4
+    assert res.controller.nstates == 0
+
+
+@pytest.mark.parametrize("A", [1e-2, 1e-4])
+def test_mixed_sensitivity_with_near_integrator_weight(A):
+    # W1 = (s/2 + 1)/(s + A) puts a pole within A·T of z = 1 (Skogestad's A = 1e-4: 1e-5 from z = 1).
+    G = ifac1993_nominal(0.1)
+    W1 = lr.performance_weight(2.0, 1.0, A, 0.1)
+    res = lr.mixsyn(G, W1, 0.1)
+    assert res.verification.passed and res.verification.crosscheck.rel_gap <= 1e-4
+    loop = lr.feedback_loop(G, res.controller, sign=-1)
+    assert loop.stable
+    assert abs(control.dcgain(loop.S)) < 10 * A     # integral-like action demanded by the weight
+
+
+def test_mixsyn_plant_layout():
+    G = ifac1993_nominal(0.1)
+    P = lr.mixsyn_plant(G, 2.0, 0.5, 3.0)
+    K = control.ss([], [], [], [[0.3]], 0.1)
+    closed = lr.lft(P, K)
+    loop = lr.feedback_loop(G, K, sign=-1)
+    for theta in (0.05, 0.7):
+        z = np.exp(1j * theta)
+        S = loop.S(z)
+        expected = np.array([2.0 * S, 0.5 * 0.3 * S, 3.0 * (1 - S)])
+        assert np.allclose(np.ravel(closed(z)), expected)
+
+
+def test_bad_inputs():
+    P = PLANTS[0]
+    with pytest.raises(lr.TimebaseError):
+        lr.hinf_syn(control.ss(P.A, P.B, P.C, P.D), 1, 1)
+    with pytest.raises(lr.DimensionError, match="nmeas=3"):
+        lr.hinf_syn(P, 3, 1)
+    D = P.D.copy()
+    D[:2, 2] = 0
+    with pytest.raises(lr.AssumptionError, match="D12 does not have full column rank"):
+        lr.hinf_syn(control.ss(P.A, P.B, P.C, D, 1.0), 1, 1)
+    with pytest.raises(lr.AssumptionError, match="D21 does not have full row rank"):
+        D = P.D.copy(); D[2, :2] = 0
+        lr.hinf_syn(control.ss(P.A, P.B, P.C, D, 1.0), 1, 1)
+    unstab = control.ss(np.diag([1.5, 0.5]), [[0, 0, 0], [1, 1, 1]], [[1, 1], [1, 1], [0, 1]], np.eye(3), 1.0)
+    with pytest.raises(lr.AssumptionError, match="not stabilisable"):
+        lr.hinf_syn(unstab, 1, 1)
+    undet = control.ss(np.diag([1.5, 0.5]), np.ones((2, 3)), [[1, 1], [1, 1], [0, 1]], np.eye(3), 1.0)
+    with pytest.raises(lr.AssumptionError, match="not detectable"):
+        lr.hinf_syn(undet, 1, 1)
+    with pytest.raises(lr.InvalidOptionError):
+        lr.hinf_syn(P, 1, 1, method="bogus")
