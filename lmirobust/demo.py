@@ -87,8 +87,8 @@ def _slycot_hinf(G):
     return float(gpeak)
 
 
-def run_demo(plants: dict | None = None) -> list[DemoRow]:
-    """Compute every row of the demo table."""
+def run_demo(plants: dict | None = None, synthesis: bool = True) -> list[DemoRow]:
+    """Compute every row of the demo table (norms, then synthesis problems)."""
     rows = []
     for name, G in (plants or demo_plants()).items():
         for quantity, fn, cf in (("H-inf norm", hinf_norm, "pencil"), ("H2 norm", h2_norm, "gramian")):
@@ -98,16 +98,48 @@ def run_demo(plants: dict | None = None) -> list[DemoRow]:
             ref = _slycot_hinf(G) if quantity == "H-inf norm" else None
             rows.append(DemoRow(name, quantity, a.value, b.value, relative_gap(a.value, b.value), report.passed,
                                 ta, tb, ref))
+    return rows + (run_synthesis_rows() if synthesis else [])
+
+
+def synthesis_problems() -> dict:
+    """Built-in synthesis problems: name → (function, args)."""
+    from .design import mixsyn, performance_weight
+    from .synthesis import h2_syn, hinf_syn
+
+    G = ifac1993_nominal(0.1)
+    W1 = performance_weight(2.0, 1.0, 1e-4, 0.1)
+    rng = np.random.default_rng(3)
+    A = rng.standard_normal((4, 4))
+    A *= 1.1 / np.max(np.abs(np.linalg.eigvals(A)))
+    P = control.ss(A, rng.standard_normal((4, 3)), rng.standard_normal((3, 4)), rng.standard_normal((3, 3)), 0.1)
+    P.D[2, 2] = 0.0
+    return {
+        "H-inf synthesis, unstable 4-state plant": (hinf_syn, (P, 1, 1)),
+        "H2 synthesis, unstable 4-state plant": (h2_syn, (P, 1, 1)),
+        "mixsyn IFAC 1993, W1 A=1e-4, W2=0.1": (mixsyn, (G, W1, 0.1)),
+    }
+
+
+def run_synthesis_rows() -> list[DemoRow]:
+    """γ by the Riccati route and by the LMI route for each synthesis problem."""
+    rows = []
+    for name, (fn, args) in synthesis_problems().items():
+        b, tb = _timed(fn, *args, method="riccati")
+        a, ta = _timed(fn, *args, method="lmi", check=False)
+        ga = a.gamma_opt if a.gamma_opt is not None else a.gamma
+        gb = b.gamma_opt if b.gamma_opt is not None else b.gamma
+        rows.append(DemoRow(name, "H2 cost" if a.norm == "h2" else "optimal γ", gb, ga, relative_gap(ga, gb),
+                            a.verification.passed and b.verification.passed, tb, ta))
     return rows
 
 
 def format_table(rows: list[DemoRow]) -> str:
     """The demo table as text."""
-    head = (f"{'system':38s} {'quantity':11s} {'closed form':>16s} {'LMI':>16s} {'rel. gap':>9s} "
+    head = (f"{'system':40s} {'quantity':11s} {'closed form':>16s} {'LMI':>16s} {'rel. gap':>9s} "
             f"{'verified':>8s} {'t_cf [ms]':>9s} {'t_lmi [ms]':>10s} {'SLICOT ab13dd':>16s}")
     lines = [head, "-" * len(head)]
     for r in rows:
         ref = f"{r.reference:16.10g}" if r.reference is not None else f"{'':16s}"
-        lines.append(f"{r.system:38s} {r.quantity:11s} {r.closed_form:16.10g} {r.lmi:16.10g} {r.rel_gap:9.1e} "
+        lines.append(f"{r.system:40s} {r.quantity:11s} {r.closed_form:16.10g} {r.lmi:16.10g} {r.rel_gap:9.1e} "
                      f"{'yes' if r.verified else 'NO':>8s} {1e3 * r.t_closed_form:9.1f} {1e3 * r.t_lmi:10.1f} {ref}")
     return "\n".join(lines)

@@ -60,13 +60,14 @@ State feedback
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass, field
 
 import cvxpy as cp
 import numpy as np
 import scipy.linalg as sla
 
-from ..exceptions import InfeasibleError, SolverError
+from ..exceptions import InaccurateSolutionWarning, InfeasibleError, SolverError
 from ._core import negdef, solve, sym
 
 __all__ = ["HinfLmiSolution", "hinf_output_feedback", "hinf_state_feedback_lmi", "reconstruct_controller"]
@@ -223,8 +224,10 @@ def hinf_output_feedback(gp, gamma: float | None = None, *, solver: str | None =
     for level in levels:
         for plant, bound in tries:
             try:
-                R, S = _centred_solution(plant, level, solver, margin, bound)
-                Ak, Bk, Ck, Dk, Xcl, worst = reconstruct_controller(plant, R, S, level, solver)
+                with warnings.catch_warnings():   # candidates are judged on their closed loop by the caller
+                    warnings.simplefilter("ignore", InaccurateSolutionWarning)
+                    R, S = _centred_solution(plant, level, solver, margin, bound)
+                    Ak, Bk, Ck, Dk, Xcl, worst = reconstruct_controller(plant, R, S, level, solver)
             except InfeasibleError as exc:
                 infeasible = exc
                 continue
