@@ -96,9 +96,9 @@ def test_state_feedback_routes_agree(index):
     assert res.controller.nstates == 0
 
 
-@pytest.mark.parametrize("A", [1e-2, 1e-4])
+@pytest.mark.parametrize("A", [1e-2, 1e-4, 1e-6])
 def test_mixed_sensitivity_with_near_integrator_weight(A):
-    # W1 = (s/2 + 1)/(s + A) puts a pole within A·T of z = 1 (Skogestad's A = 1e-4: 1e-5 from z = 1).
+    # W1 = (s/2 + 1)/(s + A) puts a pole within A·T of z = 1 (Skogestad: A = 1e-4; the thesis: 1e-6).
     G = ifac1993_nominal(0.1)
     W1 = lr.performance_weight(2.0, 1.0, A, 0.1)
     res = lr.mixsyn(G, W1, 0.1)

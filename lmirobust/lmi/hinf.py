@@ -131,6 +131,25 @@ def _closed_loop_data(gp, Xcl, gamma):
     return sym(Psi), Gamma, Lam
 
 
+def _controller_explicit(Psi, Gamma, Lam):
+    """Central solution of Iwasaki & Skelton (1994): ``Θ = −μΓᵀΦΛᵀ(ΛΦΛᵀ)⁻¹``, ``Φ = (μΓΓᵀ − Ψ)⁻¹``.
+
+    Returns ``(Θ, λ_max)`` (``λ_max = inf`` when no μ up to 1e12·‖Ψ‖/‖ΓΓᵀ‖ makes Φ ≻ 0).
+    """
+    GG = Gamma @ Gamma.T
+    scale = max(1.0, np.linalg.norm(Psi, 2)) / max(np.linalg.norm(GG, 2), 1e-300)
+    for mu in scale * 4.0 ** np.arange(20):
+        low = np.min(np.linalg.eigvalsh(sym(mu * GG - Psi)))
+        if low > 1e-12 * max(1.0, np.linalg.norm(Psi, 2)):
+            break
+    else:
+        return None, np.inf
+    Phi = np.linalg.inv(sym(mu * GG - Psi))
+    Theta = -mu * Gamma.T @ Phi @ Lam.T @ np.linalg.inv(sym(Lam @ Phi @ Lam.T))
+    closed = Gamma @ Theta @ Lam
+    return Theta, float(np.max(np.linalg.eigvalsh(sym(Psi + closed + closed.T))))
+
+
 def _controller_sdp(Psi, Gamma, Lam, solver):
     """``Θ`` maximising ``t`` in ``Ψ + ΓΘΛ + (ΓΘΛ)ᵀ ⪯ −tI`` (with ``‖Θ‖`` bounded); returns ``(Θ, λ_max)``."""
     Theta = cp.Variable((Gamma.shape[1], Lam.shape[0]))
@@ -167,7 +186,9 @@ def reconstruct_controller(gp, R, S, gamma, solver=None):
     Xh, Xih = (V * np.sqrt(w)) @ V.T, (V / np.sqrt(w)) @ V.T
     W = sla.block_diag(Xh, Xih, np.eye(Psi.shape[0] - 4 * n))
     Psi, Gamma, Lam = sym(W.T @ Psi @ W), W.T @ Gamma, Lam @ W
-    Theta, worst = _controller_sdp(Psi, Gamma, Lam, solver)
+    Theta, worst = _controller_explicit(Psi, Gamma, Lam)
+    if not worst < 0:
+        Theta, worst = _controller_sdp(Psi, Gamma, Lam, solver)
     return Theta[:n, :n], Theta[:n, n:], Theta[n:, :n], Theta[n:, n:], Xcl, worst
 
 

@@ -64,6 +64,9 @@ from ._dare import DareSolution, _gain_and_residual, solve_dare, sqrtm_psd, sym
 __all__ = ["CentralController", "central_controller", "loop_shift", "state_feedback", "StateFeedback"]
 
 _DEF_TOL = 1e-9
+#: X∞ ⪰ 0 and Z∞ ⪰ 0 are tested to this relative tolerance: a Riccati solution that should be 0 in some
+#: direction comes out at ±1e-9 near a weight pole at z = 1 − 1e-7 (the final closed-loop check is exact).
+PSD_TOL = 1e-7
 
 
 @dataclass
@@ -100,7 +103,7 @@ def _full_information(A, B1, B2, C1, D11, D12, gamma, tol):
         return None, f"X-Riccati equation: {sol.reason}"
     X, F, Delta = sol.X, sol.F, sol.Delta
     scale = max(1.0, np.linalg.norm(X, 2))
-    if _min_eig(X) < -tol * scale:
+    if _min_eig(X) < -PSD_TOL * scale:
         return None, f"X∞ is not positive semidefinite (min eigenvalue {_min_eig(X):.3e})"
     D22 = Delta[nw:, nw:]
     if _min_eig(D22) <= tol * np.linalg.norm(D22, 2):
@@ -201,7 +204,7 @@ def central_controller(gp, gamma: float, *, tol: float = _DEF_TOL) -> CentralCon
     if not sol.ok:
         return _fail(gamma, f"Z-Riccati equation: {sol.reason}", X=fi["X"])
     Z = sol.X
-    if _min_eig(Z) < -tol * max(1.0, np.linalg.norm(Z, 2)):
+    if _min_eig(Z) < -PSD_TOL * max(1.0, np.linalg.norm(Z, 2)):
         return _fail(gamma, "Z∞ is not positive semidefinite (equivalently ρ(X∞Y∞) ≥ γ² or Y∞ ⋡ 0)", X=fi["X"])
     Re = sol.Delta
     Ryy, Rzy, Rzz = Re[:ny, :ny], Re[ny:, :ny], Re[ny:, ny:]
