@@ -113,7 +113,7 @@ def _hinf_riccati(gp, gamma, rtol, max_iter, progress):
         K, closed, central = found
         return SynthesisResult(K, closed, gamma, "riccati", central.certificates, gamma_opt=None)
     it = gamma_iteration(lambda g: _hinf_level(gp, design, g), parrott_lower_bound(gp), rtol=rtol,
-                         max_iter=max_iter, progress=progress, label="H∞ γ-iteration")
+                         max_iter=max_iter, progress=progress, label="H∞ γ-iteration", floor=1e-7 * gp.gamma_scale())
     K, closed, central = it.controller
     return SynthesisResult(K, closed, it.gamma, "riccati", central.certificates, gamma_opt=it.gamma,
                            history=it.history)
@@ -137,24 +137,29 @@ def _hinf_lmi(gp, gamma, solver):
         best = next(hinf_output_feedback(design, None, solver=solver)).gamma_lmi
         raise InfeasibleError(f"γ = {gamma:.10g} is below the optimum (the synthesis LMIs are infeasible); the "
                               f"smallest achievable γ is about {best:.8g}", gamma=gamma, status=exc.status) from exc
+    hint = ""
+    if gamma is None and tried == []:
+        hint = (" (if the optimal γ is near 0 - a 1-block problem with invertible D12 and D21 - the LMI "
+                "certificates grow without bound)")
     raise SolverError("the LMI route could not rebuild a controller that achieves its γ "
-                      f"(levels and closed-loop norms tried: {tried}); the plant is too ill-conditioned for the SDP "
-                      "solver at this accuracy: use method='riccati'")
+                      f"(levels and closed-loop norms tried: {tried}){hint}; the plant is too ill-conditioned for the "
+                      "SDP solver at this accuracy: use method='riccati'")
 
 
-def _route_crosscheck(primary, other, tol) -> CrossCheck:
+def _route_crosscheck(primary, other, tol, atol=0.0) -> CrossCheck:
+    """Compare the routes' optimum estimates; ``atol`` covers problems whose optimal γ is 0."""
     lmi, cf = (primary, other) if primary.method == "lmi" else (other, primary)
     ga = lmi.gamma_opt if lmi.gamma_opt is not None else lmi.gamma
     gb = cf.gamma_opt if cf.gamma_opt is not None else cf.gamma
     gap = relative_gap(ga, gb)
-    return CrossCheck(lmi=lmi, closed_form=cf, gamma_lmi=ga, gamma_closed_form=gb, rel_gap=gap, agree=gap <= tol,
-                      tol=tol)
+    return CrossCheck(lmi=lmi, closed_form=cf, gamma_lmi=ga, gamma_closed_form=gb, rel_gap=gap,
+                      agree=gap <= tol or abs(ga - gb) <= atol, tol=tol)
 
 
-def _finish(primary, run_other, method, check, tol, strict, verify_tol=None):
+def _finish(primary, run_other, method, check, tol, strict, verify_tol=None, atol=0.0):
     crosscheck = None
     if (check is True and method == "lmi") or check == "full":
-        crosscheck = _route_crosscheck(primary, run_other(), tol)
+        crosscheck = _route_crosscheck(primary, run_other(), tol, atol)
     return enforce(primary, verify(primary, tol=verify_tol, crosscheck=crosscheck), strict)
 
 
@@ -223,7 +228,7 @@ def hinf_syn(P, nmeas: int, ncon: int, method: str = "lmi", gamma: float | None 
            "lmi": lambda: _in_original(_hinf_lmi(scaled, gamma, solver), gp, unscale)}
     primary = run[method]()
     other = "riccati" if method == "lmi" else "lmi"
-    return _finish(primary, run[other], method, check, SYNTHESIS_TOL, strict)
+    return _finish(primary, run[other], method, check, SYNTHESIS_TOL, strict, atol=1e-6 * gp.gamma_scale())
 
 
 hinf_syn.closed_form_method = "riccati"

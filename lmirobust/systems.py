@@ -213,6 +213,18 @@ class GeneralizedPlant:
                                 np.block([[D11, D12], [D21, D22]]), dt)
         return cls(ss, ny, nu)
 
+    def gamma_scale(self) -> float:
+        """A size of the performance channel, ``‖[C1 D11 D12]‖·‖[B1; D11; D21]‖`` (at least 1e-300).
+
+        Used as the unit of an *absolute* floor on γ: problems whose optimal γ is
+        0 (e.g. square ``D12`` and ``D21`` with full information) are compared and
+        solved down to ``1e-7·gamma_scale`` rather than to a relative tolerance
+        that has no meaning at 0.
+        """
+        left = np.linalg.norm(np.hstack([self.C1, self.D11, self.D12]), 2)
+        right = np.linalg.norm(np.vstack([self.B1, self.D11, self.D21]), 2)
+        return float(max(left * right, 1e-300))
+
     def __repr__(self) -> str:
         return (f"GeneralizedPlant(nx={self.nx}, nw={self.nw}, nu={self.nu}, nz={self.nz}, "
                 f"ny={self.ny}, dt={self.dt})")

@@ -47,7 +47,7 @@ def test_riccati_gamma_equals_bisection_over_slycot_sb10dd():
             mid = np.sqrt(lo * hi)
             lo, hi = (lo, mid) if feasible(mid) else (mid, hi)
         ours = lr.hinf_syn(P, 1, 1, method="riccati", rtol=1e-8).gamma
-        assert ours == pytest.approx(hi, rel=1e-5)
+        assert ours == pytest.approx(hi, rel=1e-6)
 
 
 def test_central_controller_equals_sb10dd_at_fixed_gamma():
@@ -121,6 +121,15 @@ def test_mixsyn_plant_layout():
         assert np.allclose(np.ravel(closed(z)), expected)
 
 
+def test_one_block_problem_with_zero_optimum():
+    # nz = nu = 1 and ny = nw = 1 with D12, D21 invertible: the optimal γ is 0. The routes must still agree
+    # (absolute floor 1e-6·gamma_scale) and the Riccati controller must verify.
+    P, ny, nu = _mimo_plant(2, 1, 1, 1, 0, 0.0, 0.5, False)
+    P = control.ss(P.A, P.B, P.C[[0, 2]], P.D[[0, 2]], 1.0)
+    res = lr.hinf_syn(P, 1, 1, method="riccati")
+    assert res.verification.passed and res.gamma < 1e-6 * lr.GeneralizedPlant(P, 1, 1).gamma_scale()
+
+
 def test_bad_inputs():
     P = PLANTS[0]
     with pytest.raises(lr.TimebaseError):
@@ -142,3 +151,37 @@ def test_bad_inputs():
         lr.hinf_syn(undet, 1, 1)
     with pytest.raises(lr.InvalidOptionError):
         lr.hinf_syn(P, 1, 1, method="bogus")
+
+
+# --- property test: the two routes on hypothesis-generated MIMO plants -------------------------------------
+
+from hypothesis import HealthCheck, assume, given, note, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+
+def _mimo_plant(seed, n, nw, nu, extra_z, ny_frac, radius, d22):
+    """A random plant; at least a 2-block problem (a 1-block one with invertible D12, D21 has γ_opt = 0)."""
+    rng = np.random.default_rng(seed)
+    nz, ny = nu + extra_z, max(1, int(round(ny_frac * nw)))
+    if nz == nu and ny == nw:
+        nz += 1
+    A = rng.standard_normal((n, n))
+    A *= radius / np.max(np.abs(np.linalg.eigvals(A)))
+    D = rng.standard_normal((nz + ny, nw + nu))
+    if not d22:
+        D[nz:, nw:] = 0
+    return control.ss(A, rng.standard_normal((n, nw + nu)), rng.standard_normal((nz + ny, n)), D, 1.0), ny, nu
+
+
+@settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.integers(0, 2**31), st.integers(1, 10), st.integers(1, 3), st.integers(1, 2), st.integers(0, 2),
+       st.floats(0.0, 1.0), st.floats(0.3, 1.3), st.booleans())
+def test_hinf_routes_agree_on_random_mimo_plants(seed, n, nw, nu, extra_z, ny_frac, radius, d22):
+    P, ny, nu = _mimo_plant(seed, n, nw, nu, extra_z, ny_frac, radius, d22)
+    note(f"plant: {P.nstates} states, ny={ny}, nu={nu}, {P.noutputs} outputs, {P.ninputs} inputs")
+    try:
+        res = lr.hinf_syn(P, ny, nu)
+    except lr.AssumptionError:
+        assume(False)
+    cc = res.verification.crosscheck
+    assert res.verification.passed and cc.rel_gap <= 1e-4, cc.summary()

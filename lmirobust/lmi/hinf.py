@@ -174,7 +174,7 @@ def reconstruct_controller(gp, R, S, gamma, solver=None):
     """
     n = gp.nx
     U, sv, Vt = np.linalg.svd(np.eye(n) - R @ S)
-    if sv[-1] <= 1e-12 * max(1.0, sv[0]):
+    if not sv[-1] > 1e-15 * sv[0]:
         raise SolverError("I − RS is singular: the LMI solution is on the boundary; cannot rebuild the controller")
     M, N = U * np.sqrt(sv), Vt.T * np.sqrt(sv)
     Pi1 = np.block([[R, np.eye(n)], [M.T, np.zeros((n, n))]])
@@ -234,7 +234,8 @@ def hinf_output_feedback(gp, gamma: float | None = None, *, solver: str | None =
         solves = sorted([(first, gp), (second, balanced)], key=lambda item: (item[0][3].status != "optimal",
                                                                              item[0][0]))
         gamma_lmi, info = solves[0][0][0], solves[0][0][3]
-        levels = [gamma_lmi * (1.0 + b) for b in backoffs]
+        floor = 1e-7 * gp.gamma_scale()     # an optimal γ of 0 is rebuilt at this absolute level
+        levels = [max(gamma_lmi * (1.0 + b), floor * (1.0 + 10 * b)) for b in backoffs]
         tries = [(plant, 10.0 * max(np.linalg.norm(sol[1], 2), np.linalg.norm(sol[2], 2), 1.0))
                  for sol, plant in solves]
     else:
@@ -244,19 +245,25 @@ def hinf_output_feedback(gp, gamma: float | None = None, *, solver: str | None =
     infeasible = None
     for level in levels:
         for plant, bound in tries:
-            try:
-                with warnings.catch_warnings():   # candidates are judged on their closed loop by the caller
-                    warnings.simplefilter("ignore", InaccurateSolutionWarning)
-                    R, S = _centred_solution(plant, level, solver, margin, bound)
-                    Ak, Bk, Ck, Dk, Xcl, worst = reconstruct_controller(plant, R, S, level, solver)
-            except InfeasibleError as exc:
-                infeasible = exc
-                continue
-            except (SolverError, np.linalg.LinAlgError):
-                continue
-            if worst < 1e-5:
-                yield HinfLmiSolution(level, gamma_lmi, Ak, Bk, Ck, Dk,
-                                      {"R": R, "S": S, "X_cl": Xcl, "lmi_violation": worst}, info)
+            with warnings.catch_warnings():   # candidates are judged on their closed loop by the caller
+                warnings.simplefilter("ignore", InaccurateSolutionWarning)
+                try:
+                    R, S, t_star = _centred_solution(plant, level, solver, margin, bound)
+                except InfeasibleError as exc:
+                    infeasible = exc
+                    continue
+                except SolverError:
+                    continue
+                for attempt in ("centred", "least-trace"):
+                    try:
+                        if attempt == "least-trace":
+                            R, S = _small_solution(plant, level, solver, margin, t_star)
+                        Ak, Bk, Ck, Dk, Xcl, worst = reconstruct_controller(plant, R, S, level, solver)
+                    except (SolverError, InfeasibleError, np.linalg.LinAlgError):
+                        continue
+                    if worst < 1e-5:
+                        yield HinfLmiSolution(level, gamma_lmi, Ak, Bk, Ck, Dk,
+                                              {"R": R, "S": S, "X_cl": Xcl, "lmi_violation": worst}, info)
     if gamma is not None and infeasible is not None:
         raise infeasible
 
@@ -298,6 +305,22 @@ def _lmi_balanced(gp, R, S):
                                         gp.D12, gp.D21, gp.D22, gp.dt)
 
 
+def _small_solution(gp, gamma, solver, margin, t_star):
+    """``R, S`` of least trace with half the best margin ``t_star``: a better-conditioned ``X_cl``.
+
+    Maximising the margin alone lets ``R`` and ``S`` grow along directions that do
+    not limit it (measured: ``I − RS`` with singular values from 1e-3 to 3e10);
+    the least-trace solution keeps them as small as the LMIs allow.
+    """
+    R, S, blocks, coupling = _solvability(gp, gamma, margin)
+    n = gp.nx
+    t = 0.5 * t_star
+    constraints = [sym(b) << -t * np.eye(b.shape[0]) for b in blocks] + [sym(coupling) >> t * np.eye(2 * n)]
+    solve(cp.Problem(cp.Minimize(cp.trace(R) + cp.trace(S)), constraints), solver=solver, margin=margin,
+          gamma=gamma, what=f"least-trace H∞ synthesis LMI at γ = {gamma:.10g}")
+    return sym(R.value), sym(S.value)
+
+
 def _centred_solution(gp, gamma, solver, margin, bound):
     """``R, S`` at fixed γ with the largest margin ``t`` and ``R, S ⪯ bound·I``, or ``InfeasibleError``.
 
@@ -314,7 +337,7 @@ def _centred_solution(gp, gamma, solver, margin, bound):
     if t.value is None or t.value <= 0:
         raise InfeasibleError(f"the H∞ synthesis LMIs are infeasible at γ = {gamma:.10g} (best margin {t.value})",
                               gamma=gamma, status="infeasible")
-    return sym(R.value), sym(S.value)
+    return sym(R.value), sym(S.value), float(t.value)
 
 
 def hinf_state_feedback_lmi(A, B1, B2, C1, D11, D12, gamma: float | None = None, *, solver: str | None = None,

@@ -309,7 +309,7 @@ class GammaIteration:
 
 
 def gamma_iteration(accept, lower: float, *, rtol: float = 1e-6, max_iter: int = 200, upper_max: float = 1e12,
-                    progress: bool = False, label: str = "γ-iteration") -> GammaIteration:
+                    progress: bool = False, label: str = "γ-iteration", floor: float = 1e-12) -> GammaIteration:
     """Bisection on γ (thesis §2.4.4) between a lower bound and a found upper bound.
 
     Parameters
@@ -330,6 +330,9 @@ def gamma_iteration(accept, lower: float, *, rtol: float = 1e-6, max_iter: int =
         Give up (``InfeasibleError``) when no level up to this is feasible.
     progress : bool
         Show a tqdm progress bar.
+    floor : float
+        Absolute resolution: stop when the accepted level is below it (problems
+        whose optimal γ is 0) or when ``upper − lower ≤ floor``.
 
     The geometric mean is used, so the iteration count is ``log2(log(ub/lb)/rtol)``.
     """
@@ -337,7 +340,7 @@ def gamma_iteration(accept, lower: float, *, rtol: float = 1e-6, max_iter: int =
 
     history, best, hi, strikes = [], None, None, 0
     lo = max(lower, 0.0)
-    level = max(10.0 * lo, 1.0)
+    level = max(10.0 * lo, floor * 1e7)
     bar = None
     if progress:
         from tqdm.auto import tqdm
@@ -367,11 +370,9 @@ def gamma_iteration(accept, lower: float, *, rtol: float = 1e-6, max_iter: int =
                     raise InfeasibleError(f"no γ up to {upper_max:.1e} is achievable ({reason})", gamma=level,
                                           status=reason)
                 level *= 10.0
-            elif lo > 0 and hi / lo - 1 <= rtol:
+            elif (lo > 0 and hi / lo - 1 <= rtol) or hi - lo <= floor:
                 return GammaIteration(hi, lo, best, tuple(history))
             elif lo == 0:
-                if hi < 1e-12:
-                    return GammaIteration(hi, lo, best, tuple(history))
                 level = hi / 10.0
             else:
                 level = float(np.sqrt(hi * lo))
