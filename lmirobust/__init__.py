@@ -22,7 +22,8 @@ from .exceptions import (
     VerificationError,
     VerificationWarning,
 )
-from .results import CrossCheck, LoopMaps, NormResult, SolverInfo, SynthesisResult, VerificationReport
+from .reduction import balred, hankel_singular_values, ncf_reduce
+from .results import CrossCheck, LoopMaps, NormResult, ReductionResult, SolverInfo, SynthesisResult, VerificationReport
 from .synthesis import h2_syn, hinf_state_feedback, hinf_syn, lqg
 from .systems import GeneralizedPlant, as_discrete, c2d, discretize_weight, feedback_loop, lft, spectral_radius
 from .verify import crosscheck, verify
@@ -36,6 +37,8 @@ __all__ = [
     "hinf_norm", "h2_norm",
     # synthesis
     "hinf_syn", "h2_syn", "hinf_state_feedback", "lqg", "mixsyn", "mixsyn_plant", "performance_weight",
+    # reduction
+    "hankel_singular_values", "balred", "ncf_reduce", "ReductionResult",
     # verification
     "verify", "crosscheck",
     # results

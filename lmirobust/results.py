@@ -19,6 +19,7 @@ __all__ = [
     "CrossCheck",
     "SynthesisResult",
     "LoopMaps",
+    "ReductionResult",
 ]
 
 
@@ -289,3 +290,35 @@ class LoopMaps(_ReprMixin):
     system: Any
     spectral_radius: float
     stable: bool
+
+
+@dataclass(frozen=True, repr=False)
+class ReductionResult(_ReprMixin):
+    """A reduced-order model.
+
+    Attributes
+    ----------
+    reduced : StateSpace
+        The reduced system (same sample time).
+    hsv : ndarray
+        Hankel singular values of the system that was reduced (descending).
+    error_bound : float
+        The a-priori H∞ bound ``2·Σ σ_{r+1..n}``.
+    error : float
+        The H∞ error actually achieved, by the pencil routine.
+    method : str
+        ``"spa"``, ``"truncate"`` or ``"ncf-spa"``/``"ncf-truncate"``.
+    factors : object or None
+        For coprime-factor reduction: the full and reduced factors.
+    """
+
+    reduced: Any
+    hsv: Any
+    error_bound: float
+    error: float
+    method: str = "spa"
+    factors: Any = None
+
+    def summary(self) -> str:
+        return (f"{self.method} reduction to {self.reduced.nstates} states: H∞ error {self.error:.3e} "
+                f"<= bound {self.error_bound:.3e}")

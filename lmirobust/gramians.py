@@ -1,0 +1,97 @@
+r"""Cholesky factors of discrete Gramians, computed directly (Hammarling 1982; thesis §6.3, 6.56–6.67).
+
+``W_o`` solves ``AᵀW_oA − W_o + CᵀC = 0`` and ``W_c`` solves ``AW_cAᵀ − W_c + BBᵀ = 0``.
+Forming ``CᵀC`` squares the condition number and loses every Hankel singular
+value below ``sqrt(eps)·σ₁``; Hammarling's method works on ``C`` itself and
+returns an upper-triangular ``R`` with ``W = RᵀR``.  scipy has no such routine
+(``scipy.linalg.solve_discrete_lyapunov`` returns ``W``), so it is written here;
+SLICOT's ``SB03OD`` is the same method and serves as the test oracle.
+
+Algorithm (complex Schur form; derivation for ``SᴴXS − X + RᴴR = 0``)
+----------------------------------------------------------------------
+With ``A = U S Uᴴ`` (``S`` upper triangular) and ``R`` the triangular factor of
+``QR(C U)``, ``X = Uᴴ W_o U`` satisfies ``SᴴXS − X + RᴴR = 0``.  Write
+``S = [[λ, s], [0, S₂]]``, ``R = [[r₁₁, r₁₂], [0, R₂₂]]`` (``r₁₁ ≥ 0``) and look for
+``X = YᴴY`` with ``Y = [[y, z], [0, Y₂]]``:
+
+* (1,1) block: ``(|λ|² − 1)y² + r₁₁² = 0``, so ``y = r₁₁/α`` with ``α = sqrt(1 − |λ|²)``;
+* (1,2) block: with ``v = y s + z S₂`` it reads ``z = λ̄ v + α r₁₂``, hence
+  ``v (I − λ̄ S₂) = y s + α r₁₂ S₂`` (a triangular solve, no division by ``y``);
+* (2,2) block: ``S₂ᴴ(Y₂ᴴY₂)S₂ − Y₂ᴴY₂ + R₂₂ᴴR₂₂ + uᴴu = 0`` with ``u = α v − λ r₁₂``
+  (expanding ``r₁₂ᴴr₁₂ + vᴴv − zᴴz`` with ``α² = 1 − |λ|²`` gives exactly ``uᴴu``),
+  so the same step repeats on ``S₂`` with the triangular factor of ``[R₂₂; u]``.
+
+Every quantity is a sum of squares: nothing cancels, and tiny Hankel values
+keep their relative accuracy.  Finally ``W_o = (YUᴴ)ᴴ(YUᴴ)``; a real triangular
+factor follows from the QR decomposition of ``[Re(YUᴴ); Im(YUᴴ)]``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.linalg as sla
+
+from . import _validation as checks
+from .exceptions import AssumptionError
+
+__all__ = ["stein_cholesky", "gramian_factors"]
+
+
+def _triangular_factor(M) -> np.ndarray:
+    """Upper-triangular ``R`` with ``RᴴR = MᴴM`` (square, zero-padded), first column made real ≥ 0."""
+    n = M.shape[1]
+    if M.shape[0] == 0:
+        return np.zeros((n, n), dtype=M.dtype)
+    R = sla.qr(M, mode="r")[0]
+    R = np.vstack([R, np.zeros((max(n - R.shape[0], 0), n), dtype=R.dtype)])[:n]
+    return R
+
+
+def stein_cholesky(A, C) -> np.ndarray:
+    """Upper-triangular real ``R`` with ``W = RᵀR`` and ``AᵀWA − W + CᵀC = 0`` (module docstring).
+
+    Parameters
+    ----------
+    A : (n, n) Schur-stable
+    C : (p, n)
+
+    Raises
+    ------
+    AssumptionError
+        ``A`` is not Schur stable (the equation then has no positive solution).
+    """
+    A = checks.real_matrix(A, "A", square=True)
+    n = A.shape[0]
+    C = checks.real_matrix(C, "C", shape=(None, n)) if n else np.zeros((0, 0))
+    if n == 0:
+        return np.zeros((0, 0))
+    S, U = sla.schur(A.astype(complex), output="complex")
+    if np.max(np.abs(np.diag(S))) >= 1.0:
+        raise AssumptionError("the Gramian exists only for a Schur-stable A (all |λ| < 1): use ncf_reduce for "
+                              "unstable systems")
+    R = _triangular_factor(C @ U)
+    Y = np.zeros((n, n), dtype=complex)
+    for k in range(n):
+        lam = S[k, k]
+        r11 = R[0, 0]
+        phase = r11 / abs(r11) if abs(r11) > 0 else 1.0
+        row = R[0] / phase                      # unitary row scaling: RᴴR unchanged, r11 real ≥ 0
+        r11, r12 = row[0].real, row[1:]
+        alpha = np.sqrt(1.0 - abs(lam) ** 2)
+        y = r11 / alpha
+        s, S2 = S[k, k + 1:], S[k + 1:, k + 1:]
+        rhs = y * s + alpha * (r12 @ S2)
+        v = sla.solve_triangular((np.eye(n - k - 1) - np.conj(lam) * S2).T, rhs, lower=True) if k < n - 1 else rhs
+        z = np.conj(lam) * v + alpha * r12
+        u = alpha * v - lam * r12
+        Y[k, k], Y[k, k + 1:] = y, z
+        R = _triangular_factor(np.vstack([R[1:, 1:], u[None, :]])) if k < n - 1 else R
+    F = Y @ U.conj().T
+    return _triangular_factor(np.vstack([F.real, F.imag]))
+
+
+def gramian_factors(sys):
+    """Real upper-triangular ``(R_c, R_o)`` with ``W_c = R_cᵀR_c`` and ``W_o = R_oᵀR_o`` of a stable discrete system."""
+    ss = checks.discrete_system(sys)
+    A, B, C = (np.asarray(M, dtype=float) for M in (ss.A, ss.B, ss.C))
+    return stein_cholesky(A.T, B.T), stein_cholesky(A, C)

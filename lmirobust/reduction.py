@@ -1,0 +1,216 @@
+r"""Discrete-time model reduction (thesis chapter 6): balanced truncation, singular perturbation, coprime factors.
+
+Balancing (square-root method, Laub et al. 1987; thesis 6.30–6.36)
+-------------------------------------------------------------------
+With Hammarling Cholesky factors ``W_c = R_cᵀR_c``, ``W_o = R_oᵀR_o``
+(:mod:`lmirobust.gramians`) and the SVD ``R_o R_cᵀ = U Σ Vᵀ`` (``Σ`` = the Hankel
+singular values), ``T = R_cᵀ V Σ^{-1/2}`` and ``T⁻¹ = Σ^{-1/2} Uᵀ R_o`` balance
+the system.  Only the states with ``σ_i > n·eps·σ₁`` are ever balanced (the
+rest are non-minimal and removed first, with error ≤ 2Σ of their σ), so
+``Σ^{-1/2}`` stays bounded even for Hankel values down to 1e-25 (thesis
+Table 6.1): nothing is formed from ``BBᵀ`` or ``CᵀC`` and no inverse of a
+singular Gramian is needed.
+
+Singular perturbation (thesis 6.15, 6.49–6.50)
+-----------------------------------------------
+Partition the balanced realization after the ``r`` kept states.  Setting
+``x₂(k+1) = x₂(k)`` (the fast states at steady state) gives
+
+.. math::
+    A_r = A_{11} + A_{12}(I − A_{22})^{-1}A_{21},\ B_r = B_1 + A_{12}(I − A_{22})^{-1}B_2,
+
+.. math::
+    C_r = C_1 + C_2(I − A_{22})^{-1}A_{21},\ D_r = D + C_2(I − A_{22})^{-1}B_2,
+
+which keeps the gain at ``z = 1`` exactly (Lemma 6.2.2) and satisfies the same
+bound ``‖G − G_r‖∞ ≤ 2Σσ_{r+1..n}`` as truncation.
+
+Coprime-factor reduction (§6.4, 6.78–6.81)
+------------------------------------------
+``G = M⁻¹N`` with the normalized left coprime factors from the filter DARE
+(Walker 1990): ``Z = AZAᵀ + BBᵀ − LΛ⁻¹Lᵀ``, ``L = AZCᵀ + BDᵀ``,
+``Λ = I + DDᵀ + CZCᵀ``, ``H = −LΛ⁻¹``, ``V = Λ^{-1/2}``,
+``[N M] = (A + HC, [B + HD, H], VC, [VD, V])`` — stable whatever ``G`` is.
+``[N M]`` is reduced by balancing and ``G_r = M_r⁻¹N_r``; the bound (6.78)
+``‖[N − N_r, M − M_r]‖∞ ≤ 2Σσ_{r+1..n}([N M])`` is reported.
+"""
+
+from __future__ import annotations
+
+import control
+import numpy as np
+import scipy.linalg as sla
+
+from . import _validation as checks
+from .exceptions import AssumptionError, DimensionError
+from .gramians import gramian_factors
+from .results import ReductionResult
+from .riccati._dare import solve_dare, sqrtm_psd
+from .riccati.norms import hinf_norm_pencil
+from .systems import spectral_radius
+
+__all__ = ["hankel_singular_values", "balred", "ncf_reduce", "normalized_lcf"]
+
+
+def _stable(sys, name="sys"):
+    ss = checks.discrete_system(sys, name)
+    if ss.nstates and spectral_radius(ss.A) >= 1.0:
+        raise AssumptionError(f"{name} is not stable (spectral radius {spectral_radius(ss.A):.6g}): balanced "
+                              "reduction needs Gramians, which exist only for stable systems; use "
+                              "lmirobust.ncf_reduce(sys, order), which reduces its normalized coprime factors")
+    return ss
+
+
+def _svd_of_factors(ss):
+    Rc, Ro = gramian_factors(ss)
+    U, hsv, Vt = np.linalg.svd(Ro @ Rc.T)
+    return Rc, Ro, U, hsv, Vt.T
+
+
+def hankel_singular_values(sys) -> np.ndarray:
+    """Hankel singular values of a stable discrete system, descending (square-root method, no ``BBᵀ``/``CᵀC``)."""
+    ss = _stable(sys)
+    if ss.nstates == 0:
+        return np.zeros(0)
+    return _svd_of_factors(ss)[3]
+
+
+def _balanced(ss, m):
+    """Balanced realization of the ``m`` leading states (those with σ > n·eps·σ₁)."""
+    Rc, Ro, U, hsv, V = _svd_of_factors(ss)
+    root = 1.0 / np.sqrt(hsv[:m])
+    T = Rc.T @ V[:, :m] * root[None, :]
+    Ti = root[:, None] * U[:, :m].T @ Ro
+    A, B, C, D = (np.asarray(M, dtype=float) for M in (ss.A, ss.B, ss.C, ss.D))
+    return Ti @ A @ T, Ti @ B, C @ T, D, hsv
+
+
+def _spa(A, B, C, D, r):
+    A11, A12, A21, A22 = A[:r, :r], A[:r, r:], A[r:, :r], A[r:, r:]
+    B1, B2, C1, C2 = B[:r], B[r:], C[:, :r], C[:, r:]
+    E = np.eye(A22.shape[0]) - A22
+    X = np.linalg.solve(E, np.hstack([A21, B2]))
+    XA, XB = X[:, :r], X[:, r:]
+    return A11 + A12 @ XA, B1 + A12 @ XB, C1 + C2 @ XA, D + C2 @ XB
+
+
+def _order(hsv, order, tol):
+    n = hsv.size
+    if (order is None) == (tol is None):
+        raise DimensionError("give exactly one of order= and tol=")
+    if order is not None:
+        if isinstance(order, bool) or not isinstance(order, (int, np.integer)) or not 0 <= order <= n:
+            raise DimensionError(f"order={order!r} must be an integer between 0 and the number of states {n}")
+        return int(order)
+    tol = checks.positive_float(tol, "tol")
+    tails = 2.0 * np.concatenate([np.cumsum(hsv[::-1])[::-1], [0.0]])   # tails[r] = 2·Σ σ_{r+1..n}
+    return int(np.argmax(tails <= tol))
+
+
+def _reduce_stable(ss, order, method, tol):
+    checks.choice(method, "method", ("spa", "truncate"))
+    n = ss.nstates
+    if n == 0:
+        return ss, np.zeros(0), 0.0
+    hsv = _svd_of_factors(ss)[3]
+    r = _order(hsv, order, tol)
+    minimal = int(np.sum(hsv > n * np.finfo(float).eps * hsv[0])) if hsv[0] > 0 else 0
+    bound = float(2.0 * np.sum(hsv[r:]))
+    keep = min(r, minimal)
+    A, B, C, D, _ = _balanced(ss, minimal)
+    if method == "spa" and keep < minimal:
+        Ar, Br, Cr, Dr = _spa(A, B, C, D, keep)
+    else:
+        Ar, Br, Cr, Dr = A[:keep, :keep], B[:keep], C[:, :keep], D
+    return control.StateSpace(Ar, Br, Cr, Dr, ss.dt), hsv, bound
+
+
+def _error(ss, reduced):
+    return hinf_norm_pencil(control.ss(ss) - control.ss(reduced)).value if ss.nstates else 0.0
+
+
+def balred(sys, order: int | None = None, method: str = "spa", *, tol: float | None = None) -> ReductionResult:
+    """Balanced reduction of a stable discrete system: singular perturbation (default) or truncation.
+
+    Parameters
+    ----------
+    sys : system
+        Stable discrete-time system (``AssumptionError`` otherwise, pointing to :func:`ncf_reduce`).
+    order : int, optional
+        Order of the reduced model.
+    method : {"spa", "truncate"}
+        ``"spa"`` keeps the DC gain (``z = 1``) exactly; ``"truncate"`` is exact at ``z = ∞``.
+    tol : float, optional
+        Instead of ``order``: the smallest order whose bound ``2·Σσ_tail`` is ≤ ``tol``.
+
+    Returns
+    -------
+    ReductionResult
+        ``reduced``, ``hsv``, ``error_bound`` (``2·Σσ_{r+1..n}``) and ``error``
+        (the achieved H∞ error by the pencil routine).
+
+    Examples
+    --------
+    >>> import control, lmirobust as lr
+    >>> G = control.ss(control.tf([1, 0.5], [1, -1.2, 0.35], 0.1))
+    >>> res = lr.balred(G, 1)
+    >>> res.error <= res.error_bound
+    True
+    """
+    ss = _stable(sys)
+    reduced, hsv, bound = _reduce_stable(ss, order, method, tol)
+    return ReductionResult(reduced, hsv, bound, _error(ss, reduced), method)
+
+
+def normalized_lcf(sys):
+    """Normalized left coprime factors ``(N, M)`` of a discrete system, ``G = M⁻¹N`` (module docstring).
+
+    Raises
+    ------
+    AssumptionError
+        ``(C, A)`` not detectable (no stabilizing DARE solution).
+    """
+    ss = checks.discrete_system(sys)
+    A, B, C, D = (np.asarray(M, dtype=float) for M in (ss.A, ss.B, ss.C, ss.D))
+    p = C.shape[0]
+    sol = solve_dare(A.T, C.T, B @ B.T, np.eye(p) + D @ D.T, B @ D.T)
+    if not sol.ok:
+        raise AssumptionError(f"no normalized coprime factorization: the filter Riccati equation has no stabilizing "
+                              f"solution ({sol.reason}); (C, A) must be detectable")
+    H = sol.F.T                                   # −(AZCᵀ + BDᵀ)Λ⁻¹
+    V = np.linalg.inv(sqrtm_psd(sol.Delta))       # Λ^{-1/2}
+    NM = control.StateSpace(A + H @ C, np.hstack([B + H @ D, H]), V @ C, np.hstack([V @ D, V]), ss.dt)
+    m = B.shape[1]
+    N = control.StateSpace(NM.A, NM.B[:, :m], NM.C, NM.D[:, :m], ss.dt)
+    M = control.StateSpace(NM.A, NM.B[:, m:], NM.C, NM.D[:, m:], ss.dt)
+    return N, M, NM
+
+
+def ncf_reduce(sys, order: int | None = None, method: str = "spa", *, tol: float | None = None) -> ReductionResult:
+    """Reduce any discrete system (stable or not, minimal or not) through its normalized left coprime factors.
+
+    Parameters
+    ----------
+    sys : system
+    order, method, tol
+        As in :func:`balred`, applied to ``[N M]``.
+
+    Returns
+    -------
+    ReductionResult
+        ``reduced = M_r⁻¹N_r``; ``hsv`` of ``[N M]``; ``error_bound`` is the
+        factor bound (6.78) on ``‖[N − N_r, M − M_r]‖∞`` and ``error`` its achieved
+        value; ``factors = {"N", "M", "N_r", "M_r"}``.
+    """
+    ss = checks.discrete_system(sys)
+    N, M, NM = normalized_lcf(ss)
+    NMr, hsv, bound = _reduce_stable(NM, order, method, tol)
+    m = ss.ninputs
+    Ar, Br, Cr, Dr = (np.asarray(X, dtype=float) for X in (NMr.A, NMr.B, NMr.C, NMr.D))
+    Bn, Bm, Dn, Dm = Br[:, :m], Br[:, m:], Dr[:, :m], Dr[:, m:]
+    Dmi = np.linalg.inv(Dm)
+    reduced = control.StateSpace(Ar - Bm @ Dmi @ Cr, Bn - Bm @ Dmi @ Dn, Dmi @ Cr, Dmi @ Dn, ss.dt)
+    Nr = control.StateSpace(Ar, Bn, Cr, Dn, ss.dt)
+    Mr = control.StateSpace(Ar, Bm, Cr, Dm, ss.dt)
+    error = _error(NM, NMr)
+    return ReductionResult(reduced, hsv, bound, error, f"ncf-{method}", {"N": N, "M": M, "N_r": Nr, "M_r": Mr})

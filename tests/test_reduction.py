@@ -1,0 +1,127 @@
+"""Model reduction: Hammarling factors, Hankel values, SPA/truncation against SLICOT, bounds, non-minimal, unstable."""
+
+import control
+import numpy as np
+import pytest
+import scipy.linalg as sla
+
+import lmirobust as lr
+from lmirobust.gramians import stein_cholesky
+from lmirobust.reduction import normalized_lcf
+from conftest import random_stable
+
+
+def test_hammarling_factor_solves_the_stein_equation(rng):
+    for n, p in [(1, 1), (5, 2), (17, 3), (30, 1)]:
+        G = random_stable(rng, n, 1, p, radius=(0.5, 0.99))
+        A, C = np.asarray(G.A), np.asarray(G.C)
+        R = stein_cholesky(A, C)
+        W = sla.solve_discrete_lyapunov(A.T, C.T @ C)
+        assert np.allclose(np.tril(R, -1), 0)
+        assert np.linalg.norm(R.T @ R - W) <= 1e-11 * np.linalg.norm(W)
+
+
+def test_hankel_values_equal_slycot(rng):
+    slycot = pytest.importorskip("slycot")
+    for n in (3, 10, 25):
+        G = random_stable(rng, n, 2, 3)
+        ours = lr.hankel_singular_values(G)
+        theirs = slycot.ab09ad("D", "B", "N", n, 2, 3, G.A.copy(), G.B.copy(), G.C.copy(), nr=n)[-1]
+        assert np.allclose(ours, theirs, rtol=1e-8)
+
+
+def _response_gap(G1, G2):
+    return max(np.abs(G1(np.exp(1j * t)) - G2(np.exp(1j * t))).max() for t in np.linspace(0, np.pi, 25))
+
+
+def test_truncation_and_spa_equal_slycot(rng):
+    slycot = pytest.importorskip("slycot")
+    G = random_stable(rng, 12, 2, 2)
+    n = 12
+    nr, Ar, Br, Cr, _ = slycot.ab09ad("D", "B", "N", n, 2, 2, G.A.copy(), G.B.copy(), G.C.copy(), nr=5)
+    ref = control.ss(Ar, Br, Cr, G.D, G.dt)
+    assert _response_gap(lr.balred(G, 5, method="truncate").reduced, ref) < 1e-8
+    # job="N" (balancing-free SPA). With job="B" slycot 0.7.1 returns, on this very system, a model whose
+    # error (4.5e-4) exceeds the a-priori bound 2Σσ_tail (1.7e-4) and whose DC gain is off by 3e-4.
+    nr, Ar, Br, Cr, Dr, _ = slycot.ab09bd("D", "N", "N", n, 2, 2, G.A.copy(), G.B.copy(), G.C.copy(), G.D.copy(),
+                                          nr=5)
+    ref = control.ss(Ar, Br, Cr, Dr, G.dt)
+    assert _response_gap(lr.balred(G, 5, method="spa").reduced, ref) < 1e-8
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_error_within_bound_and_dc_gain(seed):
+    rng = np.random.default_rng(seed)
+    n = int(rng.integers(5, 41))
+    G = random_stable(rng, n, 2, 2, radius=(0.3, 0.98))
+    r = int(rng.integers(1, n))
+    spa = lr.balred(G, r)
+    rounding = 1e-12 * lr.hinf_norm(G).value        # errors at the level of the arithmetic
+    assert spa.error <= spa.error_bound * (1 + 1e-8) + rounding
+    assert np.allclose(control.dcgain(spa.reduced), control.dcgain(G), rtol=1e-10, atol=1e-10)
+    bt = lr.balred(G, r, method="truncate")
+    assert bt.error <= bt.error_bound * (1 + 1e-8) + rounding
+
+
+def test_order_by_tolerance(rng):
+    G = random_stable(rng, 15, 1, 1)
+    res = lr.balred(G, tol=1e-3)
+    assert res.error_bound <= 1e-3 and res.error <= 1e-3
+    tails = 2 * np.cumsum(res.hsv[::-1])[::-1]
+    r = res.reduced.nstates
+    assert r == 0 or tails[r - 1] > 1e-3          # smallest such order
+
+
+def _nonminimal(rng):
+    """A 4-state minimal system padded with near-cancelling and exactly uncontrollable modes (Table 6.1 style)."""
+    G = random_stable(rng, 4, 1, 1, radius=(0.5, 0.9))
+    A = sla.block_diag(G.A, np.diag([0.3, -0.2, 0.5, 0.1]), np.diag([0.7, 0.6]))
+    B = np.vstack([G.B, 1e-12 * np.ones((4, 1)), np.zeros((2, 1))])
+    C = np.hstack([G.C, 1e-13 * np.ones((1, 4)), np.ones((1, 2))])
+    return G, control.ss(A, B, C, G.D, G.dt)
+
+
+def test_nonminimal_system_reduces_where_plain_cholesky_fails(rng):
+    G, big = _nonminimal(rng)
+    Wc = sla.solve_discrete_lyapunov(big.A, big.B @ big.B.T)
+    with pytest.raises(np.linalg.LinAlgError):
+        np.linalg.cholesky(Wc)                     # the plain route breaks on the singular Gramian
+    hsv = lr.hankel_singular_values(big)
+    assert np.all(np.isfinite(hsv)) and hsv[-1] < 1e-20 and hsv[4] < 1e-20
+    res = lr.balred(big, 4)
+    assert res.reduced.nstates == 4 and np.all(np.isfinite(res.reduced.A))
+    assert res.error < 1e-10 and _response_gap(res.reduced, G) < 1e-10
+
+
+def test_unstable_is_refused_and_ncf_reduce_handles_it(rng):
+    G = random_stable(rng, 8, 1, 1, radius=(1.05, 1.2))
+    with pytest.raises(lr.AssumptionError, match="ncf_reduce"):
+        lr.balred(G, 3)
+    res = lr.ncf_reduce(G, 4)
+    assert res.error <= res.error_bound * (1 + 1e-8)
+    Nr, Mr = res.factors["N_r"], res.factors["M_r"]
+    for t in np.linspace(0, np.pi, 30):          # N N* + M M* = I up to the reduction error
+        z = np.exp(1j * t)
+        F = np.hstack([np.atleast_2d(Nr(z)), np.atleast_2d(Mr(z))])
+        assert abs(np.linalg.norm(F, 2) - 1) <= 2 * res.error_bound + 1e-9
+
+
+def test_normalized_coprime_factors_are_normalized(rng):
+    G = random_stable(rng, 6, 2, 2, radius=(1.1, 1.3))
+    N, M, NM = normalized_lcf(G)
+    assert lr.spectral_radius(NM.A) < 1
+    for t in np.linspace(0, np.pi, 20):
+        z = np.exp(1j * t)
+        F = np.hstack([N(z), M(z)])
+        assert np.allclose(F @ F.conj().T, np.eye(2), atol=1e-10)
+        assert np.allclose(np.linalg.solve(M(z), N(z)), G(z), atol=1e-8)
+
+
+def test_bad_orders(rng):
+    G = random_stable(rng, 5, 1, 1)
+    with pytest.raises(lr.DimensionError, match="order=7"):
+        lr.balred(G, 7)
+    with pytest.raises(lr.DimensionError, match="exactly one"):
+        lr.balred(G)
+    with pytest.raises(lr.InvalidOptionError):
+        lr.balred(G, 2, method="magic")
