@@ -75,9 +75,9 @@ def hankel_singular_values(sys) -> np.ndarray:
     return _svd_of_factors(ss)[3]
 
 
-def _balanced(ss, m):
-    """Balanced realization of the ``m`` leading states (those with σ > n·eps·σ₁)."""
-    Rc, Ro, U, hsv, V = _svd_of_factors(ss)
+def _balanced(ss, m, factors):
+    """Balanced realization of the ``m`` leading states (those with σ > n·eps·σ₁), from ``_svd_of_factors``."""
+    Rc, Ro, U, hsv, V = factors
     root = 1.0 / np.sqrt(hsv[:m])
     T = Rc.T @ V[:, :m] * root[None, :]
     Ti = root[:, None] * U[:, :m].T @ Ro
@@ -112,12 +112,13 @@ def _reduce_stable(ss, order, method, tol):
     n = ss.nstates
     if n == 0:
         return ss, np.zeros(0), 0.0
-    hsv = _svd_of_factors(ss)[3]
+    factors = _svd_of_factors(ss)
+    hsv = factors[3]
     r = _order(hsv, order, tol)
     minimal = int(np.sum(hsv > n * np.finfo(float).eps * hsv[0])) if hsv[0] > 0 else 0
     bound = float(2.0 * np.sum(hsv[r:]))
     keep = min(r, minimal)
-    A, B, C, D, _ = _balanced(ss, minimal)
+    A, B, C, D, _ = _balanced(ss, minimal, factors)
     if method == "spa" and keep < minimal:
         Ar, Br, Cr, Dr = _spa(A, B, C, D, keep)
     else:

@@ -34,18 +34,42 @@ def _response_gap(G1, G2):
     return max(np.abs(G1(np.exp(1j * t)) - G2(np.exp(1j * t))).max() for t in np.linspace(0, np.pi, 25))
 
 
-def test_truncation_and_spa_equal_slycot(rng):
+_AB09BD_SCRIPT = """
+import os, sys, numpy as np, slycot
+d = {k: np.array(v, dtype=float, order="F") for k, v in np.load(sys.argv[1]).items()}
+out = slycot.ab09bd("D", "N", "N", d["A"].shape[0], d["B"].shape[1], d["C"].shape[0], d["A"], d["B"], d["C"], d["D"],
+                    nr=int(d["nr"]))
+np.savez(sys.argv[2], A=out[1], B=out[2], C=out[3], D=out[4])
+sys.stdout.flush()
+os._exit(0)                      # before the corrupted heap is freed
+"""
+
+
+def _ab09bd_in_subprocess(G, nr, tmp_path):
+    """SLICOT AB09BD (balancing-free SPA) in a child process.
+
+    In slycot 0.7.1, job="N" corrupts the heap of the calling process (a later, unrelated LAPACK call
+    aborts), and job="B" returns, on the system of the test below, a model whose error (4.5e-4) exceeds
+    the a-priori bound 2Σσ_tail (1.7e-4); so the oracle runs isolated, with job="N".
+    """
+    import subprocess
+    import sys
+
+    src, dst = tmp_path / "in.npz", tmp_path / "out.npz"
+    np.savez(src, A=np.asarray(G.A), B=np.asarray(G.B), C=np.asarray(G.C), D=np.asarray(G.D), nr=nr)
+    subprocess.run([sys.executable, "-c", _AB09BD_SCRIPT, str(src), str(dst)], check=True, timeout=120)
+    out = np.load(dst)
+    return control.ss(out["A"], out["B"], out["C"], out["D"], G.dt)
+
+
+def test_truncation_and_spa_equal_slycot(rng, tmp_path):
     slycot = pytest.importorskip("slycot")
     G = random_stable(rng, 12, 2, 2)
     n = 12
     nr, Ar, Br, Cr, _ = slycot.ab09ad("D", "B", "N", n, 2, 2, G.A.copy(), G.B.copy(), G.C.copy(), nr=5)
     ref = control.ss(Ar, Br, Cr, G.D, G.dt)
     assert _response_gap(lr.balred(G, 5, method="truncate").reduced, ref) < 1e-8
-    # job="N" (balancing-free SPA). With job="B" slycot 0.7.1 returns, on this very system, a model whose
-    # error (4.5e-4) exceeds the a-priori bound 2Σσ_tail (1.7e-4) and whose DC gain is off by 3e-4.
-    nr, Ar, Br, Cr, Dr, _ = slycot.ab09bd("D", "N", "N", n, 2, 2, G.A.copy(), G.B.copy(), G.C.copy(), G.D.copy(),
-                                          nr=5)
-    ref = control.ss(Ar, Br, Cr, Dr, G.dt)
+    ref = _ab09bd_in_subprocess(G, 5, tmp_path)
     assert _response_gap(lr.balred(G, 5, method="spa").reduced, ref) < 1e-8
 
 
