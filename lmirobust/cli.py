@@ -25,6 +25,10 @@ def _demo(args) -> int:
     inaccurate = sum(issubclass(w.category, InaccurateSolutionWarning) for w in caught)
     print("lmirobust demo: each quantity by the closed-form route and by the LMI route\n")
     print(format_table(rows))
+    from .demo import reduction_rows
+
+    print("\nModel reduction (Hammarling Cholesky factors, balanced SPA / truncation):\n")
+    print("\n".join(reduction_rows()))
     failed = [r for r in rows if not r.verified]
     print(f"\n{len(rows)} rows, {len(failed)} failed verification, {time.perf_counter() - start:.1f} s")
     if inaccurate:

@@ -143,3 +143,27 @@ def format_table(rows: list[DemoRow]) -> str:
         lines.append(f"{r.system:40s} {r.quantity:11s} {r.closed_form:16.10g} {r.lmi:16.10g} {r.rel_gap:9.1e} "
                      f"{'yes' if r.verified else 'NO':>8s} {1e3 * r.t_closed_form:9.1f} {1e3 * r.t_lmi:10.1f} {ref}")
     return "\n".join(lines)
+
+
+def reduction_rows() -> list[str]:
+    """Lines of the model-reduction table: a padded, non-minimal H∞ controller reduced by SPA and truncation."""
+    import scipy.linalg as sla
+
+    from .design import mixsyn, performance_weight
+    from .reduction import balred
+
+    G = ifac1993_nominal(0.1)
+    K = mixsyn(G, performance_weight(2.0, 1.0, 1e-4, 0.1), 0.1, method="riccati", check=False).controller
+    A = sla.block_diag(K.A, np.diag([0.3, -0.2, 0.55]), [[0.7]])
+    B = np.vstack([K.B, 1e-9 * np.ones((3, 1)), [[0.0]]])
+    C = np.hstack([K.C, 1e-9 * np.ones((1, 3)), [[1.0]]])
+    Kbig = control.ss(A, B, C, K.D, 0.1)
+    lines = [f"{'system':40s} {'method':9s} {'order':>5s} {'bound 2Σσ_tail':>15s} {'H-inf error':>12s} "
+             f"{'|ΔDC gain|':>11s} {'t [ms]':>7s}"]
+    for method in ("spa", "truncate"):
+        for order in (3, 4):
+            res, t = _timed(balred, Kbig, order, method=method)
+            ddc = float(np.max(np.abs(control.dcgain(res.reduced) - control.dcgain(Kbig))))
+            lines.append(f"{'mixsyn controller + 4 padding modes':40s} {method:9s} {order:5d} {res.error_bound:15.3e} "
+                         f"{res.error:12.3e} {ddc:11.1e} {1e3 * t:7.1f}")
+    return lines

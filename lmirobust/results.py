@@ -305,7 +305,9 @@ class ReductionResult(_ReprMixin):
     error_bound : float
         The a-priori H∞ bound ``2·Σ σ_{r+1..n}``.
     error : float
-        The H∞ error actually achieved, by the pencil routine.
+        The H∞ error actually achieved, by the pencil routine.  When the bound
+        is at rounding level (only non-minimal states removed) the error is the
+        rounding of the computation, about 1e-11·‖G‖∞ for poles near z = 1.
     method : str
         ``"spa"``, ``"truncate"`` or ``"ncf-spa"``/``"ncf-truncate"``.
     factors : object or None
@@ -321,4 +323,4 @@ class ReductionResult(_ReprMixin):
 
     def summary(self) -> str:
         return (f"{self.method} reduction to {self.reduced.nstates} states: H∞ error {self.error:.3e} "
-                f"<= bound {self.error_bound:.3e}")
+                f"(a-priori bound {self.error_bound:.3e})")
