@@ -9,7 +9,8 @@ from __future__ import annotations
 import numpy as np
 import scipy.linalg as sla
 
-__all__ = ["MARGINAL_TOL", "not_stable", "balanced_matrices", "frequency_response", "sigma_max", "peak_candidates", "max_sigma_over"]
+__all__ = ["MARGINAL_TOL", "not_stable", "balanced_matrices", "frequency_response", "sigma_max",
+           "peak_candidates", "max_sigma_over"]
 
 
 #: A pole with ``|λ| ≥ 1 − MARGINAL_TOL`` counts as on the unit circle (rounding puts the poles of a

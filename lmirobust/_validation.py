@@ -183,7 +183,8 @@ def positive_float(value, name: str, *, allow_zero: bool = False) -> float:
         raise InputTypeError(f"{name} must be a real number, got {value!r}")
     value = float(value)
     if not np.isfinite(value) or value < 0 or (value == 0 and not allow_zero):
-        raise InvalidOptionError(f"{name} must be a finite {'non-negative' if allow_zero else 'positive'} number, got {value}")
+        kind = "non-negative" if allow_zero else "positive"
+        raise InvalidOptionError(f"{name} must be a finite {kind} number, got {value}")
     return value
 
 

@@ -39,7 +39,6 @@ from __future__ import annotations
 
 import control
 import numpy as np
-import scipy.linalg as sla
 
 from . import _validation as checks
 from .exceptions import AssumptionError, DimensionError

@@ -25,7 +25,8 @@ from .lmi.h2 import h2_output_feedback
 from .lmi.hinf import hinf_output_feedback, hinf_state_feedback_lmi
 from .results import CrossCheck, SynthesisResult
 from .riccati.h2 import h2_controller
-from .riccati.hinf import NUMERICAL, central_controller, gamma_iteration, loop_shift, parrott_lower_bound, state_feedback
+from .riccati.hinf import (NUMERICAL, central_controller, gamma_iteration, loop_shift, parrott_lower_bound,
+                            state_feedback)
 from .riccati.norms import h2_norm_gramian, hinf_norm_pencil
 from .systems import GeneralizedPlant, lft, spectral_radius
 from .verify import SYNTHESIS_TOL, enforce, relative_gap, verify

@@ -311,7 +311,7 @@ def feedback_loop(G, K, sign: int = -1) -> LoopMaps:
     p, m, n = Gs.noutputs, Gs.ninputs, Gs.nstates
     A, B, C, D = (np.asarray(M, dtype=float) for M in (Gs.A, Gs.B, Gs.C, Gs.D))
     Ip, Im = np.eye(p), np.eye(m)
-    zpm, zmp, zmm = np.zeros((p, m)), np.zeros((m, p)), np.zeros((m, m))
+    zmp, zmm = np.zeros((m, p)), np.zeros((m, m))
     Bp = np.hstack([np.zeros((n, p)), B, sign * B])
     Cp = np.vstack([C, np.zeros((m, n)), np.zeros((m, n)), C])
     Dp = np.block([[Ip, D, sign * D], [zmp, zmm, Im], [zmp, Im, sign * Im], [Ip, D, sign * D]])

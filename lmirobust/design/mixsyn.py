@@ -59,13 +59,13 @@ def mixsyn_plant(G, W1=None, W2=None, W3=None) -> GeneralizedPlant:
     # Signals as affine maps of [xG; w; u]: e = -Cg xG + w - Dg u, u, yG = Cg xG + Dg u.
     n = Ag.shape[0]
     signals = [
-        (np.hstack([-Cg]), np.eye(p), -Dg),
+        (-Cg, np.eye(p), -Dg),
         (np.zeros((m, n)), np.zeros((m, p)), np.eye(m)),
         (Cg, np.zeros((p, p)), Dg),
     ]
-    A_blocks, B_rows, C_rows, D_rows = [Ag], [np.hstack([np.zeros((n, p)), Bg])], [], []
+    A_blocks, B_rows, C_rows = [Ag], [np.hstack([np.zeros((n, p)), Bg])], []
     cross = []           # coupling of each weight state to xG
-    for W, (Sx, Sw, Su) in zip(weights, signals):
+    for W, (Sx, Sw, Su) in zip(weights, signals, strict=True):
         if W is None:
             continue
         Aw, Bw, Cw, Dw = _matrices(W)

@@ -161,7 +161,8 @@ def h2_norm_lmi(sys, *, solver: str | None = None, margin: float = 0.0) -> NormR
         ``value = sqrt(trace W)`` at the solver's optimum, plus the bound
         ``sqrt(min(m, p))·2Σσ_tail`` of the removed states; ``inf`` if not
         stable.  ``P ⪰ A P Aᵀ + B Bᵀ`` is checked by ``eigvalsh``, to a
-        tolerance that moves the value by about 1e-7 relative.  ``certificate = {"P", "realization", "truncation_bound"}``.
+        tolerance that moves the value by about 1e-7 relative.
+        ``certificate = {"P", "realization", "truncation_bound"}``.
 
     Raises
     ------

@@ -66,8 +66,8 @@ def _solve(gp, solver, margin):
     Y = cp.Variable((n, n), symmetric=True)
     Ah, Bh, Ch, Dh = cp.Variable((n, n)), cp.Variable((n, ny)), cp.Variable((nu, n)), cp.Variable((nu, ny))
     W = cp.Variable((nw, nw), symmetric=True)
-    I, Z = np.eye(n), np.zeros
-    XI = cp.bmat([[X, I], [I, Y]])
+    eye, Z = np.eye(n), np.zeros
+    XI = cp.bmat([[X, eye], [eye, Y]])
     PiA = cp.bmat([[A @ X + B2 @ Ch, A + B2 @ Dh @ C2], [Ah, Y @ A + Bh @ C2]])
     CPi = cp.hstack([C1 @ X + D12 @ Ch, C1 + D12 @ Dh @ C2])
     PiB = cp.vstack([B1 + B2 @ Dh @ D21, Y @ B1 + Bh @ D21])

@@ -34,7 +34,8 @@ iteration converges quadratically and stops when the pencil has no eigenvalue
 on the unit circle, which proves ``γ_lb ≤ ‖G‖∞ ≤ (1 + 2·tol)·γ_lb``.
 
 A system whose state matrix has an eigenvalue on or outside the unit circle
-(``|λ| ≥ 1 − 1e-10``, see :func:`lmirobust._frequency.not_stable`) has an infinite H∞ norm (its realization is not stable); such systems return
+(``|λ| ≥ 1 − 1e-10``, see :func:`lmirobust._frequency.not_stable`) has an infinite
+H∞ norm (its realization is not stable); such systems return
 ``inf``.  (MATLAB's ``norm(sys, inf)`` returns the L∞ norm of an unstable
 system instead.)
 
