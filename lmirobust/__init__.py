@@ -22,6 +22,8 @@ from .exceptions import (
     VerificationError,
     VerificationWarning,
 )
+from .ncf import CoprimeFactors, ncf
+from .robust_stabilization import ncf_gamma_opt, ncf_margin
 from .reduction import balred, hankel_singular_values, ncf_reduce
 from .results import CrossCheck, LoopMaps, NormResult, ReductionResult, SolverInfo, SynthesisResult, VerificationReport
 from .synthesis import h2_syn, hinf_state_feedback, hinf_syn, lqg
@@ -37,6 +39,8 @@ __all__ = [
     "hinf_norm", "h2_norm",
     # synthesis
     "hinf_syn", "h2_syn", "hinf_state_feedback", "lqg", "mixsyn", "mixsyn_plant", "performance_weight",
+    # coprime factors and robust stabilization
+    "ncf", "CoprimeFactors", "ncf_gamma_opt", "ncf_margin",
     # reduction
     "hankel_singular_values", "balred", "ncf_reduce", "ReductionResult",
     # verification

@@ -44,11 +44,11 @@ from . import _validation as checks
 from .exceptions import AssumptionError, DimensionError
 from .gramians import gramian_factors
 from .results import ReductionResult
-from .riccati._dare import solve_dare, sqrtm_psd
+from .ncf import normalized_lcf
 from .riccati.norms import hinf_norm_pencil
 from .systems import spectral_radius
 
-__all__ = ["hankel_singular_values", "balred", "ncf_reduce", "normalized_lcf"]
+__all__ = ["hankel_singular_values", "balred", "ncf_reduce"]
 
 
 def _stable(sys, name="sys"):
@@ -162,30 +162,6 @@ def balred(sys, order: int | None = None, method: str = "spa", *, tol: float | N
     return ReductionResult(reduced, hsv, bound, _error(ss, reduced), method)
 
 
-def normalized_lcf(sys):
-    """Normalized left coprime factors ``(N, M)`` of a discrete system, ``G = M⁻¹N`` (module docstring).
-
-    Raises
-    ------
-    AssumptionError
-        ``(C, A)`` not detectable (no stabilizing DARE solution).
-    """
-    ss = checks.discrete_system(sys)
-    A, B, C, D = (np.asarray(M, dtype=float) for M in (ss.A, ss.B, ss.C, ss.D))
-    p = C.shape[0]
-    sol = solve_dare(A.T, C.T, B @ B.T, np.eye(p) + D @ D.T, B @ D.T)
-    if not sol.ok:
-        raise AssumptionError(f"no normalized coprime factorization: the filter Riccati equation has no stabilizing "
-                              f"solution ({sol.reason}); (C, A) must be detectable")
-    H = sol.F.T                                   # −(AZCᵀ + BDᵀ)Λ⁻¹
-    V = np.linalg.inv(sqrtm_psd(sol.Delta))       # Λ^{-1/2}
-    NM = control.StateSpace(A + H @ C, np.hstack([B + H @ D, H]), V @ C, np.hstack([V @ D, V]), ss.dt)
-    m = B.shape[1]
-    N = control.StateSpace(NM.A, NM.B[:, :m], NM.C, NM.D[:, :m], ss.dt)
-    M = control.StateSpace(NM.A, NM.B[:, m:], NM.C, NM.D[:, m:], ss.dt)
-    return N, M, NM
-
-
 def ncf_reduce(sys, order: int | None = None, method: str = "spa", *, tol: float | None = None) -> ReductionResult:
     """Reduce any discrete system (stable or not, minimal or not) through its normalized left coprime factors.
 
@@ -203,7 +179,7 @@ def ncf_reduce(sys, order: int | None = None, method: str = "spa", *, tol: float
         value; ``factors = {"N", "M", "N_r", "M_r"}``.
     """
     ss = checks.discrete_system(sys)
-    N, M, NM = normalized_lcf(ss)
+    N, M, NM = normalized_lcf(ss)[:3]
     NMr, hsv, bound = _reduce_stable(NM, order, method, tol)
     m = ss.ninputs
     Ar, Br, Cr, Dr = (np.asarray(X, dtype=float) for X in (NMr.A, NMr.B, NMr.C, NMr.D))

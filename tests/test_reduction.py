@@ -7,7 +7,7 @@ import scipy.linalg as sla
 
 import lmirobust as lr
 from lmirobust.gramians import stein_cholesky
-from lmirobust.reduction import normalized_lcf
+from lmirobust.ncf import normalized_lcf
 from conftest import random_stable
 
 
@@ -132,7 +132,7 @@ def test_unstable_is_refused_and_ncf_reduce_handles_it(rng):
 
 def test_normalized_coprime_factors_are_normalized(rng):
     G = random_stable(rng, 6, 2, 2, radius=(1.1, 1.3))
-    N, M, NM = normalized_lcf(G)
+    N, M, NM = normalized_lcf(G)[:3]
     assert lr.spectral_radius(NM.A) < 1
     for t in np.linspace(0, np.pi, 20):
         z = np.exp(1j * t)
