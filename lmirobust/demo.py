@@ -104,6 +104,7 @@ def run_demo(plants: dict | None = None, synthesis: bool = True) -> list[DemoRow
 def synthesis_problems() -> dict:
     """Built-in synthesis problems: name → (function, args)."""
     from .design import mixsyn, performance_weight
+    from .robust_stabilization import ncf_gamma_opt
     from .synthesis import h2_syn, hinf_syn
 
     G = ifac1993_nominal(0.1)
@@ -114,6 +115,7 @@ def synthesis_problems() -> dict:
     P = control.ss(A, rng.standard_normal((4, 3)), rng.standard_normal((3, 4)), rng.standard_normal((3, 3)), 0.1)
     P.D[2, 2] = 0.0
     return {
+        "NCF γ_o (3.55), IFAC 1993 (4.1)": (ncf_gamma_opt, (G,)),
         "H-inf synthesis, unstable 4-state plant": (hinf_syn, (P, 1, 1)),
         "H2 synthesis, unstable 4-state plant": (h2_syn, (P, 1, 1)),
         "mixsyn IFAC 1993, W1 A=1e-4, W2=0.1": (mixsyn, (G, W1, 0.1)),
@@ -122,14 +124,18 @@ def synthesis_problems() -> dict:
 
 def run_synthesis_rows() -> list[DemoRow]:
     """γ by the Riccati route and by the LMI route for each synthesis problem."""
+    from .robust_stabilization import ncf_gamma_opt
+
     rows = []
     for name, (fn, args) in synthesis_problems().items():
+        options = {} if fn is ncf_gamma_opt else {"check": False}
         b, tb = _timed(fn, *args, method="riccati")
-        a, ta = _timed(fn, *args, method="lmi", check=False)
-        ga = a.gamma_opt if a.gamma_opt is not None else a.gamma
-        gb = b.gamma_opt if b.gamma_opt is not None else b.gamma
+        a, ta = _timed(fn, *args, method="lmi", **options)
+        ga = getattr(a, "gamma_opt", None) or a.gamma
+        gb = getattr(b, "gamma_opt", None) or b.gamma
+        verified = all(getattr(r, "verification", None) is None or r.verification.passed for r in (a, b))
         rows.append(DemoRow(name, "H2 cost" if a.norm == "h2" else "optimal γ", gb, ga, relative_gap(ga, gb),
-                            a.verification.passed and b.verification.passed, tb, ta))
+                            verified, tb, ta))
     return rows
 
 

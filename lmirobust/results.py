@@ -20,6 +20,7 @@ __all__ = [
     "SynthesisResult",
     "LoopMaps",
     "ReductionResult",
+    "LoopShapingResult",
 ]
 
 
@@ -324,3 +325,34 @@ class ReductionResult(_ReprMixin):
     def summary(self) -> str:
         return (f"{self.method} reduction to {self.reduced.nstates} states: H∞ error {self.error:.3e} "
                 f"(a-priori bound {self.error_bound:.3e})")
+
+
+@dataclass(frozen=True, repr=False)
+class LoopShapingResult(SynthesisResult):
+    """A loop-shaping (NCF) design: ``K = W1 K∞ W2`` in the positive-feedback loop ``u = K y``.
+
+    The attributes of :class:`SynthesisResult`, and:
+
+    Attributes
+    ----------
+    gamma_opt : float
+        Optimal ``γ_o`` of the shaped plant (3.55); ``gamma = factor·γ_o``.
+    margin : float
+        ``1/γ``, the NCF robust-stability margin the design guarantees.
+    achieved_margin : float
+        ``b(G_s, K∞)`` recomputed on the closed loop.
+    shaped_plant : StateSpace
+        ``G_s = W2 G W1``.
+    kinf : StateSpace
+        The controller of the shaped plant.
+    reference_gain : ndarray
+        Static prefilter for tracking (3.84–3.85): the reference enters between
+        ``K∞`` and ``W1`` through this gain, which makes the steady-state gain from
+        ``r`` to ``y`` exactly ``I``.
+    """
+
+    margin: float = 0.0
+    achieved_margin: float = 0.0
+    shaped_plant: Any = None
+    kinf: Any = None
+    reference_gain: Any = None

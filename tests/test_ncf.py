@@ -62,3 +62,36 @@ def test_bad_inputs():
         lr.ncf(undetectable)
     with pytest.raises(lr.InvalidOptionError):
         lr.ncf_gamma_opt(PLANTS[0], method="pencil")
+
+
+# --- loop-shaping design procedure ---------------------------------------------------------------------
+
+s = control.tf("s")
+
+
+@pytest.mark.parametrize("method", ["riccati", "lmi"])
+def test_ncfsyn_on_the_ifac_plant(method):
+    G = ifac1993_nominal(0.1)
+    W1 = lr.c2d(2 * (s + 1) / (s + 1e-3), 0.1)                 # thesis-style PI-like precompensator
+    res = lr.ncfsyn(G, W1, method=method, factor=1.1)
+    assert res.verification.passed
+    assert res.gamma == pytest.approx(1.1 * res.gamma_opt) and res.margin == pytest.approx(1 / res.gamma)
+    assert res.achieved_margin >= res.margin * (1 - 1e-8)        # b(Gs, K∞) ≥ 1/γ, recomputed independently
+    loop = lr.feedback_loop(G, res.controller, sign=+1)
+    assert loop.stable
+    T_ry = control.ss(loop.GS * lr.discretize_weight(W1, 0.1)) * res.reference_gain[0, 0]
+    assert np.allclose(control.dcgain(T_ry), 1.0, atol=1e-9)    # (3.84–3.85): unit steady-state gain
+
+
+def test_ncfsyn_bad_inputs():
+    G = ifac1993_nominal(0.1)
+    with pytest.raises(lr.InvalidOptionError, match="below the optimum"):
+        lr.ncfsyn(G, factor=0.9)
+    with pytest.raises(lr.InvalidOptionError, match="not available yet"):
+        lr.ncfsyn(G, factor=1)
+    with pytest.raises(lr.AssumptionError, match="square plant"):
+        lr.ncfsyn(control.ss(np.eye(2) * 0.5, np.ones((2, 2)), np.ones((1, 2)), np.zeros((1, 2)), 0.1))
+    with pytest.raises(lr.AssumptionError, match="minimum phase"):
+        lr.ncfsyn(G, W1=lr.c2d((1 - s) / (s + 1), 0.1))
+    with pytest.raises(lr.AssumptionError, match="not stable"):
+        lr.ncfsyn(G, W1=control.tf([1], [1, -1.2], 0.1))
