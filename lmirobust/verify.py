@@ -116,7 +116,8 @@ def _verify_synthesis(result: SynthesisResult, tol: float, crosscheck: CrossChec
         achieved = norm.value
         if achieved > result.gamma * (1 + tol):
             failures.append(f"closed-loop {result.norm} norm {achieved:.12g} exceeds γ = {result.gamma:.12g}")
-        notes.append(f"closed-loop {result.norm} norm {achieved:.12g} <= γ = {result.gamma:.12g}")
+        else:
+            notes.append(f"closed-loop {result.norm} norm {achieved:.12g} <= γ = {result.gamma:.12g}")
     min_eig = _min_eig(result.certificates)
     if min_eig is not None and min_eig < -1e-8:
         failures.append(f"a certificate matrix is not positive semidefinite (min relative eigenvalue {min_eig:.2e})")
