@@ -21,7 +21,7 @@ import numpy as np
 from . import _validation as checks
 from ._assumptions import check_hinf_plant, check_rank, check_stabilizable, check_unit_circle_rank
 from .exceptions import AssumptionError, DimensionError, InfeasibleError, InvalidOptionError, SolverError
-from .lmi.h2 import h2_output_feedback
+from .lmi.h2 import h2_output_feedback, h2_state_feedback_lmi
 from .lmi.hinf import hinf_output_feedback, hinf_state_feedback_lmi
 from .results import CrossCheck, SynthesisResult
 from .riccati.h2 import h2_controller
@@ -31,7 +31,7 @@ from .riccati.norms import h2_norm_gramian, hinf_norm_pencil
 from .systems import GeneralizedPlant, lft, spectral_radius
 from .verify import SYNTHESIS_TOL, enforce, relative_gap, verify
 
-__all__ = ["hinf_syn", "h2_syn", "hinf_state_feedback", "lqg"]
+__all__ = ["hinf_syn", "h2_syn", "hinf_state_feedback", "h2_state_feedback", "lqg"]
 
 H2_TOL = 1e-6
 _METHODS = ("lmi", "riccati")
@@ -432,3 +432,52 @@ def hinf_state_feedback(P, ncon: int, method: str = "lmi", gamma: float | None =
 
 
 hinf_state_feedback.closed_form_method = "riccati"
+
+
+def h2_state_feedback(P, ncon: int, method: str = "lmi", *, check=True, strict: bool = True,
+                      solver: str | None = None) -> SynthesisResult:
+    """Optimal H2 static state feedback ``u = K x`` (the LQ regulator of thesis 2.24 in H2 form).
+
+    Parameters
+    ----------
+    P : system
+        Discrete plant ``[w; u] → z`` whose state is measured; the last ``ncon`` inputs are controls.
+    ncon, method, check, strict, solver
+        As in :func:`hinf_state_feedback`; the routes must agree to 1e-6.
+
+    Returns
+    -------
+    SynthesisResult
+        ``norm="h2"``; ``gamma`` = the closed-loop H2 norm; the Riccati route's ``K``
+        is the LQR gain for ``Q = C1ᵀC1``, ``R = D12ᵀD12``, ``S = C1ᵀD12``.
+    """
+    from .riccati.h2 import lqr_gain
+
+    ss, A, B1, B2, C1, D11, D12 = _sf_blocks(P, ncon)
+    _check_options(method, check, None)
+    check_stabilizable(A, B2)
+    check_rank(D12, "column", "D12", "some control direction is free of cost: add a control weight to z")
+
+    def finish(K, method_name, certificates, info=None):
+        result = _sf_result(ss, A, B1, B2, C1, D11, D12, K, 0.0, method_name, certificates, info)
+        cost = h2_norm_gramian(result.closed_loop).value
+        return dataclasses.replace(result, gamma=cost * (1 + 1e-12), gamma_opt=cost, norm="h2")
+
+    def riccati():
+        F, X, residual = lqr_gain(A, B2, C1.T @ C1, D12.T @ D12, C1.T @ D12)
+        if F is None:
+            raise InfeasibleError(f"the LQ Riccati equation has no stabilizing solution ({residual})")
+        return finish(F, "riccati", {"X": X, "residuals": {"X": residual}})
+
+    def lmi():
+        K, cost, certificates, info = h2_state_feedback_lmi(A, B1, B2, C1, D11, D12, solver=solver)
+        result = finish(K, "lmi", certificates, info)
+        return dataclasses.replace(result, gamma=max(cost, result.gamma_opt), gamma_opt=cost)
+
+    run = {"riccati": riccati, "lmi": lmi}
+    primary = run[method]()
+    other = "riccati" if method == "lmi" else "lmi"
+    return _finish(primary, run[other], method, check, H2_TOL, strict, verify_tol=1e-6)
+
+
+h2_state_feedback.closed_form_method = "riccati"

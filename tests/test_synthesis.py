@@ -219,3 +219,16 @@ def test_central_controller_reproduces_the_published_sb10dd_example():
         assert np.allclose(ours.controller(z), published(z), rtol=2e-3, atol=2e-3)   # printed to 4 decimals
     assert ours.verification.passed
     assert lr.hinf_norm(ours.closed_loop).value <= 111.294
+
+
+@pytest.mark.parametrize("index", [0, 5, 9])
+def test_h2_state_feedback_is_the_lqr_gain(index):
+    P = PLANTS[index]
+    Psf = control.ss(P.A, P.B, P.C[:2], P.D[:2], 1.0)
+    res = lr.h2_state_feedback(Psf, 1)
+    assert res.verification.passed and res.verification.crosscheck.rel_gap <= 1e-6
+    C1, D12 = np.asarray(Psf.C), np.asarray(Psf.D)[:, 2:]
+    K, _, _ = control.dlqr(Psf.A, Psf.B[:, 2:], C1.T @ C1, D12.T @ D12, C1.T @ D12)
+    ric = res.verification.crosscheck.closed_form
+    assert np.allclose(ric.controller.D, -K, rtol=1e-8, atol=1e-10)         # the LQR gain, exactly
+    assert np.allclose(res.controller.D, -K, atol=1e-4)                     # the LMI's: the cost is flat there

@@ -37,7 +37,7 @@ from ..exceptions import SolverError
 from ._core import posdef, solve, sym
 from .hinf import _lmi_balanced
 
-__all__ = ["h2_output_feedback"]
+__all__ = ["h2_output_feedback", "h2_state_feedback_lmi"]
 
 
 def h2_output_feedback(gp, *, solver: str | None = None, margin: float = 1e-9):
@@ -94,3 +94,29 @@ def _rebuild(gp, Xv, Yv, Ahv, Bhv, Chv, Dhv, Wv, info):
     Ak = np.linalg.solve(M, np.linalg.solve(N, rest).T).T
     value = float(np.sqrt(max(np.trace(Wv), 0.0)))
     return Ak, Bk, Ck, Dk, value, {"X": Xv, "Y": Yv, "W": Wv}, info
+
+
+def h2_state_feedback_lmi(A, B1, B2, C1, D11, D12, *, solver: str | None = None, margin: float = 1e-9):
+    r"""Optimal H2 static state feedback ``u = Kx`` by LMIs (controllability-Gramian form).
+
+    With ``Q ≻ A_clQA_clᵀ + B1B1ᵀ`` (``Q`` bounds the closed-loop Gramian) and
+    ``W ≻ C_clQC_clᵀ``, ``‖T‖₂² = min trace W + ‖D11‖_F²`` (a static ``K`` cannot act
+    on ``D11``).  With ``Y = KQ`` both are LMIs:
+    ``[[Q − B1B1ᵀ, AQ + B2Y], [•, Q]] ≻ 0`` and ``[[W, C1Q + D12Y], [•, Q]] ≻ 0``.
+
+    Returns
+    -------
+    (K, cost, certificates, solver_info)
+    """
+    n, nu, nz = A.shape[0], B2.shape[1], C1.shape[0]
+    Q = cp.Variable((n, n), symmetric=True)
+    Y = cp.Variable((nu, n))
+    W = cp.Variable((nz, nz), symmetric=True)
+    gram = cp.bmat([[Q - B1 @ B1.T, A @ Q + B2 @ Y], [(A @ Q + B2 @ Y).T, Q]])
+    out = cp.bmat([[W, C1 @ Q + D12 @ Y], [(C1 @ Q + D12 @ Y).T, Q]])
+    info = solve(cp.Problem(cp.Minimize(cp.trace(W)), [posdef(gram, margin), posdef(out, margin)]), solver=solver,
+                 margin=margin, what="discrete H2 state-feedback LMI")
+    Qv = sym(Q.value)
+    K = np.linalg.solve(Qv.T, Y.value.T).T
+    cost = float(np.sqrt(max(np.trace(W.value), 0.0) + np.sum(D11 * D11)))
+    return K, cost, {"Q": Qv, "W": sym(W.value)}, info
