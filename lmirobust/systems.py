@@ -104,7 +104,7 @@ def c2d(sys, dt: float, method: str = "bilinear", prewarp_frequency: float | Non
 
 
 def discretize_weight(W, dt, method: str = "bilinear", prewarp_frequency: float | None = None,
-                      name: str = "W") -> control.StateSpace:
+                      name: str = "W", allow_integrators: bool = False) -> control.StateSpace:
     """Return a weight as a discrete-time system with sample time ``dt``.
 
     The thesis designs weights in s and maps them with the bilinear transform
@@ -122,6 +122,9 @@ def discretize_weight(W, dt, method: str = "bilinear", prewarp_frequency: float 
         As in :func:`c2d`, for a continuous ``W``.
     name : str
         Name used in messages.
+    allow_integrators : bool
+        Accept poles on the unit circle (integral action in a loop-shaping
+        precompensator); poles outside are always refused.
     """
     if np.isscalar(W) or isinstance(W, (list, np.ndarray)):
         gain = V.real_matrix(W, name)
@@ -133,7 +136,8 @@ def discretize_weight(W, dt, method: str = "bilinear", prewarp_frequency: float 
     else:
         ss = V.discrete_system(ss, name)
         V.same_timebase((name, ss), ("the plant", control.StateSpace([], [], [], [[0.0]], dt)))
-    if ss.nstates and spectral_radius(ss.A) >= 1:
+    limit = 1.0 + 1e-9 if allow_integrators else 1.0
+    if ss.nstates and spectral_radius(ss.A) >= limit:
         raise AssumptionError(
             f"{name} is not stable (spectral radius {spectral_radius(ss.A):.6g} >= 1): weights must be stable, "
             "otherwise no controller can make the weighted closed loop stable; move the pole slightly inside, "

@@ -79,8 +79,18 @@ def test_ncfsyn_on_the_ifac_plant(method):
     assert res.achieved_margin >= res.margin * (1 - 1e-8)        # b(Gs, K∞) ≥ 1/γ, recomputed independently
     loop = lr.feedback_loop(G, res.controller, sign=+1)
     assert loop.stable
-    T_ry = control.ss(loop.GS * lr.discretize_weight(W1, 0.1)) * res.reference_gain[0, 0]
-    assert np.allclose(control.dcgain(T_ry), 1.0, atol=1e-9)    # (3.84–3.85): unit steady-state gain
+    inner = lr.feedback_loop(control.ss(G * lr.discretize_weight(W1, 0.1)), res.kinf, sign=+1)
+    assert np.allclose(inner.GS(1.0) * res.reference_gain[0, 0], 1.0, atol=1e-9)   # (3.84–3.85): unit DC gain
+
+
+def test_ncfsyn_with_integral_action_in_w1():
+    # the thesis's PI form (4.46), W1 = 3.33 + a/s (a is garbled in the OCR; a = 1 here)
+    G = ifac1993_nominal(0.1)
+    res = lr.ncfsyn(G, W1=lr.c2d(3.33 + 1 / s, 0.1), method="riccati")
+    loop = lr.feedback_loop(G, res.controller, sign=+1)
+    assert res.verification.passed and loop.stable
+    assert abs(loop.S(1.0)) < 1e-8                         # integral action: no steady-state error
+    assert np.isfinite(res.reference_gain).all()
 
 
 def test_ncfsyn_bad_inputs():

@@ -31,7 +31,7 @@ __all__ = ["ncfsyn"]
 def _weight(W, size, dt, name):
     if W is None:
         return control.StateSpace([], [], [], np.eye(size), dt)
-    Wd = discretize_weight(W, dt, name=name)
+    Wd = discretize_weight(W, dt, name=name, allow_integrators=True)
     if Wd.ninputs != size or Wd.noutputs != size:
         raise AssumptionError(f"{name} must be square {size}x{size} (it is inverted implicitly: K = W1 K∞ W2)")
     zeros = control.zeros(Wd) if Wd.nstates else np.zeros(0)
@@ -50,8 +50,9 @@ def ncfsyn(G, W1=None, W2=None, method: str = "lmi", factor: float = 1.1, *, che
     G : system
         Square discrete plant.
     W1, W2 : system, constant or None
-        Pre- and post-compensators (stable, minimum phase; continuous ones are
-        discretised by the bilinear map).  ``None`` is the identity.
+        Pre- and post-compensators (minimum phase, no pole outside the unit
+        circle - integrators are allowed, e.g. the PI form of the thesis's (4.46);
+        continuous ones are discretised by the bilinear map).  ``None`` is the identity.
     method : {"lmi", "riccati"}
     factor : float
         ``γ = factor·γ_o``; must be > 1 (``factor = 1``, the reduced-order optimal
@@ -87,9 +88,10 @@ def ncfsyn(G, W1=None, W2=None, method: str = "lmi", factor: float = 1.1, *, che
     res = hinf_syn(plant, plant.ny, plant.nu, method=method, gamma=gamma, check=check, strict=strict, solver=solver)
     kinf = res.controller
     K = control.ss(W1d * kinf * W2d)
-    loop = feedback_loop(Gs, K, sign=1)
-    T0 = control.ss(loop.GS * W1d)                # (I − GK)⁻¹ G W1: the reference enters between K∞ and W1
-    reference_gain = np.linalg.inv(np.atleast_2d(T0(1.0)).real) if loop.stable else None
+    # (I − GK)⁻¹ G W1: the reference enters between K∞ and W1. Built as the loop of G·W1 with K∞·W2, so that
+    # an integrator in W1 stays inside the loop (a series realisation would have an uncancelled pole at z = 1).
+    loop = feedback_loop(control.ss(Gs * W1d), control.ss(kinf * W2d), sign=1)
+    reference_gain = np.linalg.inv(np.atleast_2d(loop.GS(1.0)).real) if loop.stable else None
     return LoopShapingResult(K, res.closed_loop, gamma, method, res.certificates, res.solver, res.verification,
                              "hinf", gamma_opt, (), 1.0 / gamma, ncf_margin(shaped, kinf), shaped, kinf,
                              reference_gain)
