@@ -6,7 +6,7 @@ verified before it is returned).
 """
 
 from .analysis import h2_norm, hinf_norm
-from .design import mixsyn, mixsyn_plant, ncfsyn, performance_weight
+from .design import lsdp_2dof, mixsyn, mixsyn_plant, ncfsyn, performance_weight
 from .exceptions import (
     AssumptionError,
     DimensionError,
@@ -25,7 +25,8 @@ from .exceptions import (
 from .ncf import CoprimeFactors, ncf
 from .robust_stabilization import ncf_gamma_opt, ncf_margin
 from .reduction import balred, hankel_singular_values, ncf_reduce
-from .results import CrossCheck, LoopMaps, LoopShapingResult, NormResult, ReductionResult, SolverInfo, SynthesisResult, VerificationReport
+from .results import (CrossCheck, LoopMaps, LoopShapingResult, NormResult, ReductionResult, SolverInfo,
+                      SynthesisResult, TwoDofResult, VerificationReport)
 from .synthesis import h2_state_feedback, h2_syn, hinf_state_feedback, hinf_syn, lqg
 from .systems import GeneralizedPlant, as_discrete, c2d, discretize_weight, feedback_loop, lft, spectral_radius
 from .verify import crosscheck, verify
@@ -38,9 +39,11 @@ __all__ = [
     # analysis
     "hinf_norm", "h2_norm",
     # synthesis
-    "hinf_syn", "h2_syn", "hinf_state_feedback", "h2_state_feedback", "lqg", "mixsyn", "mixsyn_plant", "performance_weight",
+    "hinf_syn", "h2_syn", "hinf_state_feedback", "h2_state_feedback", "lqg", "mixsyn", "mixsyn_plant",
+    "performance_weight",
     # coprime factors and robust stabilization
-    "ncf", "CoprimeFactors", "ncf_gamma_opt", "ncf_margin", "ncfsyn", "LoopShapingResult",
+    "ncf", "CoprimeFactors", "ncf_gamma_opt", "ncf_margin", "ncfsyn", "LoopShapingResult", "lsdp_2dof",
+    "TwoDofResult",
     # reduction
     "hankel_singular_values", "balred", "ncf_reduce", "ReductionResult",
     # verification

@@ -21,6 +21,7 @@ __all__ = [
     "LoopMaps",
     "ReductionResult",
     "LoopShapingResult",
+    "TwoDofResult",
 ]
 
 
@@ -356,3 +357,26 @@ class LoopShapingResult(SynthesisResult):
     shaped_plant: Any = None
     kinf: Any = None
     reference_gain: Any = None
+
+
+@dataclass(frozen=True, repr=False)
+class TwoDofResult(LoopShapingResult):
+    """A 2-DOF loop-shaping design (thesis §3.4): ``u = W1 (prefilter·r + K₂W2·y)`` (positive feedback).
+
+    The attributes of :class:`LoopShapingResult` (``controller`` is ``[K₁ K₂]`` of the
+    shaped plant; ``reference_gain`` the steady-state scaling of ``K₁``), and:
+
+    Attributes
+    ----------
+    prefilter : StateSpace
+        ``K₁ ρ S`` acting on the reference ahead of the shared ``W1``; ``S`` is the static
+        scaling that gives ``r → y`` the steady-state gain of the model ``Mo``.
+    feedback : StateSpace
+        ``W1 K₂ W2``.
+    model_error : float
+        ``‖(I − G·feedback)⁻¹ G W1 K₁ ρ − Mo‖∞`` before the scaling (≤ γ/ρ² by 3.87).
+    """
+
+    prefilter: Any = None
+    feedback: Any = None
+    model_error: float = 0.0

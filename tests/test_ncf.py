@@ -105,3 +105,33 @@ def test_ncfsyn_bad_inputs():
         lr.ncfsyn(G, W1=lr.c2d((1 - s) / (s + 1), 0.1))
     with pytest.raises(lr.AssumptionError, match="not stable"):
         lr.ncfsyn(G, W1=control.tf([1], [1, -1.2], 0.1))
+
+
+# --- 2-DOF loop shaping (thesis §3.4) -------------------------------------------------------------------
+
+def test_lsdp_2dof_routes_agree_and_follow_the_model():
+    G = ifac1993_nominal(0.1)
+    W1 = lr.c2d(3.33 + 1 / s, 0.1)
+    Mo = 1 / (0.5 * s + 1) ** 2
+    ric = lr.lsdp_2dof(G, W1, Mo, rho=1.0, method="riccati")
+    lmi = lr.lsdp_2dof(G, W1, Mo, rho=1.0)
+    assert lmi.verification.crosscheck.rel_gap <= 1e-4
+    for res in (ric, lmi):
+        assert res.verification.passed
+        assert res.model_error <= res.gamma / 1.0**2 * (1 + 1e-8)       # the e-channel bound of (3.87)
+        assert lr.feedback_loop(G, res.feedback, sign=+1).stable
+        # the implementable controller [r; y] → u around G: plant [r; u] → [y; r; y]
+        P = control.ss(G.A, np.hstack([np.zeros((G.nstates, 1)), G.B]), np.vstack([G.C, np.zeros((1, G.nstates)),
+                       G.C]), np.array([[0.0, G.D[0, 0]], [1.0, 0.0], [0.0, G.D[0, 0]]]), G.dt)
+        Try = lr.lft(P, res.controller, nmeas=2, ncon=1)
+        assert lr.spectral_radius(Try.A) < 1
+        assert np.allclose(np.real(Try(1.0)), 1.0, atol=1e-9)           # unit steady-state gain, Mo(1) = 1
+    assert ric.gamma > ric.certificates["parrott_bound"]
+
+
+def test_lsdp_2dof_rejects_gamma_below_condition_1i():
+    G = ifac1993_nominal(0.1)
+    res = lr.lsdp_2dof(G, lr.c2d(3.33 + 1 / s, 0.1), 1 / (0.5 * s + 1), method="riccati")
+    with pytest.raises(lr.InfeasibleError, match="condition 1\\(i\\)"):
+        lr.lsdp_2dof(G, lr.c2d(3.33 + 1 / s, 0.1), 1 / (0.5 * s + 1), method="riccati",
+                     gamma=0.99 * res.certificates["parrott_bound"])

@@ -21,11 +21,11 @@ import numpy as np
 from .. import _validation as checks
 from ..exceptions import AssumptionError, InvalidOptionError
 from ..ncf import ncf_gamma_closed_form, ncf_plant
-from ..results import LoopShapingResult
+from ..results import LoopShapingResult, TwoDofResult
 from ..robust_stabilization import ncf_margin
 from ..systems import discretize_weight, feedback_loop
 
-__all__ = ["ncfsyn"]
+__all__ = ["ncfsyn", "lsdp_2dof", "lsdp_2dof_plant"]
 
 
 def _weight(W, size, dt, name):
@@ -98,3 +98,127 @@ def ncfsyn(G, W1=None, W2=None, method: str = "lmi", factor: float = 1.1, *, che
 
 
 ncfsyn.closed_form_method = "riccati"
+
+
+def lsdp_2dof_plant(Gs, Mo, rho: float):
+    r"""The 2-DOF loop-shaping generalized plant (thesis 3.87–3.88; Hoyle, Hyde & Limebeer 1991).
+
+    Inputs ``[r; φ; u]``, outputs ``[u; y; e; β; y]`` with ``y = M_s⁻¹φ + G_s u``,
+    ``e = ρ y − ρ² M_o r`` and ``β = ρ r``; the controller ``u = K₁β + K₂y``
+    (positive feedback) then gives
+
+    .. math::
+        T_{zw} = \begin{bmatrix} ρ(I − K_2G_s)^{-1}K_1 & K_2(I − G_sK_2)^{-1}M_s^{-1}\\
+        ρ(I − G_sK_2)^{-1}G_sK_1 & (I − G_sK_2)^{-1}M_s^{-1}\\
+        ρ^2[(I − G_sK_2)^{-1}G_sK_1 − M_o] & ρ(I − G_sK_2)^{-1}M_s^{-1}\end{bmatrix}.
+
+    ``[M_s⁻¹ G_s]`` shares the shaped plant's state as in :func:`lmirobust.ncf.ncf_plant`.
+    """
+    from ..ncf import normalized_lcf
+    from ..systems import GeneralizedPlant
+
+    A, B, C, D = (np.asarray(X, dtype=float) for X in (Gs.A, Gs.B, Gs.C, Gs.D))
+    Ar, Br, Cr, Dr = (np.asarray(X, dtype=float) for X in (Mo.A, Mo.B, Mo.C, Mo.D))
+    n, m, p, nr = A.shape[0], B.shape[1], C.shape[0], Ar.shape[0]
+    _, _, _, _, H, Z2 = normalized_lcf(Gs)
+    Zi = np.linalg.inv(Z2)
+    Z = np.zeros
+    Ip, Im = np.eye(p), np.eye(m)
+    AP = np.block([[A, Z((n, nr))], [Z((nr, n)), Ar]])
+    B1 = np.block([[Z((n, p)), -H @ Zi], [Br, Z((nr, p))]])
+    B2 = np.vstack([B, Z((nr, m))])
+    C1 = np.block([[Z((m, n)), Z((m, nr))], [C, Z((p, nr))], [rho * C, -rho**2 * Cr]])
+    D11 = np.block([[Z((m, p)), Z((m, p))], [Z((p, p)), Zi], [-rho**2 * Dr, rho * Zi]])
+    D12 = np.vstack([Im, D, rho * D])
+    C2 = np.block([[Z((p, n)), Z((p, nr))], [C, Z((p, nr))]])
+    D21 = np.block([[rho * Ip, Z((p, p))], [Z((p, p)), Zi]])
+    D22 = np.vstack([Z((p, m)), D])
+    return GeneralizedPlant.from_blocks(AP, B1, B2, C1, C2, D11, D12, D21, D22, Gs.dt)
+
+
+def lsdp_2dof(G, W1, Mo, rho: float = 1.0, method: str = "lmi", gamma: float | None = None, *, W2=None,
+              check=True, strict: bool = True, solver: str | None = None) -> LoopShapingResult:
+    """2-DOF loop-shaping model-following design (thesis §3.4, Theorem 3.4.1).
+
+    Parameters
+    ----------
+    G : system
+        Square discrete plant.
+    W1 : system or constant
+        Precompensator (integrators allowed); ``W2`` (keyword) the postcompensator.
+    Mo : system
+        Reference model to follow (continuous models are discretised by the bilinear map), ``p x p``.
+    rho : float
+        Weight on model following against robust stability (``ρ`` of 3.87).
+    method : {"lmi", "riccati"}
+    gamma : float, optional
+        ``None``: the optimal γ; a number: the controller at that level.
+
+    Returns
+    -------
+    TwoDofResult
+        ``controller``: the implementable 2-DOF controller ``[r; y] → u = W1 [K₁ρS, K₂W2]``
+        (one copy of ``W1``, inside the loop; positive feedback from ``y``); ``kinf = [K₁ K₂]`` of
+        the shaped plant; ``prefilter = K₁ρS`` (it feeds ``W1`` together with the feedback path;
+        ``S`` gives ``r → y`` the steady-state gain of ``Mo``); ``feedback = W1 K₂ W2`` (the loop
+        to analyse); ``gamma``, ``gamma_opt``, ``model_error`` (≤ γ/ρ²).
+
+    Raises
+    ------
+    InfeasibleError
+        ``gamma`` at or below the optimum; the existence condition 1(i) of Theorem 3.4.1 - γ above
+        the Parrott bound of ``D11`` in (3.88), ``max(σ̄(U⊥ᵀD11), σ̄(D11 V⊥))`` - is checked first.
+    """
+    from ..exceptions import InfeasibleError
+    from ..riccati.hinf import parrott_lower_bound
+    from ..synthesis import hinf_syn
+
+    Gs0 = checks.discrete_system(G, "G")
+    p = Gs0.noutputs
+    if Gs0.ninputs != p:
+        raise AssumptionError(f"the 2-DOF loop-shaping procedure needs a square plant, got {p}x{Gs0.ninputs}")
+    rho = checks.positive_float(rho, "rho")
+    W1d, W2d = _weight(W1, p, Gs0.dt, "W1"), _weight(W2, p, Gs0.dt, "W2")
+    Mod = discretize_weight(Mo, Gs0.dt, name="Mo")
+    if Mod.ninputs != p or Mod.noutputs != p:
+        raise AssumptionError(f"the reference model Mo must be {p}x{p}")
+    shaped = control.ss(W2d * Gs0 * W1d)
+    plant = lsdp_2dof_plant(shaped, Mod, rho)
+    bound = parrott_lower_bound(plant)
+    if gamma is not None and gamma <= bound:
+        raise InfeasibleError(f"γ = {gamma:.8g} violates condition 1(i) of Theorem 3.4.1: γ must exceed "
+                              f"{bound:.8g} (the Parrott bound of D11 in 3.88)", gamma=gamma, status="1(i)")
+    res = hinf_syn(plant, plant.ny, plant.nu, method=method, gamma=gamma, check=check, strict=strict, solver=solver)
+    K = res.controller
+    K1 = control.StateSpace(K.A, K.B[:, :p], K.C, K.D[:, :p], K.dt)
+    K2 = control.StateSpace(K.A, K.B[:, p:], K.C, K.D[:, p:], K.dt)
+    feedback = control.ss(W1d * K2 * W2d)
+    # y = (I − G·feedback)⁻¹ G W1 K1 (ρ r): the loop of G·W1 with K2·W2, input where K1 enters, so that an
+    # integrator in W1 stays inside the loop.
+    inner = feedback_loop(control.ss(Gs0 * W1d), control.ss(K2 * W2d), sign=1)
+    Try = control.ss(inner.GS * K1) * rho
+    steady = np.atleast_2d(Try(1.0)).real
+    scale = np.linalg.solve(steady, np.atleast_2d(Mod(1.0)).real) if inner.stable else np.eye(p)
+    prefilter = control.ss(K1 * (rho * scale))
+    from ..riccati.norms import hinf_norm_pencil
+    model_error = hinf_norm_pencil(control.ss(Try) - control.ss(Mod)).value if inner.stable else np.inf
+    # The implementable controller [r; y] → u = W1 [prefilter, K2 W2]: one copy of W1, inside the loop.
+    two_dof = control.ss(W1d * control.ss(np.asarray(K.A), np.hstack([K.B[:, :p] @ (rho * scale), K.B[:, p:]]),
+                                          np.asarray(K.C), np.hstack([K.D[:, :p] @ (rho * scale), K.D[:, p:]]),
+                                          K.dt) * _block_diag_ss(np.eye(p), W2d))
+    certificates = {**res.certificates, "parrott_bound": bound, "plant": plant}
+    return TwoDofResult(two_dof, res.closed_loop, res.gamma, method, certificates, res.solver, res.verification,
+                        "hinf", res.gamma_opt, res.history, 1.0 / res.gamma, 0.0, shaped, K, scale, prefilter,
+                        feedback, model_error)
+
+
+def _block_diag_ss(D, W):
+    """``diag(D, W)`` for a static ``D`` and a system ``W`` (same sample time)."""
+    W = control.ss(W)
+    n, p = W.nstates, D.shape[0]
+    return control.StateSpace(W.A, np.hstack([np.zeros((n, p)), W.B]),
+                              np.vstack([np.zeros((p, n)), W.C]),
+                              np.block([[D, np.zeros((p, W.ninputs))], [np.zeros((W.noutputs, p)), W.D]]), W.dt)
+
+
+lsdp_2dof.closed_form_method = "riccati"
