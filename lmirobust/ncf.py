@@ -127,7 +127,7 @@ def ncf(G) -> CoprimeFactors:
     True
     """
     ss = checks.discrete_system(G, "G")
-    N, M, _, P, H, Z2 = normalized_lcf(ss)
+    N, M, NM, P, H, Z2 = normalized_lcf(ss)
     A, B, C, D = _matrices(ss)
     m = B.shape[1]
     sol = solve_dare(A, B, C.T @ C, np.eye(m) + D.T @ D, C.T @ D)
@@ -139,7 +139,7 @@ def ncf(G) -> CoprimeFactors:
     AF = A + B @ F
     Nr = control.StateSpace(AF, B @ Z1, C + D @ F, D @ Z1, ss.dt)
     Mr = control.StateSpace(AF, B @ Z1, F, Z1, ss.dt)
-    return CoprimeFactors(N, M, Nr, Mr, P, sol.X, H, Z2, {"F": F, "Z1": Z1})
+    return CoprimeFactors(N, M, Nr, Mr, P, sol.X, H, Z2, {"F": F, "Z1": Z1, "NM": NM})
 
 
 def ncf_gamma_closed_form(G) -> tuple[float, dict]:
@@ -149,25 +149,28 @@ def ncf_gamma_closed_form(G) -> tuple[float, dict]:
 
     lam = float(np.max(np.real(np.linalg.eigvals(factors.P @ factors.Q)))) if factors.P.size else 0.0
     gamma = float(np.sqrt(1.0 + max(lam, 0.0)))
-    NM = control.StateSpace(factors.N.A, np.hstack([factors.N.B, factors.M.B]), factors.N.C,
-                            np.hstack([factors.N.D, factors.M.D]), factors.N.dt)
+    NM = factors.extras["NM"]
     hankel = float(hankel_singular_values(NM)[0]) if NM.nstates else 0.0
     gamma_hankel = float(1.0 / np.sqrt(max(1.0 - hankel**2, 1e-300)))
     return gamma, {"P": factors.P, "Q": factors.Q, "lambda_max_PQ": lam, "hankel_norm_NM": hankel,
-                   "gamma_from_hankel": gamma_hankel}
+                   "gamma_from_hankel": gamma_hankel, "factors": factors}
 
 
-def ncf_plant(G):
+def ncf_plant(G, factors: CoprimeFactors | None = None):
     """The 4-block generalized plant of the NCF problem: ``[w; u] → [u; y; y]``, ``y = M⁻¹w + Gu``.
 
-    Closing ``u = K y`` gives ``[K; I](I − GK)⁻¹M⁻¹`` (positive feedback).
+    Closing ``u = K y`` gives ``[K; I](I − GK)⁻¹M⁻¹`` (positive feedback).  Pass the
+    ``factors`` of ``G`` when they are at hand, so the filter DARE is not solved again.
     """
     from .systems import GeneralizedPlant
 
     ss = checks.discrete_system(G, "G")
     A, B, C, D = _matrices(ss)
     p, m, n = C.shape[0], B.shape[1], A.shape[0]
-    _, _, _, _, H, Z2 = normalized_lcf(ss)
+    if factors is None:
+        _, _, _, _, H, Z2 = normalized_lcf(ss)
+    else:
+        H, Z2 = factors.H, factors.Z2
     Z2i = np.linalg.inv(Z2)
     return GeneralizedPlant.from_blocks(A, -H @ Z2i, B, np.vstack([np.zeros((m, n)), C]), C,
                                         np.vstack([np.zeros((m, p)), Z2i]), np.vstack([np.eye(m), D]), Z2i, D,

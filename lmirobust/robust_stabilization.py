@@ -13,7 +13,7 @@ from .results import NormResult
 from .riccati.norms import hinf_norm_pencil
 from .systems import lft, spectral_radius
 
-__all__ = ["ncf_gamma_opt", "ncf_margin"]
+__all__ = ["ncf_gamma_opt", "ncf_margin", "margin_on_plant"]
 
 
 def ncf_gamma_opt(G, method: str = "lmi", *, solver: str | None = None) -> NormResult:
@@ -65,7 +65,11 @@ def ncf_margin(G, K) -> float:
 
     Returns 0 when ``K`` does not stabilize ``G`` (the margin is then zero by definition).
     """
-    plant = ncf_plant(G)
+    return margin_on_plant(ncf_plant(G), K)
+
+
+def margin_on_plant(plant, K) -> float:
+    """``b(G, K)`` from the NCF plant of ``G`` already built (:func:`lmirobust.ncf.ncf_plant`)."""
     closed = lft(plant, K)
     if spectral_radius(closed.A) >= 1.0:
         return 0.0

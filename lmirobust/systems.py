@@ -321,7 +321,7 @@ def feedback_loop(G, K, sign: int = -1) -> LoopMaps:
     Dp = np.block([[Ip, D, sign * D], [zmp, zmm, Im], [zmp, Im, sign * Im], [Ip, D, sign * D]])
     plant = control.StateSpace(A, Bp, Cp, Dp, Gs.dt)
     closed = lft(plant, Ks, nmeas=p, ncon=m)
-    sub = _channels(closed, p, m)
+    sub = _channels(closed)
     S = sub(slice(0, p), slice(0, p))
     T = control.StateSpace(S.A, S.B, sign * S.C, sign * (S.D - Ip), S.dt)
     rho = spectral_radius(closed.A)
@@ -330,7 +330,7 @@ def feedback_loop(G, K, sign: int = -1) -> LoopMaps:
                     stable=rho < 1)
 
 
-def _channels(sys, p: int, m: int):
+def _channels(sys):
     def pick(rows: slice, cols: slice) -> control.StateSpace:
         return control.StateSpace(sys.A, sys.B[:, cols], sys.C[rows, :], sys.D[rows, cols], sys.dt)
     return pick

@@ -22,7 +22,7 @@ from .. import _validation as checks
 from ..exceptions import AssumptionError, InvalidOptionError
 from ..ncf import ncf_gamma_closed_form, ncf_plant
 from ..results import LoopShapingResult, TwoDofResult
-from ..robust_stabilization import ncf_margin
+from ..robust_stabilization import margin_on_plant
 from ..systems import discretize_weight, feedback_loop
 
 __all__ = ["ncfsyn", "lsdp_2dof", "lsdp_2dof_plant"]
@@ -82,9 +82,9 @@ def ncfsyn(G, W1=None, W2=None, method: str = "lmi", factor: float = 1.1, *, che
     p = Gs.noutputs
     W1d, W2d = _weight(W1, p, Gs.dt, "W1"), _weight(W2, p, Gs.dt, "W2")
     shaped = control.ss(W2d * Gs * W1d)
-    gamma_opt, _ = ncf_gamma_closed_form(shaped)
+    gamma_opt, closed_form = ncf_gamma_closed_form(shaped)
     gamma = factor * gamma_opt
-    plant = ncf_plant(shaped)
+    plant = ncf_plant(shaped, closed_form["factors"])
     res = hinf_syn(plant, plant.ny, plant.nu, method=method, gamma=gamma, check=check, strict=strict, solver=solver)
     kinf = res.controller
     K = control.ss(W1d * kinf * W2d)
@@ -93,7 +93,7 @@ def ncfsyn(G, W1=None, W2=None, method: str = "lmi", factor: float = 1.1, *, che
     loop = feedback_loop(control.ss(Gs * W1d), control.ss(kinf * W2d), sign=1)
     reference_gain = np.linalg.inv(np.atleast_2d(loop.GS(1.0)).real) if loop.stable else None
     return LoopShapingResult(K, res.closed_loop, gamma, method, res.certificates, res.solver, res.verification,
-                             "hinf", gamma_opt, (), 1.0 / gamma, ncf_margin(shaped, kinf), shaped, kinf,
+                             "hinf", gamma_opt, (), 1.0 / gamma, margin_on_plant(plant, kinf), shaped, kinf,
                              reference_gain)
 
 
