@@ -15,6 +15,7 @@ from .exceptions import (
     InputTypeError,
     InvalidOptionError,
     IterationLimitError,
+    UnsupportedError,
     LmiRobustError,
     LmiRobustWarning,
     SolverError,
@@ -22,11 +23,13 @@ from .exceptions import (
     VerificationError,
     VerificationWarning,
 )
+from .mu import mu_lower_bound, mu_sweep, mu_upper_bound, robust_performance, robust_stability
 from .ncf import CoprimeFactors, ncf
 from .robust_stabilization import ncf_gamma_opt, ncf_margin
 from .reduction import balred, hankel_singular_values, ncf_reduce
-from .results import (CrossCheck, LoopMaps, LoopShapingResult, NormResult, ReductionResult, SolverInfo,
-                      SynthesisResult, TwoDofResult, VerificationReport)
+from .results import (CrossCheck, LoopMaps, LoopShapingResult, MuResult, MusynResult, MuSweep, NormResult,
+                      ReductionResult, RobustAnalysis, SolverInfo, SynthesisResult, TwoDofResult,
+                      VerificationReport)
 from .synthesis import h2_state_feedback, h2_syn, hinf_state_feedback, hinf_syn, lqg
 from .systems import GeneralizedPlant, as_discrete, c2d, discretize_weight, feedback_loop, lft, spectral_radius
 from .verify import crosscheck, verify
@@ -44,6 +47,9 @@ __all__ = [
     # coprime factors and robust stabilization
     "ncf", "CoprimeFactors", "ncf_gamma_opt", "ncf_margin", "ncfsyn", "LoopShapingResult", "lsdp_2dof",
     "TwoDofResult",
+    # structured singular value
+    "mu_upper_bound", "mu_lower_bound", "mu_sweep", "robust_stability", "robust_performance", "MuResult",
+    "MuSweep", "RobustAnalysis",
     # reduction
     "hankel_singular_values", "balred", "ncf_reduce", "ReductionResult",
     # verification
@@ -53,5 +59,5 @@ __all__ = [
     # errors and warnings
     "LmiRobustError", "DimensionError", "TimebaseError", "AssumptionError", "InputTypeError",
     "InvalidOptionError", "InfeasibleError", "SolverError", "VerificationError", "IterationLimitError",
-    "LmiRobustWarning", "InaccurateSolutionWarning", "VerificationWarning",
+    "UnsupportedError", "LmiRobustWarning", "InaccurateSolutionWarning", "VerificationWarning",
 ]

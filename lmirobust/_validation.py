@@ -16,6 +16,7 @@ from .exceptions import AssumptionError, DimensionError, InputTypeError, Invalid
 
 __all__ = [
     "real_matrix",
+    "complex_matrix",
     "as_statespace",
     "discrete_system",
     "same_timebase",
@@ -68,6 +69,31 @@ def real_matrix(value, name: str, *, shape: tuple | None = None, square: bool = 
                     f"{name} has shape {array.shape}, but {'rows' if axis == 0 else 'columns'} "
                     f"must be {want} to fit the other matrices"
                 )
+    return array
+
+
+def complex_matrix(value, name: str) -> np.ndarray:
+    """Return ``value`` as a finite complex 2-D array (scalars and vectors promoted), or raise.
+
+    Raises
+    ------
+    InputTypeError
+        Non-numeric entries.
+    DimensionError
+        More than two dimensions or an empty matrix.
+    AssumptionError
+        NaN or Inf entries.
+    """
+    array = np.asarray(value)
+    if array.dtype == object or not (np.issubdtype(array.dtype, np.number) or array.dtype == bool):
+        raise InputTypeError(f"{name} must be a numeric array, got {type(value).__name__}")
+    array = np.atleast_2d(np.asarray(array, dtype=complex))
+    if array.ndim != 2:
+        raise DimensionError(f"{name} must be a 2-D matrix, got an array of shape {array.shape}")
+    if array.size == 0:
+        raise DimensionError(f"{name} is empty (shape {array.shape}): give at least a 1x1 matrix")
+    if not np.all(np.isfinite(array)):
+        raise AssumptionError(f"{name} has NaN or Inf entries: every matrix entry must be finite")
     return array
 
 

@@ -19,6 +19,7 @@ __all__ = [
     "SolverError",
     "VerificationError",
     "IterationLimitError",
+    "UnsupportedError",
     "LmiRobustWarning",
     "InaccurateSolutionWarning",
     "VerificationWarning",
@@ -89,6 +90,10 @@ class VerificationError(LmiRobustError, RuntimeError):
 
 class IterationLimitError(LmiRobustError, RuntimeError):
     """An iteration reached its bound before meeting its tolerance."""
+
+
+class UnsupportedError(LmiRobustError, NotImplementedError):
+    """A well-formed request that this version does not handle yet (the message says what to do)."""
 
 
 class LmiRobustWarning(UserWarning):

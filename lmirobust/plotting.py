@@ -7,7 +7,7 @@ import numpy as np
 from . import _validation as V
 from ._frequency import frequency_response
 
-__all__ = ["singular_values", "sigma_plot"]
+__all__ = ["singular_values", "sigma_plot", "mu_plot"]
 
 
 def singular_values(sys, omega) -> np.ndarray:
@@ -62,4 +62,34 @@ def sigma_plot(sys, norm=None, omega=None, ax=None, title: str | None = None):
     if title:
         ax.set_title(title)
     fig.tight_layout()
+    return fig
+
+
+def mu_plot(sweep, ax=None, title: str | None = None):
+    """μ upper and lower bounds of a :class:`~lmirobust.results.MuSweep` against frequency, peak marked.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    if ax is None:
+        import matplotlib.pyplot as plt
+        fig, ax = plt.subplots(figsize=(6.4, 4.0))
+    else:
+        fig = ax.figure
+    omega = np.asarray(sweep.omega)
+    keep = omega > 0
+    ax.semilogx(omega[keep], np.asarray(sweep.upper)[keep], color="tab:blue", lw=1.4, label="μ upper bound")
+    if np.any(np.isfinite(sweep.lower)):
+        ax.semilogx(omega[keep], np.asarray(sweep.lower)[keep], color="tab:orange", lw=1.0, ls="--",
+                    label="μ lower bound")
+    if sweep.peak_frequency > 0:
+        ax.plot([sweep.peak_frequency], [sweep.peak_upper], "o", color="tab:red",
+                label=f"peak {sweep.peak_upper:.4g} at {sweep.peak_frequency:.3g} rad/s")
+    ax.set_xlabel("frequency (rad/s)")
+    ax.set_ylabel("μ")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(loc="best")
+    if title:
+        ax.set_title(title)
     return fig

@@ -22,6 +22,10 @@ __all__ = [
     "ReductionResult",
     "LoopShapingResult",
     "TwoDofResult",
+    "MuResult",
+    "MuSweep",
+    "MusynResult",
+    "RobustAnalysis",
 ]
 
 
@@ -380,3 +384,160 @@ class TwoDofResult(LoopShapingResult):
     prefilter: Any = None
     feedback: Any = None
     model_error: float = 0.0
+
+
+@dataclass(frozen=True, repr=False)
+class MuResult(_ReprMixin):
+    """A bound on the structured singular value μ(M).
+
+    Attributes
+    ----------
+    value : float
+        The bound.
+    D : ndarray or None
+        Upper bound: the left scaling D_L (Σc×Σc) with σ̄(D_L M D_R⁻¹) = ``scaled_norm``; for a
+        structure of square blocks D_L = D_R = D and the bound is σ̄(D M D⁻¹).
+        ``None`` for a lower bound.
+    bound : str
+        ``"upper"`` or ``"lower"``.
+    method : str
+        ``"lmi"``, ``"fast"`` (Osborne + BFGS), ``"exact"`` (one full block: σ̄(M); one repeated
+        scalar block: ρ(M)) or ``"power"`` (lower bound).
+    D_right : ndarray or None
+        The right scaling D_R (Σr×Σr).
+    scaled_norm : float or None
+        σ̄(D_L M D_R⁻¹) recomputed at the returned scaling.
+    delta : ndarray or None
+        Lower bound: a structured Δ* with σ̄(Δ*) = 1/value and det(I − MΔ*) = 0.
+    residual : float or None
+        Lower bound: σ_min(I − MΔ*), which should be at round-off level.
+    blocks : ndarray
+        The block structure (mussv convention).
+    crosscheck : CrossCheck or None
+        Upper bound with ``check=True``: the LMI and fast values and their gap.
+    certificate : dict
+        LMI route: the per-block ``X`` = DᵢᴴDᵢ of the preconditioned matrix D0_L M D0_R⁻¹/‖·‖ with
+        the Osborne scalings ``D0``, the Dinkelbach ``iterations`` and certified relative ``gap``; fast
+        route: ``params``; power iteration: ``iterations``, ``converged``.
+    solver : SolverInfo or None
+    """
+
+    value: float
+    D: Any
+    bound: str
+    method: str
+    D_right: Any = None
+    scaled_norm: float | None = None
+    delta: Any = None
+    residual: float | None = None
+    blocks: Any = None
+    crosscheck: CrossCheck | None = None
+    certificate: dict = field(default_factory=dict)
+    solver: SolverInfo | None = None
+
+    def summary(self) -> str:
+        return f"μ {self.bound} bound = {self.value:.10g} (method: {self.method})"
+
+
+@dataclass(frozen=True, repr=False)
+class MuSweep(_ReprMixin):
+    """μ bounds of a discrete system over a frequency grid.
+
+    Attributes
+    ----------
+    omega : ndarray
+        Frequencies in rad/s (θ = ω·dt).
+    upper, lower : ndarray
+        The bounds at each frequency (``lower`` is NaN where it was not asked for).
+    D : list of ndarray
+        The left scaling D_L(ω) at each frequency (the right one is in ``D_right``).
+    D_right : list of ndarray
+    blocks : ndarray
+    method : str
+        Route of the upper bound.
+    peak_upper, peak_frequency : float
+        max over the grid of ``upper`` and where it is attained.
+    peak_lower : float
+        max over the grid of ``lower``.
+    peak_check : MuResult or None
+        The LMI upper bound at the peak (when the sweep ran the fast route with ``check=True``),
+        whose ``crosscheck`` compares the two routes there.
+    """
+
+    omega: Any
+    upper: Any
+    lower: Any
+    D: Any
+    D_right: Any = None
+    blocks: Any = None
+    method: str = "fast"
+    peak_upper: float = float("nan")
+    peak_frequency: float = float("nan")
+    peak_lower: float = float("nan")
+    peak_check: MuResult | None = None
+
+    def summary(self) -> str:
+        return (f"μ sweep over {len(self.omega)} frequencies: peak upper bound {self.peak_upper:.6g} at "
+                f"{self.peak_frequency:.6g} rad/s, peak lower bound {self.peak_lower:.6g}")
+
+    def plot(self, ax=None):
+        """Plot both bounds against frequency with the peak marked (see :func:`lmirobust.plotting.mu_plot`)."""
+        from .plotting import mu_plot
+
+        return mu_plot(self, ax=ax)
+
+
+@dataclass(frozen=True, repr=False)
+class RobustAnalysis(_ReprMixin):
+    """Robust stability / robust performance of an N–Δ loop (thesis 2.95).
+
+    Attributes
+    ----------
+    robust_stability : MuSweep
+        μ of N11 (the map the uncertainty sees).
+    robust_performance : MuSweep or None
+        μ of N over diag(Δ, Δ_P) with the full performance block Δ_P.
+    nominal_performance : ndarray or None
+        σ̄(N22(e^{jωT})) on the same grid.
+    stability_margin : float
+        1 / peak μ of N11: the loop is stable for every structured ‖Δ‖∞ < this.
+    performance_level : float or None
+        Peak μ of the augmented problem: robust performance holds (at level 1) when it is < 1.
+    """
+
+    robust_stability: MuSweep
+    robust_performance: MuSweep | None
+    nominal_performance: Any
+    stability_margin: float
+    performance_level: float | None
+
+    def summary(self) -> str:
+        lines = [f"robust stability: peak μ {self.robust_stability.peak_upper:.6g}, "
+                 f"margin {self.stability_margin:.6g}"]
+        if self.robust_performance is not None:
+            lines.append(f"robust performance: peak μ {self.performance_level:.6g} "
+                         f"({'met' if self.performance_level < 1 else 'not met'} at level 1); nominal "
+                         f"performance peak {np.max(self.nominal_performance):.6g}")
+        return "\n".join(lines)
+
+
+@dataclass(frozen=True, repr=False)
+class MusynResult(SynthesisResult):
+    """A D-K iteration result (``gamma`` bounds the H∞ norm of the D-scaled closed loop).
+
+    Attributes
+    ----------
+    mu_peak : float
+        Peak over the grid of the μ upper bound of the final closed loop (≤ ``gamma``).
+    mu_sweep : MuSweep
+        μ bounds of the final closed loop.
+    scalings : tuple of control.StateSpace
+        The fitted stable, minimum-phase dᵢ(z), one per block (the last is 1).
+    stop_reason : str
+        Why the iteration stopped.
+    """
+
+    mu_peak: float = float("nan")
+    mu_sweep: MuSweep | None = None
+    scalings: tuple = ()
+    stop_reason: str = ""

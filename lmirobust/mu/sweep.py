@@ -1,0 +1,193 @@
+"""μ bounds of a discrete system over frequency; robust stability and robust performance (thesis 2.95).
+
+Frequencies are in rad/s like python-control: M(e^{jωT}) with ω ∈ [0, π/T].
+The fast upper bound is warm-started from the previous frequency's scaling (the
+optimal D varies smoothly with ω away from peaks); the LMI route reuses one
+compiled cvxpy problem for the whole grid. With ``executor=`` the grid is cut
+into contiguous chunks (one per worker, so warm starts still chain inside a
+chunk) and each chunk is submitted with ``executor.submit``; any
+``concurrent.futures.Executor`` works (threads, processes, a Dask client's
+``get_executor()``). The functions submitted are module-level, so they pickle.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .._frequency import frequency_response, not_stable
+from .._validation import choice, discrete_system, sample_time
+from ..exceptions import AssumptionError, DimensionError, InvalidOptionError
+from ..results import MuSweep, RobustAnalysis
+from .blocks import as_structure
+from .bounds import lower_from_scaling, mu_upper_bound
+
+__all__ = ["mu_sweep", "frequency_grid", "robust_stability", "robust_performance"]
+
+
+def frequency_grid(sys, n: int = 200) -> np.ndarray:
+    """A log grid from 10⁻⁴·π/T to π/T (rad/s), with the pole angles of ``sys`` added."""
+    sys = discrete_system(sys, "sys")
+    dt = sample_time(sys)
+    nyquist = np.pi / dt
+    poles = np.abs(np.angle(np.linalg.eigvals(sys.A))) / dt if sys.nstates else np.zeros(0)
+    grid = np.concatenate([[0.0], np.logspace(-4, 0, n) * nyquist, poles[poles > 0]])
+    return np.unique(np.clip(grid, 0.0, nyquist))
+
+
+def mu_sweep(sys, blocks, omega=None, *, method: str = "fast", lower: bool = True, check: bool = True,
+             executor=None, progress: bool = False) -> MuSweep:
+    """μ upper (and lower) bounds of ``sys(e^{jωT})`` over the grid ``omega``.
+
+    Parameters
+    ----------
+    sys : discrete system, (Σc outputs) × (Σr inputs)
+        Must be stable (μ of an unstable M says nothing about robust stability).
+    blocks : array_like
+        Block structure, ``mussv`` convention (see :func:`mu_upper_bound`).
+    omega : array_like, optional
+        Frequencies in rad/s within [0, π/T]; default :func:`frequency_grid`.
+    method : {"fast", "lmi"}
+        Route of the upper bound at every frequency.
+    lower : bool
+        Also compute the power-iteration lower bound.
+    check : bool
+        Re-solve the peak frequency by the other route and keep it in ``peak_check``.
+    executor : concurrent.futures.Executor, optional
+        Spread the frequencies over its workers.
+    progress : bool
+        tqdm progress bar (serial sweeps).
+
+    Returns
+    -------
+    MuSweep
+
+    Raises
+    ------
+    TimebaseError, DimensionError, AssumptionError, InvalidOptionError
+        Continuous-time or wrongly shaped ``sys``, an unstable ``sys``, frequencies
+        outside [0, π/T].
+    """
+    sys = discrete_system(sys, "sys")
+    structure = as_structure(blocks)
+    if (sys.noutputs, sys.ninputs) != (structure.m_rows, structure.m_cols):
+        raise DimensionError(f"sys is {sys.noutputs}x{sys.ninputs} but the block structure "
+                             f"{structure.as_array().tolist()} needs {structure.m_rows}x{structure.m_cols} "
+                             "(outputs = sum of block columns, inputs = sum of block rows)")
+    choice(method, "method", ("fast", "lmi"))
+    if sys.nstates and not_stable(sys.A):
+        radius = float(np.max(np.abs(np.linalg.eigvals(sys.A))))
+        raise AssumptionError(f"sys has a pole at |z| = {radius:.6g} >= 1: μ analysis needs a stable M "
+                              "(close the nominal loop with a stabilising controller first)")
+    omega = _checked_grid(sys, omega)
+    dt = sample_time(sys)
+    thetas = omega * dt
+    blocks_array = structure.as_array()
+    A, B, C, D = (np.asarray(m, dtype=float) for m in (sys.A, sys.B, sys.C, sys.D))
+    if executor is None:
+        rows = _sweep_chunk(A, B, C, D, thetas, blocks_array, method, lower, progress)
+    else:
+        chunks = [c for c in np.array_split(thetas, max(1, getattr(executor, "_max_workers", 2))) if len(c)]
+        futures = [executor.submit(_sweep_chunk, A, B, C, D, c, blocks_array, method, lower, False)
+                   for c in chunks]
+        rows = [row for f in futures for row in f.result()]
+    upper = np.array([r[0] for r in rows])
+    low = np.array([r[1] for r in rows])
+    k = int(np.argmax(upper))
+    peak_check = None
+    if check:
+        other = "lmi" if method == "fast" else "fast"
+        peak_check = mu_upper_bound(frequency_response(A, B, C, D, thetas[k]), structure, method=other, check=True)
+    return MuSweep(omega=omega, upper=upper, lower=low, D=[r[2] for r in rows], D_right=[r[3] for r in rows],
+                   blocks=blocks_array, method=method, peak_upper=float(upper[k]), peak_frequency=float(omega[k]),
+                   peak_lower=float(np.nanmax(low)) if lower else float("nan"), peak_check=peak_check)
+
+
+def _sweep_chunk(A, B, C, D, thetas, blocks_array, method, lower, progress):
+    """Bounds at each θ of one contiguous chunk, warm-starting the fast route along it."""
+    structure = as_structure(blocks_array)
+    rows, start = [], None
+    iterator = thetas
+    if progress:
+        from tqdm.auto import tqdm
+
+        iterator = tqdm(thetas, desc="μ sweep", unit="freq")
+    for theta in iterator:
+        M = frequency_response(A, B, C, D, theta)
+        up = mu_upper_bound(M, structure, method=method, check=False, start=start)
+        if up.method == "fast":
+            start = up.certificate["params"]
+        lo = np.nan
+        if lower:
+            lo = lower_from_scaling(M, structure, up.D, up.D_right, n_random=0, max_iter=100).value
+            if up.value < lo <= up.value * (1 + 1e-12):
+                lo = up.value  # equal bounds that differ by round-off only
+        rows.append((up.value, lo, up.D, up.D_right))
+    return rows
+
+
+def _checked_grid(sys, omega) -> np.ndarray:
+    if omega is None:
+        return frequency_grid(sys)
+    omega = np.atleast_1d(np.asarray(omega, dtype=float))
+    nyquist = np.pi / sample_time(sys)
+    if omega.ndim != 1 or omega.size == 0 or not np.all(np.isfinite(omega)):
+        raise InvalidOptionError("omega must be a non-empty 1-D array of finite frequencies in rad/s")
+    if np.any(omega < 0) or np.any(omega > nyquist * (1 + 1e-12)):
+        raise InvalidOptionError(f"omega must lie in [0, π/T] = [0, {nyquist:.6g}] rad/s for a discrete system "
+                                 "(frequencies above Nyquist alias onto this interval)")
+    return omega
+
+
+def robust_stability(M, blocks, omega=None, **kwargs) -> RobustAnalysis:
+    """Robust stability of the loop M–Δ: stable for every structured ‖Δ‖∞ < 1/peak μ.
+
+    ``M`` is the (stable) map that the uncertainty sees (N11 of the N–Δ form).
+    Returns a :class:`RobustAnalysis` whose ``robust_stability`` sweep has the bounds and
+    whose ``stability_margin`` = 1/peak upper bound (guaranteed; 1/peak lower bound is
+    the largest size that is certainly not tolerated).
+    """
+    sweep = mu_sweep(M, blocks, omega, **kwargs)
+    return RobustAnalysis(robust_stability=sweep, robust_performance=None, nominal_performance=None,
+                          stability_margin=_inverse(sweep.peak_upper), performance_level=None)
+
+
+def robust_performance(N, blocks, nperf_in: int, nperf_out: int, omega=None, **kwargs) -> RobustAnalysis:
+    """Robust performance of N (thesis 2.95): μ over the structure augmented by a full performance block.
+
+    Parameters
+    ----------
+    N : stable discrete system
+        Inputs [w_Δ; w_perf], outputs [z_Δ; z_perf] (performance channels last).
+    blocks : array_like
+        Structure of the uncertainty alone (it sees N11).
+    nperf_in, nperf_out : int
+        Sizes of w_perf and z_perf; the fictitious performance block Δ_P is
+        nperf_in × nperf_out (it maps z_perf back to w_perf).
+
+    Returns
+    -------
+    RobustAnalysis
+        ``robust_stability`` (μ of N11), ``robust_performance`` (μ of N with Δ̂ = diag(Δ, Δ_P)),
+        ``nominal_performance`` (σ̄ of N22 at each frequency), ``performance_level`` = peak μ of
+        the augmented problem: the performance ‖F_u(N, Δ)‖∞ < β holds for every ‖Δ‖∞ ≤ 1/β when
+        β > that peak (main loop theorem).
+    """
+    N = discrete_system(N, "N")
+    structure = as_structure(blocks)
+    if N.ninputs != structure.m_cols + nperf_in or N.noutputs != structure.m_rows + nperf_out:
+        raise DimensionError(f"N is {N.noutputs}x{N.ninputs}, but the uncertainty needs {structure.m_rows}x"
+                             f"{structure.m_cols} and the performance channels {nperf_out}x{nperf_in}")
+    augmented = np.vstack([structure.as_array(), [[nperf_in, nperf_out]]])
+    n11 = N[: structure.m_rows, : structure.m_cols]
+    n22 = N[structure.m_rows:, structure.m_cols:]
+    rs = mu_sweep(n11, structure, omega, **kwargs)
+    rp = mu_sweep(N, augmented, rs.omega, **kwargs)
+    dt = sample_time(N)
+    A, B, C, D = (np.asarray(m, dtype=float) for m in (n22.A, n22.B, n22.C, n22.D))
+    nominal = np.array([np.linalg.norm(frequency_response(A, B, C, D, w * dt), 2) for w in rs.omega])
+    return RobustAnalysis(robust_stability=rs, robust_performance=rp, nominal_performance=nominal,
+                          stability_margin=_inverse(rs.peak_upper), performance_level=rp.peak_upper)
+
+
+def _inverse(value: float) -> float:
+    return float("inf") if value == 0 else 1.0 / value

@@ -1,0 +1,118 @@
+"""The non-LMI route of the μ upper bound: Osborne balancing, then quasi-Newton on log-scalings.
+
+μ has no Riccati formula; this module is the non-SDP half of the lmi/ ↔ riccati/ mirror.
+Any commuting scaling D gives a valid bound μ(M) ≤ σ̄(D_L M D_R⁻¹), so this route
+can only be conservative, never wrong; :mod:`lmirobust.lmi.mu` gives the optimum
+and checks it.
+
+Method
+------
+1. *Osborne balancing* of the matrix of block norms Fᵢⱼ = ‖M[rowsᵢ, colsⱼ]‖_F: the
+   scalars dᵢ are updated to equalise the off-diagonal row and column norms of
+   dᵢFᵢⱼ/dⱼ, which is the classical cheap approximation to the optimal D
+   (Osborne 1960; as used before the LMI in MATLAB's ``mussv``).
+2. *BFGS* (``scipy.optimize.minimize``) on f = log σ̄²(D_L M D_R⁻¹) over the
+   parameters of :meth:`BlockStructure.factors`. With the top singular triplet
+   N v = σ u of N = D_L M D_R⁻¹, put x = D_R⁻¹v and y = Mx; then
+   dσ² = yᴴ dX_L y − σ² xᴴ dX_R x (derivative of the generalized eigenvalue of
+   (MᴴX_LM, X_R) with xᴴX_Rx = 1). For a full block with Xᵢ = e^{2tᵢ} this gives
+   ∂σ²/∂tᵢ = 2e^{2tᵢ}(‖yᵢ‖² − σ²‖xᵢ‖²); for a scalar block with Xᵢ = LᵢLᵢᴴ and
+   Gᵢ = yᵢyᵢᴴ − σ²xᵢxᵢᴴ, Hᵢ = GᵢLᵢ, the gradient with respect to the real and
+   imaginary parts of Lᵢ is 2·Re Hᵢ and 2·Im Hᵢ. f is convex in log-d for full blocks
+   but not smooth where σ̄ is multiple; BFGS copes well with such functions in
+   practice (Lewis & Overton 2013), and the LMI route measures what is left.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.optimize
+
+from ..mu.blocks import BlockStructure
+
+__all__ = ["osborne_start", "fast_upper_bound", "scaled_sigma"]
+
+_OSBORNE_SWEEPS = 20
+
+
+def osborne_start(M: np.ndarray, structure: BlockStructure) -> np.ndarray:
+    """Initial scaling parameters from Osborne balancing of the block-norm matrix."""
+    nb = len(structure)
+    F = np.array([[np.linalg.norm(M[rs, cs]) for cs in structure.col_slices] for rs in structure.row_slices])
+    np.fill_diagonal(F, 0.0)
+    log_d = np.zeros(nb)
+    if nb > 1:
+        for _ in range(_OSBORNE_SWEEPS):
+            for k in range(nb):
+                d = np.exp(log_d)
+                row = np.sum((d[k] * F[k, :] / d) ** 2)
+                col = np.sum((d * F[:, k] / d[k]) ** 2)
+                if row > 0 and col > 0:
+                    log_d[k] += 0.25 * np.log(col / row)
+        log_d -= log_d[-1]
+    params, k = np.zeros(structure.n_params), 0
+    for b, t in zip(structure.blocks, log_d):
+        if b.scalar:
+            params[k:k + b.rows] = t
+        else:
+            params[k] = t
+        k += b.n_params
+    return params
+
+
+def scaled_sigma(M: np.ndarray, structure: BlockStructure, params: np.ndarray):
+    """σ̄(D_L M D_R⁻¹), its gradient in ``params``, and (D_L, D_R)."""
+    factors = structure.factors(params)
+    D_left, D_right = structure.scalings(factors)
+    N = D_left @ np.linalg.solve(D_right.T, M.T).T
+    U, s, Vh = np.linalg.svd(N)
+    sigma, v = s[0], Vh[0].conj()
+    x = np.linalg.solve(D_right, v)
+    y = M @ x
+    grad, k = np.zeros(structure.n_params), 0
+    for b, L, rs, cs in zip(structure.blocks, factors, structure.row_slices, structure.col_slices):
+        yi, xi = y[rs], x[cs]
+        if not b.scalar:
+            grad[k] = 2 * L[0, 0].real ** 2 * (np.vdot(yi, yi).real - sigma ** 2 * np.vdot(xi, xi).real)
+            k += 1
+            continue
+        r = b.rows
+        H = (np.outer(yi, yi.conj()) - sigma ** 2 * np.outer(xi, xi.conj())) @ L
+        grad[k:k + r] = 2 * np.real(np.diag(H)) * np.real(np.diag(L))
+        low = np.tril_indices(r, -1)
+        n_low = len(low[0])
+        grad[k + r:k + r + n_low] = 2 * H[low].real
+        grad[k + r + n_low:k + r + 2 * n_low] = 2 * H[low].imag
+        k += b.n_params
+    return sigma, grad, (D_left, D_right)
+
+
+def fast_upper_bound(M: np.ndarray, structure: BlockStructure, start: np.ndarray | None = None,
+                     *, max_iter: int = 200) -> tuple[float, np.ndarray, np.ndarray, np.ndarray, dict]:
+    """Minimise σ̄(D_L M D_R⁻¹) by BFGS from ``start`` (or the Osborne scaling).
+
+    Returns
+    -------
+    value, D_left, D_right, params, info
+        ``value`` = σ̄(D_L M D_R⁻¹) recomputed at the returned scaling (a valid bound
+        whatever the optimiser did); ``info`` has ``iterations`` and ``converged``.
+    """
+    x0 = osborne_start(M, structure) if start is None else np.asarray(start, dtype=float)
+    if structure.n_params == 1 or not np.any(M):
+        sigma, _, (D_left, D_right) = scaled_sigma(M, structure, x0)
+        return sigma, D_left, D_right, x0, {"iterations": 0, "converged": True}
+
+    def objective(params):
+        sigma, grad, _ = scaled_sigma(M, structure, params)
+        if sigma == 0:
+            return -np.inf, np.zeros_like(grad)
+        return 2 * np.log(sigma), grad / sigma ** 2
+
+    best = scipy.optimize.minimize(objective, x0, jac=True, method="BFGS",
+                                   options={"maxiter": max_iter, "gtol": 1e-10})
+    params = best.x if np.all(np.isfinite(best.x)) else x0
+    sigma, _, (D_left, D_right) = scaled_sigma(M, structure, params)
+    sigma0, _, scal0 = scaled_sigma(M, structure, x0)
+    if sigma0 < sigma:
+        sigma, (D_left, D_right), params = sigma0, scal0, x0
+    return sigma, D_left, D_right, params, {"iterations": int(best.nit), "converged": bool(best.success)}
