@@ -6,7 +6,7 @@ verified before it is returned).
 """
 
 from .analysis import h2_norm, hinf_norm
-from .design import lsdp_2dof, mixsyn, mixsyn_plant, ncfsyn, performance_weight
+from .design import lsdp_2dof, mixsyn, mixsyn_plant, musyn, ncfsyn, performance_weight
 from .exceptions import (
     AssumptionError,
     DimensionError,
@@ -43,7 +43,7 @@ __all__ = [
     "hinf_norm", "h2_norm",
     # synthesis
     "hinf_syn", "h2_syn", "hinf_state_feedback", "h2_state_feedback", "lqg", "mixsyn", "mixsyn_plant",
-    "performance_weight",
+    "performance_weight", "musyn", "MusynResult",
     # coprime factors and robust stabilization
     "ncf", "CoprimeFactors", "ncf_gamma_opt", "ncf_margin", "ncfsyn", "LoopShapingResult", "lsdp_2dof",
     "TwoDofResult",

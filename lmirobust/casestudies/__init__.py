@@ -1,5 +1,6 @@
-"""Case-study plants of the thesis (IFAC 1993 benchmark; glass tube and jet engine to come)."""
+"""Case-study plants of the thesis (IFAC 1993 benchmark, the textbook distillation column for μ; glass tube and jet engine to come)."""
 
+from .distillation import MuProblem, distillation_robust_performance
 from .ifac1993 import ifac1993_nominal, ifac1993_nominal_continuous
 
-__all__ = ["ifac1993_nominal", "ifac1993_nominal_continuous"]
+__all__ = ["ifac1993_nominal", "ifac1993_nominal_continuous", "distillation_robust_performance", "MuProblem"]

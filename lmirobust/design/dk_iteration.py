@@ -1,0 +1,199 @@
+"""μ-synthesis by D-K iteration (thesis §2.4.5), with full complex blocks.
+
+One iteration, with N = F_l(P, K) the closed loop w → z and D(z) the current
+fitted scalings (D = I at the start):
+
+1. **μ/D-step.** At each grid frequency, the fast D-scaling bound of the *scaled*
+   closed loop D N D⁻¹ gives a correction D̂(ω). As the thesis prescribes, the
+   scalings are multiplied *before* fitting, d_total(ω) = |d_fit(e^{jωT})|·d̂(ω),
+   and the product is fitted afresh to the original plant, so the scaled plant
+   never accumulates the states of earlier fits. (Since μ is invariant under
+   commuting scalings, d_total is the optimal scaling of N itself, found from a
+   better-conditioned start.)
+2. **Fit.** Each dᵢ(ω), normalised so that the last block's scaling is 1, is fitted
+   by a stable, minimum-phase dᵢ(z) of the chosen order
+   (:func:`lmirobust.design.dfit.fit_magnitude`: log-magnitude least squares over
+   reflection coefficients, so stability and minimum phase hold by construction).
+3. **K-step.** ``hinf_syn`` on P_D = diag(D_L(z), I) · P · diag(D_R(z)⁻¹, I), by
+   either route; its γ is the H∞ norm of the scaled closed loop, which bounds the
+   peak μ of the new N (μ ≤ σ̄(D N D⁻¹) ≤ ‖D N D⁻¹‖∞ at every frequency).
+
+The iteration stops when the peak μ upper bound fails to decrease by ``rtol``
+relative (keeping the best controller), when a K-step fails its verification
+(it warns and keeps the best so far), or at ``max_iter`` (then it warns).
+
+Measured on :func:`lmirobust.casestudies.distillation_robust_performance`
+(T = 0.1 min, 4th-order fits, Riccati K-steps): peak μ 1.2232 → 1.0477 → 1.0431 →
+… → 1.0343 in 8 iterations, decreasing at every step (Skogestad & Postlethwaite
+report 0.974 for the continuous-time problem; the discrete H∞ optimum tends to
+the continuous one, 1.1798, as T → 0: 1.2232 at 0.1, 1.2005 at 0.05). With
+2nd-order fits the same run stalls at 1.1287: the fit order matters more than the
+number of iterations.
+"""
+
+from __future__ import annotations
+
+import warnings
+
+import control
+import numpy as np
+
+from .._frequency import frequency_response
+from .._validation import sample_time
+from ..exceptions import (DimensionError, InfeasibleError, InvalidOptionError, LmiRobustWarning, SolverError,
+                          UnsupportedError, VerificationError)
+from ..mu.blocks import as_structure
+from ..mu.bounds import mu_upper_bound
+from ..mu.sweep import frequency_grid, mu_sweep
+from ..results import MusynResult
+from ..synthesis import hinf_syn
+from ..systems import GeneralizedPlant, lft
+from .dfit import fit_magnitude
+
+__all__ = ["musyn"]
+
+
+def musyn(P, nmeas: int, ncon: int, blocks, omega=None, *, order: int = 4, method: str = "lmi", check=True,
+          max_iter: int = 10, rtol: float = 1e-3, progress: bool = False) -> MusynResult:
+    """D-K iteration: a controller that minimises the peak μ of the closed loop (thesis §2.4.5).
+
+    Parameters
+    ----------
+    P : system or GeneralizedPlant
+        Discrete plant with inputs [w; u] and outputs [z; y]; Δ closes w = Δ z.
+    nmeas, ncon : int
+        Measurements (last outputs) and controls (last inputs).
+    blocks : array_like
+        The structure of Δ (mussv convention), performance block included (last); full
+        blocks only.
+    omega : array_like, optional
+        Frequency grid in rad/s (default :func:`lmirobust.mu.frequency_grid`).
+    order : int
+        Order of each fitted scaling dᵢ(z).
+    method, check
+        Route and check of each K-step (as in :func:`lmirobust.hinf_syn`).
+    max_iter : int
+        Bound on the D-K iterations.
+    rtol : float
+        Relative decrease of the peak μ below which the iteration stops.
+    progress : bool
+        tqdm progress bar over the iterations.
+
+    Returns
+    -------
+    MusynResult
+        ``controller`` (u = K y), ``closed_loop`` (the unscaled N), ``gamma`` (H∞ norm of the scaled
+        closed loop, verified), ``mu_peak``, ``mu_sweep`` (final N, with the LMI check at the
+        peak), ``scalings`` (dᵢ(z)), ``history`` (one dict per iteration: ``gamma``, ``mu_peak``,
+        ``scaling_order``, ``controller_order``), ``stop_reason``.
+
+    Raises
+    ------
+    DimensionError
+        The structure does not match the w/z channels of P.
+    UnsupportedError
+        Repeated scalar blocks (their D is a matrix function; fit not implemented).
+    """
+    gp = GeneralizedPlant(P, nmeas, ncon)
+    structure = as_structure(blocks)
+    if any(b.scalar for b in structure.blocks):
+        raise UnsupportedError("musyn fits scalar dᵢ(z) for full blocks only; a repeated scalar block needs a "
+                               "matrix-valued D(z). Replace [r, 0] by r blocks [1, 1] (a conservative cover)")
+    if (gp.nz, gp.nw) != (structure.m_rows, structure.m_cols):
+        raise DimensionError(f"P has {gp.nz} performance outputs and {gp.nw} disturbance inputs, but the block "
+                             f"structure {structure.as_array().tolist()} needs {structure.m_rows} and "
+                             f"{structure.m_cols} (z = Σ block columns, w = Σ block rows)")
+    if not isinstance(order, (int, np.integer)) or order < 0:
+        raise InvalidOptionError(f"order must be a non-negative integer, got {order!r}")
+    if not isinstance(max_iter, (int, np.integer)) or max_iter < 1:
+        raise InvalidOptionError(f"max_iter must be a positive integer, got {max_iter!r}")
+    omega = frequency_grid(gp.system) if omega is None else np.asarray(omega, dtype=float)
+    dt = sample_time(gp.system)
+    theta = omega * dt
+    scalings = [_unit(dt)] * len(structure)
+    history, best, previous, stop_reason = [], None, np.inf, ""
+    iterations = range(1, max_iter + 1)
+    if progress:
+        from tqdm.auto import tqdm
+
+        iterations = tqdm(iterations, desc="D-K iteration", unit="it")
+    for it in iterations:
+        try:
+            step = hinf_syn(_scaled_plant(gp, structure, scalings), nmeas, ncon, method=method, check=check)
+        except (VerificationError, InfeasibleError, SolverError) as exc:
+            if best is None:
+                raise
+            stop_reason = (f"the K-step of iteration {it} failed ({type(exc).__name__}: {str(exc).splitlines()[0]}); "
+                           "the best controller so far is returned (a lower scaling order may help)")
+            warnings.warn(f"musyn: {stop_reason}", LmiRobustWarning, stacklevel=2)
+            break
+        N = lft(gp.system, step.controller, nmeas, ncon)
+        mu_peak, d_total = _d_step(N, structure, scalings, theta)
+        history.append({"iteration": it, "gamma": step.gamma, "mu_peak": mu_peak,
+                        "scaling_order": sum(s.nstates for s in scalings),
+                        "controller_order": step.controller.nstates})
+        if best is None or mu_peak < best[1]:
+            best = (step, mu_peak, tuple(scalings), N)
+        if mu_peak > previous * (1 - rtol):
+            stop_reason = (f"peak μ decreased by less than rtol={rtol:g} at iteration {it} ({mu_peak:.6g} after "
+                           f"{previous:.6g}); the best controller is returned")
+            break
+        previous = mu_peak
+        scalings = [fit_magnitude(theta, d, order, dt) for d in d_total[:-1]] + [_unit(dt)]
+    else:
+        stop_reason = f"iteration bound max_iter={max_iter} reached while the peak μ was still decreasing"
+        warnings.warn(f"musyn: {stop_reason}; raise max_iter for a lower peak", LmiRobustWarning, stacklevel=2)
+    return _result(best, history, stop_reason, structure, omega, method)
+
+
+def _result(best, history, stop_reason, structure, omega, method) -> MusynResult:
+    step, mu_peak, scalings, N = best
+    sweep = mu_sweep(N, structure, omega, check=True)
+    if sweep.peak_upper > step.gamma * (1 + 1e-6):
+        raise VerificationError(f"musyn: the peak μ bound {sweep.peak_upper:.8g} exceeds the verified scaled norm "
+                                f"{step.gamma:.8g}, which it cannot for a valid scaling; the result is not trusted")
+    return MusynResult(controller=step.controller, closed_loop=N, gamma=step.gamma, method=method,
+                       certificates=step.certificates, solver=step.solver, verification=step.verification,
+                       norm="hinf", gamma_opt=step.gamma_opt, history=tuple(history), mu_peak=sweep.peak_upper,
+                       mu_sweep=sweep, scalings=scalings, stop_reason=stop_reason)
+
+
+def _d_step(N, structure, scalings, theta):
+    """Peak μ of N on the grid and the multiplied scalings d_total,i(θ) (last block normalised to 1)."""
+    A, B, C, D = (np.asarray(m, dtype=float) for m in (N.A, N.B, N.C, N.D))
+    d_fit = np.array([[abs(complex(frequency_response(s.A, s.B, s.C, s.D, t)[0, 0])) for t in theta]
+                      for s in scalings])
+    peaks, totals, start = [], [], None
+    for k, t in enumerate(theta):
+        left = np.concatenate([np.full(b.cols, d_fit[i, k]) for i, b in enumerate(structure.blocks)])
+        right = np.concatenate([np.full(b.rows, d_fit[i, k]) for i, b in enumerate(structure.blocks)])
+        M = (left[:, None] * frequency_response(A, B, C, D, t)) / right[None, :]
+        bound = mu_upper_bound(M, structure, method="fast", check=False, start=start)
+        start = bound.certificate.get("params")
+        peaks.append(bound.value)
+        d_hat = np.array([abs(bound.D_right[cs, cs][0, 0]) for cs in structure.col_slices])
+        total = d_fit[:, k] * d_hat
+        totals.append(total / total[-1])
+    return float(np.max(peaks)), np.array(totals).T
+
+
+def _unit(dt) -> control.StateSpace:
+    return control.ss(np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), [[1.0]], dt)
+
+
+def _scaled_plant(gp: GeneralizedPlant, structure, scalings) -> control.StateSpace:
+    """diag(D_L(z), I_y) · P · diag(D_R(z)⁻¹, I_u), with D_L = ⊕ dᵢ I_cᵢ and D_R = ⊕ dᵢ I_rᵢ."""
+    dt = gp.dt
+    left = [s for s, b in zip(scalings, structure.blocks) for _ in range(b.cols)]
+    right = [_inverse(s) for s, b in zip(scalings, structure.blocks) for _ in range(b.rows)]
+    identity_y = control.ss(np.zeros((0, 0)), np.zeros((0, gp.ny)), np.zeros((gp.ny, 0)), np.eye(gp.ny), dt)
+    identity_u = control.ss(np.zeros((0, 0)), np.zeros((0, gp.nu)), np.zeros((gp.nu, 0)), np.eye(gp.nu), dt)
+    if all(s.nstates == 0 and float(s.D[0, 0]) == 1.0 for s in scalings):
+        return gp.system
+    return control.append(*left, identity_y) * gp.system * control.append(*right, identity_u)
+
+
+def _inverse(s: control.StateSpace) -> control.StateSpace:
+    """1/d(z) = (A − B D⁻¹ C, B D⁻¹, −D⁻¹ C, D⁻¹): stable because d is minimum phase."""
+    d_inv = 1.0 / float(s.D[0, 0])
+    return control.ss(s.A - s.B @ s.C * d_inv, s.B * d_inv, -s.C * d_inv, [[d_inv]], s.dt)
