@@ -23,12 +23,18 @@ def _demo(args) -> int:
         warnings.simplefilter("always", InaccurateSolutionWarning)
         rows = run_demo(plants)
     inaccurate = sum(issubclass(w.category, InaccurateSolutionWarning) for w in caught)
-    print("lmirobust demo: each quantity by the closed-form route and by the LMI route\n")
+    print("lmirobust demo: each quantity by the closed-form route and by the LMI route "
+          "(SLICOT: ab13dd for H-inf norms, ab13md for μ; for μ the closed-form column is the fast "
+          "Osborne + BFGS route)\n")
     print(format_table(rows))
     from .demo import reduction_rows
 
     print("\nModel reduction (Hammarling Cholesky factors, balanced SPA / truncation):\n")
     print("\n".join(reduction_rows()))
+    from .demo import dk_rows
+
+    print("\nD-K iteration (μ-synthesis), LV distillation column, input uncertainty + performance, T = 0.1 min:\n")
+    print("\n".join(dk_rows()))
     failed = [r for r in rows if not r.verified]
     print(f"\n{len(rows)} rows, {len(failed)} failed verification, {time.perf_counter() - start:.1f} s")
     if inaccurate:

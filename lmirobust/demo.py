@@ -18,7 +18,7 @@ from .casestudies import ifac1993_nominal
 from .systems import c2d
 from .verify import relative_gap, verify
 
-__all__ = ["demo_plants", "DemoRow", "run_demo", "format_table"]
+__all__ = ["demo_plants", "DemoRow", "run_demo", "run_mu_rows", "dk_rows", "format_table"]
 
 
 def _matlab_mimo_example() -> control.StateSpace:
@@ -98,7 +98,7 @@ def run_demo(plants: dict | None = None, synthesis: bool = True) -> list[DemoRow
             ref = _slycot_hinf(G) if quantity == "H-inf norm" else None
             rows.append(DemoRow(name, quantity, a.value, b.value, relative_gap(a.value, b.value), report.passed,
                                 ta, tb, ref))
-    return rows + (run_synthesis_rows() if synthesis else [])
+    return rows + (run_synthesis_rows() + run_mu_rows() if synthesis else [])
 
 
 def synthesis_problems() -> dict:
@@ -139,10 +139,67 @@ def run_synthesis_rows() -> list[DemoRow]:
     return rows
 
 
+def run_mu_rows() -> list[DemoRow]:
+    """μ upper bound: fast route (Osborne + BFGS) against the LMI route, with SLICOT AB13MD as reference."""
+    from ._frequency import frequency_response
+    from .casestudies import distillation_robust_performance
+    from .mu import mu_upper_bound
+    from .synthesis import hinf_syn
+    from .systems import lft
+
+    problem = distillation_robust_performance(0.1)
+    K = hinf_syn(problem.plant, 2, 2, method="riccati").controller
+    N = lft(problem.plant, K, 2, 2)
+    rng = np.random.default_rng(5)
+    M6 = rng.standard_normal((6, 6)) + 1j * rng.standard_normal((6, 6))
+    cases = {"distillation RP, 0.35 rad/min, H-inf K": (frequency_response(N.A, N.B, N.C, N.D, 0.35 * N.dt),
+                                                         problem.blocks),
+             "random complex 6x6, blocks 1+2+3": (M6, [[1, 1], [2, 2], [3, 3]])}
+    rows = []
+    for name, (M, blocks) in cases.items():
+        fast, tf = _timed(mu_upper_bound, M, blocks, method="fast", check=False)
+        lmi, tl = _timed(mu_upper_bound, M, blocks, method="lmi", check=False)
+        rows.append(DemoRow(name, "μ upper", fast.value, lmi.value, relative_gap(fast.value, lmi.value),
+                            relative_gap(fast.value, lmi.value) <= 1e-4, tf, tl, _slycot_mu(M, blocks)))
+    return rows
+
+
+def _slycot_mu(M, blocks):
+    try:
+        from slycot import ab13md
+    except ImportError:
+        return None
+    sizes = np.array([b[0] for b in blocks])
+    return float(ab13md(np.asarray(M, dtype=complex), sizes, np.full(len(sizes), 2))[0])
+
+
+def dk_rows(max_iter: int = 4) -> list[str]:
+    """Lines of the D-K table: the distillation robust-performance problem, Riccati K-steps."""
+    import warnings
+
+    from .casestudies import distillation_robust_performance
+    from .design import musyn
+    from .exceptions import LmiRobustWarning
+
+    problem = distillation_robust_performance(0.1)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", LmiRobustWarning)
+        result, t = _timed(musyn, problem.plant, 2, 2, problem.blocks, order=4, method="riccati",
+                           max_iter=max_iter)
+    lines = [f"{'iteration':>9s} {'scaled γ':>12s} {'peak μ':>12s} {'D order':>8s} {'K order':>8s}"]
+    for h in result.history:
+        lines.append(f"{h['iteration']:9d} {h['gamma']:12.6f} {h['mu_peak']:12.6f} {h['scaling_order']:8d} "
+                     f"{h['controller_order']:8d}")
+    lines.append(f"final: peak μ {result.mu_peak:.6f} ≤ γ {result.gamma:.6f}; LMI at the peak: "
+                 f"{result.mu_sweep.peak_check.crosscheck.summary()}; {t:.1f} s")
+    lines.append(f"stop: {result.stop_reason}")
+    return lines
+
+
 def format_table(rows: list[DemoRow]) -> str:
     """The demo table as text."""
     head = (f"{'system':40s} {'quantity':11s} {'closed form':>16s} {'LMI':>16s} {'rel. gap':>9s} "
-            f"{'verified':>8s} {'t_cf [ms]':>9s} {'t_lmi [ms]':>10s} {'SLICOT ab13dd':>16s}")
+            f"{'verified':>8s} {'t_cf [ms]':>9s} {'t_lmi [ms]':>10s} {'SLICOT':>16s}")
     lines = [head, "-" * len(head)]
     for r in rows:
         ref = f"{r.reference:16.10g}" if r.reference is not None else f"{'':16s}"

@@ -65,8 +65,11 @@ def sigma_plot(sys, norm=None, omega=None, ax=None, title: str | None = None):
     return fig
 
 
-def mu_plot(sweep, ax=None, title: str | None = None):
+def mu_plot(sweep, ax=None, title: str | None = None, label: str | None = None, color: str | None = None):
     """μ upper and lower bounds of a :class:`~lmirobust.results.MuSweep` against frequency, peak marked.
+
+    ``label`` prefixes the legend entries and ``color`` sets the line colour, so several sweeps can
+    share one axis.
 
     Returns
     -------
@@ -79,13 +82,16 @@ def mu_plot(sweep, ax=None, title: str | None = None):
         fig = ax.figure
     omega = np.asarray(sweep.omega)
     keep = omega > 0
-    ax.semilogx(omega[keep], np.asarray(sweep.upper)[keep], color="tab:blue", lw=1.4, label="μ upper bound")
+    prefix = f"{label}: " if label else ""
+    upper_line, = ax.semilogx(omega[keep], np.asarray(sweep.upper)[keep], color=color, lw=1.4,
+                              label=f"{prefix}μ upper bound")
+    colour = upper_line.get_color()
     if np.any(np.isfinite(sweep.lower)):
-        ax.semilogx(omega[keep], np.asarray(sweep.lower)[keep], color="tab:orange", lw=1.0, ls="--",
-                    label="μ lower bound")
+        ax.semilogx(omega[keep], np.asarray(sweep.lower)[keep], color=colour, lw=1.0, ls="--", alpha=0.7,
+                    label=f"{prefix}μ lower bound")
     if sweep.peak_frequency > 0:
-        ax.plot([sweep.peak_frequency], [sweep.peak_upper], "o", color="tab:red",
-                label=f"peak {sweep.peak_upper:.4g} at {sweep.peak_frequency:.3g} rad/s")
+        ax.plot([sweep.peak_frequency], [sweep.peak_upper], "o", color=colour,
+                label=f"{prefix}peak {sweep.peak_upper:.4g} at {sweep.peak_frequency:.3g} rad/s")
     ax.set_xlabel("frequency (rad/s)")
     ax.set_ylabel("μ")
     ax.grid(True, which="both", alpha=0.3)

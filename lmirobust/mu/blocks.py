@@ -62,6 +62,9 @@ class BlockStructure:
         self.m_rows = sum(b.cols for b in blocks)
         self.m_cols = sum(b.rows for b in blocks)
         self.n_params = sum(b.n_params for b in blocks)
+        #: block index of every row / column of M (used by the diagonal fast path)
+        self.row_block = np.repeat(np.arange(len(blocks)), [b.cols for b in blocks])
+        self.col_block = np.repeat(np.arange(len(blocks)), [b.rows for b in blocks])
 
     def __len__(self) -> int:
         return len(self.blocks)

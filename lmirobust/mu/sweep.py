@@ -119,6 +119,9 @@ def _sweep_chunk(A, B, C, D, thetas, blocks_array, method, lower, progress):
         lo = np.nan
         if lower:
             lo = lower_from_scaling(M, structure, up.D, up.D_right, n_random=0, max_iter=100).value
+            if lo < up.value * (1 - 1e-3):
+                # e.g. a real M (θ = 0, π) keeps real start vectors real: add complex random starts
+                lo = max(lo, lower_from_scaling(M, structure, up.D, up.D_right, n_random=3, max_iter=300).value)
             if up.value < lo <= up.value * (1 + 1e-12):
                 lo = up.value  # equal bounds that differ by round-off only
         rows.append((up.value, lo, up.D, up.D_right))

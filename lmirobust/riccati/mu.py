@@ -60,8 +60,10 @@ def osborne_start(M: np.ndarray, structure: BlockStructure) -> np.ndarray:
     return params
 
 
-def scaled_sigma(M: np.ndarray, structure: BlockStructure, params: np.ndarray):
-    """σ̄(D_L M D_R⁻¹), its gradient in ``params``, and (D_L, D_R)."""
+def scaled_sigma(M: np.ndarray, structure: BlockStructure, params: np.ndarray, *, scalings: bool = True):
+    """σ̄(D_L M D_R⁻¹), its gradient in ``params``, and (D_L, D_R) (``None`` when ``scalings=False``)."""
+    if structure.all_full:
+        return _scaled_sigma_diagonal(M, structure, params, scalings)
     factors = structure.factors(params)
     D_left, D_right = structure.scalings(factors)
     N = D_left @ np.linalg.solve(D_right.T, M.T).T
@@ -87,6 +89,21 @@ def scaled_sigma(M: np.ndarray, structure: BlockStructure, params: np.ndarray):
     return sigma, grad, (D_left, D_right)
 
 
+def _scaled_sigma_diagonal(M, structure: BlockStructure, params, scalings: bool):
+    """The same for full blocks only, where D_L and D_R are diagonal: no solves, no block assembly."""
+    d = np.exp(params)
+    left, right = d[structure.row_block], d[structure.col_block]
+    U, s, Vh = np.linalg.svd(left[:, None] * M / right[None, :])
+    sigma = s[0]
+    x = Vh[0].conj() / right
+    y = M @ x
+    nb = len(structure)
+    grad = 2 * d ** 2 * (np.bincount(structure.row_block, np.abs(y) ** 2, nb)
+                         - sigma ** 2 * np.bincount(structure.col_block, np.abs(x) ** 2, nb))
+    pair = (np.diag(left).astype(complex), np.diag(right).astype(complex)) if scalings else None
+    return sigma, grad, pair
+
+
 def fast_upper_bound(M: np.ndarray, structure: BlockStructure, start: np.ndarray | None = None,
                      *, max_iter: int = 200) -> tuple[float, np.ndarray, np.ndarray, np.ndarray, dict]:
     """Minimise σ̄(D_L M D_R⁻¹) by BFGS from ``start`` (or the Osborne scaling).
@@ -103,7 +120,7 @@ def fast_upper_bound(M: np.ndarray, structure: BlockStructure, start: np.ndarray
         return sigma, D_left, D_right, x0, {"iterations": 0, "converged": True}
 
     def objective(params):
-        sigma, grad, _ = scaled_sigma(M, structure, params)
+        sigma, grad, _ = scaled_sigma(M, structure, params, scalings=False)
         if sigma == 0:
             return -np.inf, np.zeros_like(grad)
         return 2 * np.log(sigma), grad / sigma ** 2
