@@ -26,6 +26,8 @@ __all__ = [
     "MuSweep",
     "MusynResult",
     "RobustAnalysis",
+    "ImcLoop",
+    "ImcResult",
 ]
 
 
@@ -541,3 +543,53 @@ class MusynResult(SynthesisResult):
     mu_sweep: MuSweep | None = None
     scalings: tuple = ()
     stop_reason: str = ""
+
+
+@dataclass(frozen=True, repr=False)
+class ImcLoop(_ReprMixin):
+    """The maps of an IMC loop with plant G_p and model G_m (see :func:`lmirobust.design.imc.imc_loop`).
+
+    Attributes
+    ----------
+    system : StateSpace
+        Inputs [r; d; n] (reference, output disturbance, measurement noise), outputs [y; u; d̂].
+    reference_to_output, disturbance_to_output, noise_to_output : StateSpace
+    reference_to_input, disturbance_to_input : StateSpace
+    sign : int
+    spectral_radius : float
+    stable : bool
+    """
+
+    system: Any
+    reference_to_output: Any
+    disturbance_to_output: Any
+    noise_to_output: Any
+    reference_to_input: Any
+    disturbance_to_input: Any
+    sign: int
+    spectral_radius: float
+    stable: bool
+
+
+@dataclass(frozen=True, repr=False)
+class ImcResult(SynthesisResult):
+    """A synthesised IMC controller: ``controller`` *is* Q (u = sign·Q d̂).
+
+    Attributes
+    ----------
+    feedback : StateSpace
+        The equivalent feedback controller K (u = sign·K y).
+    problem : str
+        ``"sensitivity"``, ``"mixed"``, ``"four_block"``, ``"ncf"``, ``"2dof"``, ``"fir"``.
+    sign : int
+    prefilter : StateSpace or None
+        Q₁ of a 2-DOF IMC controller.
+    extras : dict
+        Problem-specific data (conjecture checks, FIR coefficients, ...).
+    """
+
+    feedback: Any = None
+    problem: str = ""
+    sign: int = 1
+    prefilter: Any = None
+    extras: dict = field(default_factory=dict)

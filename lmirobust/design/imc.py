@@ -1,0 +1,254 @@
+"""The internal model control (IMC) scheme (thesis §5.2): K ↔ Q, loop maps with model error, type, detuning.
+
+Loop conventions
+----------------
+The IMC controller Q acts on the estimated disturbance d̂ = y − G_m u (the plant
+output minus the on-line model's), and a ``sign`` picks the feedback convention,
+the same as :func:`lmirobust.feedback_loop`:
+
+* ``sign = +1`` (default; the thesis's positive-feedback loop of §5.3 and
+  DESIGN.md): u = Q d̂ ↔ u = K y, with  K = Q (I + G_m Q)⁻¹,  Q = K (I − G_m K)⁻¹,
+  S = I + G_m Q.
+* ``sign = −1`` (the classical IMC figure 5.1): u = Q (r − d̂) ↔ u = K (r − y), with
+  K = Q (I − G_m Q)⁻¹ (5.3),  Q = K (I + G_m K)⁻¹ (5.4),  S = I − G_m Q (5.8).
+
+In both, u = sign·Q d̂ on the feedback path, the nominal sensitivity is
+S = I + sign·G_m Q and T = I − S = −sign·G_m Q (5.9), and 1-DOF reference
+tracking uses u = sign·Q (d̂ − r). A 2-DOF IMC controller (Q₁, Q₂) uses
+u = Q₁ r + sign·Q₂ d̂ (5.24): the nominal response is y = G_m Q₁ r + S d.
+
+Both realizations are built by python-control's ``feedback``
+(``feedback(K, G_m, sign)`` = K (I − sign·G_m K)⁻¹); they are not minimal
+(Q has n_K + n_m states) — compare frequency responses, or reduce with
+:func:`lmirobust.balred`.
+"""
+
+from __future__ import annotations
+
+import control
+import numpy as np
+
+from .. import _validation as V
+from .._frequency import frequency_response, not_stable
+from ..exceptions import AssumptionError, DimensionError, InvalidOptionError
+from ..results import ImcLoop
+from ..systems import lft, spectral_radius
+
+__all__ = ["imc_from_feedback", "feedback_from_imc", "imc_loop", "static_gain", "type1_scaling",
+           "system_type", "detuning_filter", "imc_robust_stability", "stable_model"]
+
+
+def _sign(sign) -> int:
+    if sign not in (-1, 1):
+        raise InvalidOptionError(f"sign must be +1 (positive feedback, u = Q·d̂) or -1 (u = Q·(r − d̂)), "
+                                 f"got {sign!r}")
+    return int(sign)
+
+
+def stable_model(Gm, name: str = "Gm") -> control.StateSpace:
+    """Check that the IMC model is a stable discrete system (IMC needs it, thesis Theorem 5.2.1)."""
+    ss = V.discrete_system(Gm, name)
+    if ss.nstates and not_stable(ss.A):
+        raise AssumptionError(
+            f"{name} is not stable (spectral radius {spectral_radius(ss.A):.6g} >= 1): the IMC scheme runs the "
+            "model in open loop and needs a stable plant (thesis Theorem 5.2.1); for an unstable plant design a "
+            "feedback controller with lmirobust.ncfsyn (or hinf_syn) instead")
+    return ss
+
+
+def imc_from_feedback(K, Gm, sign: int = 1) -> control.StateSpace:
+    """The IMC controller Q of a feedback controller K: Q = K (I − sign·G_m K)⁻¹ (thesis 5.4 for sign = −1).
+
+    Raises
+    ------
+    AssumptionError
+        Unstable G_m, or a K that does not stabilise G_m (Q would be unstable).
+    """
+    sign = _sign(sign)
+    G = stable_model(Gm)
+    K = _fitting(K, G, "K")
+    Q = control.feedback(K, G, sign=sign)
+    if Q.nstates and not_stable(Q.A):
+        raise AssumptionError("K does not stabilise Gm in this loop convention, so its IMC controller Q is unstable "
+                              f"(spectral radius {spectral_radius(Q.A):.6g}); check sign={sign}")
+    return Q
+
+
+def feedback_from_imc(Q, Gm, sign: int = 1) -> control.StateSpace:
+    """The feedback controller K of an IMC controller Q: K = Q (I + sign·G_m Q)⁻¹ (thesis 5.3 for sign = −1)."""
+    sign = _sign(sign)
+    G = stable_model(Gm)
+    Q = _fitting(Q, G, "Q")
+    return control.feedback(Q, G, sign=-sign)
+
+
+def _fitting(K, G, name):
+    ss = V.discrete_system(K, name)
+    if (ss.noutputs, ss.ninputs) != (G.ninputs, G.noutputs):
+        raise DimensionError(f"{name} is {ss.noutputs}x{ss.ninputs}, but Gm is {G.noutputs}x{G.ninputs}: {name} "
+                             f"must be {G.ninputs}x{G.noutputs} (it maps outputs to inputs)")
+    V.same_timebase(("Gm", G), (name, ss))
+    return ss
+
+
+def imc_loop(Q, Gm, Gp=None, Q1=None, sign: int = 1) -> ImcLoop:
+    """All maps of the IMC loop with plant G_p and model G_m (thesis 5.5–5.9, 5.17–5.18, 5.24).
+
+    The loop is y = G_p u + d, y_m = y + n (measured), d̂ = y_m − G_m u and
+    u = Q₁ r + sign·Q d̂ (2-DOF), or Q₁ = −sign·Q (1-DOF, u = sign·Q (d̂ − r)).
+
+    Parameters
+    ----------
+    Q : system
+        The (feedback) IMC controller, m×p.
+    Gm : system
+        The model, stable, p×m.
+    Gp : system, optional
+        The real plant (default: G_m, the nominal loop).
+    Q1 : system, optional
+        Reference prefilter of a 2-DOF IMC controller.
+    sign : {+1, -1}
+
+    Returns
+    -------
+    ImcLoop
+        Maps from ``r``, ``d``, ``n`` to ``y`` and ``u`` and the whole ``system`` (inputs
+        [r; d; n], outputs [y; u; d̂]), with its stability.
+    """
+    sign = _sign(sign)
+    G = stable_model(Gm)
+    Q = _fitting(Q, G, "Q")
+    P = G if Gp is None else V.discrete_system(Gp, "Gp")
+    if (P.noutputs, P.ninputs) != (G.noutputs, G.ninputs):
+        raise DimensionError(f"Gp is {P.noutputs}x{P.ninputs} but Gm is {G.noutputs}x{G.ninputs}")
+    V.same_timebase(("Gm", G), ("Gp", P))
+    prefilter = (-sign) * Q if Q1 is None else _fitting(Q1, G, "Q1")
+    p, m = G.noutputs, G.ninputs
+    plant = _imc_plant(P, G)
+    controller = _stack_controller(prefilter, Q, sign, p)
+    closed = lft(plant, controller, nmeas=2 * p, ncon=m)
+    pick = _picker(closed)
+    rows_y, rows_u = slice(0, p), slice(p, p + m)
+    cols = {"r": slice(0, p), "d": slice(p, 2 * p), "n": slice(2 * p, 3 * p)}
+    rho = spectral_radius(closed.A)
+    return ImcLoop(system=closed, reference_to_output=pick(rows_y, cols["r"]),
+                   disturbance_to_output=pick(rows_y, cols["d"]), noise_to_output=pick(rows_y, cols["n"]),
+                   reference_to_input=pick(rows_u, cols["r"]), disturbance_to_input=pick(rows_u, cols["d"]),
+                   sign=sign, spectral_radius=rho, stable=rho < 1)
+
+
+def _imc_plant(P, G) -> control.StateSpace:
+    """Inputs [r; d; n; u], outputs [y; u; r; d̂] with states [x_p; x_m]."""
+    p, m = G.noutputs, G.ninputs
+    Ap, Bp, Cp, Dp = (np.asarray(M, dtype=float) for M in (P.A, P.B, P.C, P.D))
+    Am, Bm, Cm, Dm = (np.asarray(M, dtype=float) for M in (G.A, G.B, G.C, G.D))
+    n_p, n_m = Ap.shape[0], Am.shape[0]
+    Ip, Z = np.eye(p), np.zeros
+    A = np.block([[Ap, Z((n_p, n_m))], [Z((n_m, n_p)), Am]])
+    B = np.block([[Z((n_p, 3 * p)), Bp], [Z((n_m, 3 * p)), Bm]])
+    C = np.block([[Cp, Z((p, n_m))], [Z((m, n_p)), Z((m, n_m))], [Z((p, n_p)), Z((p, n_m))], [Cp, -Cm]])
+    D = np.block([[Z((p, p)), Ip, Z((p, p)), Dp],
+                  [Z((m, 3 * p)), np.eye(m)],
+                  [Ip, Z((p, 2 * p)), Z((p, m))],
+                  [Z((p, p)), Ip, Ip, Dp - Dm]])
+    return control.StateSpace(A, B, C, D, G.dt)
+
+
+def _stack_controller(Q1, Q, sign, p) -> control.StateSpace:
+    """u = Q₁ r + sign·Q d̂ as one system with inputs [r; d̂]."""
+    both = control.append(Q1, Q)
+    m = Q.noutputs
+    combine = np.hstack([np.eye(m), sign * np.eye(m)])
+    return control.StateSpace(both.A, both.B, combine @ both.C, combine @ both.D, Q.dt)
+
+
+def _picker(sys):
+    def pick(rows, cols):
+        return control.StateSpace(sys.A, sys.B[:, cols], sys.C[rows, :], sys.D[rows, cols], sys.dt)
+    return pick
+
+
+def static_gain(sys) -> np.ndarray:
+    """G(1) = C (I − A)⁻¹ B + D, computed directly (control.dcgain refuses a realization with a pole at 1)."""
+    ss = V.discrete_system(sys, "sys")
+    return np.real(frequency_response(np.asarray(ss.A, float), np.asarray(ss.B, float), np.asarray(ss.C, float),
+                                      np.asarray(ss.D, float), 0.0))
+
+
+def type1_scaling(Q, Gm, sign: int = 1) -> np.ndarray:
+    """The static matrix S₀ such that Q·S₀ meets the Type-1 condition (5.11): T(1) = −sign·G_m(1) Q(1) S₀ = I.
+
+    For a 2-DOF prefilter pass ``sign=None``: then S₀ = (G_m(1) Q₁(1))⁻¹ and G_m(1) Q₁(1) S₀ = I.
+    """
+    G = stable_model(Gm)
+    factor = 1.0 if sign is None else -_sign(sign)
+    loop = factor * static_gain(G) @ static_gain(Q)
+    if loop.shape[0] != loop.shape[1] or np.linalg.cond(loop) > 1e12:
+        raise AssumptionError("G_m(1)·Q(1) is not square and invertible: no static scaling gives zero steady-state "
+                              "error (the plant needs at least as many inputs as outputs and no zero at z = 1)")
+    return np.linalg.inv(loop)
+
+
+def system_type(Q, Gm, sign: int = 1, *, Q1=None, tol: float = 1e-8) -> int:
+    """0, 1 or 2: the asymptotic tracking type of the nominal IMC loop (thesis 5.10–5.12).
+
+    Type 1: T(1) = I (zero steady-state error to steps); Type 2: also dT/dz(1) = 0 (ramps).
+    T = −sign·G_m Q for 1-DOF and G_m Q₁ for 2-DOF.
+    """
+    G = stable_model(Gm)
+    T = (-_sign(sign)) * (G * V.discrete_system(Q, "Q")) if Q1 is None else G * V.discrete_system(Q1, "Q1")
+    T = control.ss(T)
+    A, B, C, D = (np.asarray(M, dtype=float) for M in (T.A, T.B, T.C, T.D))
+    eye = np.eye(T.noutputs)
+    if np.max(np.abs(frequency_response(A, B, C, D, 0.0) - eye)) > tol:
+        return 0
+    if A.size == 0:
+        return 1
+    resolvent = np.linalg.solve(np.eye(A.shape[0]) - A, B)
+    derivative = -C @ np.linalg.solve(np.eye(A.shape[0]) - A, resolvent)
+    return 2 if np.max(np.abs(derivative)) <= tol * max(1.0, np.max(np.abs(C)) * np.max(np.abs(B))) else 1
+
+
+def detuning_filter(time_constant: float, dt, size: int = 1) -> control.StateSpace:
+    """The first-order IMC filter F(z) = (1 − α) z/(z − α), α = e^{−T/τ_f} (thesis 5.13–5.14), unit DC gain.
+
+    ``Q·F`` slows the IMC loop down to tolerate model error; τ_f is the tuning knob.
+    """
+    tau = V.positive_float(time_constant, "time_constant")
+    T = 1.0 if dt is True else V.positive_float(dt, "dt")
+    alpha = float(np.exp(-T / tau))
+    f = control.ss(control.tf([1 - alpha, 0.0], [1.0, -alpha], dt))
+    return f if size == 1 else control.append(*([f] * size))
+
+
+def imc_robust_stability(Q, Gm, Gp=None, omega=None) -> dict:
+    """Robust stability of the IMC loop under additive model error Δ_a = G_p − G_m (thesis 5.19–5.23).
+
+    Returns a dict with ``additive_margin`` = 1/‖Q‖∞ (the loop is stable for every stable
+    Δ_a with ‖Δ_a‖∞ < it, small gain 5.21), and, when ``Gp`` is given, ``frequency_test``
+    (max over ω of σ̄(Q)·σ̄(Δ_a) < 1: the frequency-wise sufficient condition 5.22),
+    ``spectral_radius_test`` (max ρ(Δ_a Q) — sufficient when < 1, 5.23) and ``stable`` (the
+    actual closed loop with G_p).
+    """
+    from ..analysis import hinf_norm
+
+    G = stable_model(Gm)
+    Qs = _fitting(Q, G, "Q")
+    norm_q = hinf_norm(Qs, method="pencil").value
+    out = {"additive_margin": float("inf") if norm_q == 0 else 1.0 / norm_q, "q_norm": norm_q}
+    if Gp is None:
+        return out
+    P = V.discrete_system(Gp, "Gp")
+    dt = V.sample_time(G)
+    grid = np.linspace(0, np.pi / dt, 400) if omega is None else np.asarray(omega, dtype=float)
+    Delta = P - G
+    products, radii = [], []
+    for w in grid:
+        z = np.exp(1j * w * dt)
+        Dz, Qz = np.atleast_2d(Delta(z)), np.atleast_2d(Qs(z))
+        products.append(np.linalg.norm(Qz, 2) * np.linalg.norm(Dz, 2))
+        radii.append(np.max(np.abs(np.linalg.eigvals(Dz @ Qz))))
+    loop = imc_loop(Qs, G, P)
+    out.update(frequency_test=float(np.max(products)), spectral_radius_test=float(np.max(radii)),
+               stable=loop.stable)
+    return out
