@@ -35,7 +35,7 @@ from ..results import ImcLoop
 from ..systems import lft, spectral_radius
 
 __all__ = ["imc_from_feedback", "feedback_from_imc", "imc_loop", "static_gain", "type1_scaling",
-           "system_type", "detuning_filter", "imc_robust_stability", "stable_model"]
+           "system_type", "detuning_filter", "imc_robust_stability", "stable_model", "simulate_imc"]
 
 
 def _sign(sign) -> int:
@@ -252,3 +252,47 @@ def imc_robust_stability(Q, Gm, Gp=None, omega=None) -> dict:
     out.update(frequency_test=float(np.max(products)), spectral_radius_test=float(np.max(radii)),
                stable=loop.stable)
     return out
+
+
+def simulate_imc(Q, Gm, steps: int, *, Gp=None, Q1=None, sign: int = 1, reference=None, disturbance=None,
+                 noise=None) -> dict:
+    """Time response of the IMC loop (plant/model mismatch, delays inside G_p or G_m, disturbance, noise).
+
+    Parameters
+    ----------
+    Q, Gm, Gp, Q1, sign
+        As in :func:`imc_loop` (put delays into the systems with :func:`lmirobust.delays.add_delays`).
+    steps : int
+        Number of samples.
+    reference, disturbance, noise : array_like, optional
+        Signals of shape (p, steps), or (p,) for a constant (a step from k = 0); default zero.
+
+    Returns
+    -------
+    dict
+        ``t`` (seconds), ``y``, ``u``, ``d_hat`` (arrays of shape (·, steps)) and the ``loop``.
+    """
+    loop = imc_loop(Q, Gm, Gp=Gp, Q1=Q1, sign=sign)
+    p = loop.reference_to_output.noutputs
+    m = loop.reference_to_input.noutputs
+    if not isinstance(steps, (int, np.integer)) or steps < 1:
+        raise InvalidOptionError(f"steps must be a positive integer, got {steps!r}")
+    inputs = np.vstack([_signal(x, p, steps, name) for x, name in
+                        ((reference, "reference"), (disturbance, "disturbance"), (noise, "noise"))])
+    dt = 1.0 if loop.system.dt is True else float(loop.system.dt)
+    t = np.arange(steps) * dt
+    response = control.forced_response(loop.system, T=t, U=inputs)
+    out = np.atleast_2d(response.outputs)
+    return {"t": t, "y": out[:p], "u": out[p:p + m], "d_hat": out[p + m:], "loop": loop}
+
+
+def _signal(x, p, steps, name) -> np.ndarray:
+    if x is None:
+        return np.zeros((p, steps))
+    arr = np.asarray(x, dtype=float)
+    if arr.ndim <= 1 and arr.size in (1, p):
+        return np.repeat(np.broadcast_to(arr.reshape(-1), (p,))[:, None], steps, axis=1)
+    arr = np.atleast_2d(arr)
+    if arr.shape != (p, steps):
+        raise DimensionError(f"{name} must have shape ({p}, {steps}) or ({p},), got {arr.shape}")
+    return arr

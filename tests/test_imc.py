@@ -1,0 +1,189 @@
+"""Internal model control: K↔Q, loop maps, type, detuning, robust stability, synthesis, delays."""
+
+import warnings
+
+import control
+import numpy as np
+import pytest
+
+import lmirobust as lr
+from conftest import random_stable
+from lmirobust.delays import add_delays, delay_factorization, delay_samples
+from lmirobust.design import imc
+from lmirobust.design.imc_syn import imc_syn
+
+ZS = np.exp(1j * np.linspace(0, np.pi, 60))
+
+
+def _rel(a, b):
+    return max(np.max(np.abs(np.atleast_2d(a(z)) - np.atleast_2d(b(z)))) / max(1e-300, np.max(np.abs(b(z))))
+               for z in ZS)
+
+
+@pytest.fixture
+def plant_and_controller(rng):
+    G = random_stable(rng, 3, 2, 2)
+    W1 = lr.performance_weight(2.0, 1.0, 1e-2, G.dt)
+    K = lr.mixsyn(G, control.append(W1, W1), 0.1 * np.eye(2), method="riccati").controller
+    return G, K
+
+
+@pytest.mark.parametrize("sign", [-1, 1])
+def test_round_trips_and_nominal_maps(plant_and_controller, sign):
+    G, K_neg = plant_and_controller
+    K = K_neg if sign == -1 else -K_neg
+    Q = imc.imc_from_feedback(K, G, sign)
+    assert _rel(imc.feedback_from_imc(Q, G, sign), K) < 1e-10
+    assert _rel(imc.imc_from_feedback(imc.feedback_from_imc(Q, G, sign), G, sign), Q) < 1e-10
+    loop, fb = imc.imc_loop(Q, G, sign=sign), lr.feedback_loop(G, K, sign)
+    assert loop.stable
+    assert _rel(loop.disturbance_to_output, fb.S) < 1e-10
+    assert _rel(loop.disturbance_to_input, control.ss(fb.KS.A, fb.KS.B, sign * fb.KS.C, sign * fb.KS.D, G.dt)) < 1e-10
+    # 1-DOF tracking: y = T r with T = I − S = −sign·G Q
+    for z in ZS[::7]:
+        np.testing.assert_allclose(loop.reference_to_output(z), np.eye(2) - fb.S(z), atol=1e-9)
+        np.testing.assert_allclose(fb.S(z), np.eye(2) + sign * G(z) @ Q(z), atol=1e-9)
+
+
+def test_sign_minus_one_is_thesis_5_3_and_5_4(plant_and_controller):
+    G, K = plant_and_controller
+    Q = imc.imc_from_feedback(K, G, -1)
+    for z in ZS[::9]:
+        Kz, Gz = K(z), G(z)
+        np.testing.assert_allclose(Q(z), Kz @ np.linalg.inv(np.eye(2) + Gz @ Kz), atol=1e-10)   # (5.4)
+        Qz = Q(z)
+        np.testing.assert_allclose(Kz, Qz @ np.linalg.inv(np.eye(2) - Gz @ Qz), atol=1e-8)      # (5.3)
+
+
+def test_unstable_model_is_refused_with_a_pointer_to_ncfsyn():
+    G = control.ss([[1.05]], [[1.0]], [[1.0]], [[0.0]], 0.1)
+    with pytest.raises(lr.AssumptionError, match="ncfsyn"):
+        imc.imc_from_feedback(control.ss([], [], [], [[0.1]], 0.1), G)
+    with pytest.raises(lr.AssumptionError, match="ncfsyn"):
+        imc_syn(G)
+
+
+def test_type1_scaling_gives_zero_steady_state_error_with_model_error(rng):
+    G = random_stable(rng, 3, 2, 2, radius=(0.3, 0.8))
+    Q = imc_syn(G, None, None, "mixed", method="riccati").controller
+    Q1 = Q * imc.type1_scaling(Q, G, sign=1)
+    assert imc.system_type(Q1, G, sign=1) >= 1
+    perturbed = control.ss(G.A * 0.97, G.B * 1.05, G.C, G.D * 0.95, G.dt)
+    for plant in (G, perturbed):
+        sim = imc.simulate_imc(Q1, G, 400, Gp=plant, sign=1, reference=[1.0, -0.5], disturbance=[0.2, 0.1])
+        assert sim["loop"].stable
+        np.testing.assert_allclose(sim["y"][:, -1], [1.0, -0.5], atol=1e-6)
+
+
+def test_type2_controller_tracks_ramps_with_model_error():
+    """Gm = b/(z − a); Q = F/Gm with F = 2z⁻¹ − z⁻² (F(1) = 1, F'(1) = 0): Type 2 (5.12), sign −1."""
+    a, b, dt = 0.8, 0.5, 1.0
+    Gm = control.ss(control.tf([b], [1, -a], dt))
+    Q = control.ss(control.tf(np.polymul([2, -1], [1, -a]) / b, [1, 0, 0], dt))
+    assert imc.system_type(Q, Gm, sign=-1) == 2
+    Gp = control.ss(control.tf([b * 1.1], [1, -0.78], dt))
+    steps = 300
+    ramp = np.arange(steps)[None, :] * 0.01
+    for plant in (Gm, Gp):
+        sim = imc.simulate_imc(Q, Gm, steps, Gp=plant, sign=-1, reference=ramp)
+        assert abs(sim["y"][0, -1] - ramp[0, -1]) < 1e-6
+    # a Type-1-only design leaves a constant ramp error
+    Q_type1 = control.ss(control.tf(np.array([1.0, -a]) / b, [1, 0], dt))
+    assert imc.system_type(Q_type1, Gm, sign=-1) == 1
+
+
+def test_detuning_filter():
+    F = imc.detuning_filter(2.0, 0.5)
+    alpha = np.exp(-0.25)
+    assert imc.static_gain(F)[0, 0] == pytest.approx(1.0)
+    assert np.abs(F.poles()[0]) == pytest.approx(alpha)
+
+
+def test_additive_robust_stability(plant_and_controller):
+    G, K = plant_and_controller
+    Q = imc.imc_from_feedback(K, G, -1)
+    small = control.ss(G.A, G.B, 0.2 * G.C, 0.0 * G.D, G.dt)
+    rs = imc.imc_robust_stability(Q, G)
+    assert rs["additive_margin"] == pytest.approx(1 / lr.hinf_norm(Q).value)
+    Delta_norm = lr.hinf_norm(small).value
+    Gp = G + small * (0.9 * rs["additive_margin"] / Delta_norm)
+    out = imc.imc_robust_stability(Q, G, Gp)
+    assert out["frequency_test"] < 1 and out["spectral_radius_test"] < 1 and out["stable"]
+
+
+# -- synthesis ---------------------------------------------------------------------------------------
+@pytest.mark.parametrize("problem", ["sensitivity", "mixed", "four_block"])
+def test_imc_problems_routes_agree(rng, problem):
+    for A in (1e-2, 1e-4):
+        G = random_stable(rng, 3, 2, 2, feedthrough=False, radius=(0.3, 0.8))
+        Wo = lr.performance_weight(2.0, 1.0, A, G.dt)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", lr.InaccurateSolutionWarning)
+            res = imc_syn(G, Wo, None, problem, method="riccati")
+        assert res.verification.passed and res.verification.crosscheck.agree
+        assert lr.spectral_radius(res.controller.A) < 1
+        # the returned Q achieves γ in the original criterion, recomputed from the loop maps
+        loop = imc.imc_loop(res.controller, G, sign=1)
+        assert loop.stable
+        Wo2 = control.append(Wo, Wo)
+        value = lr.hinf_norm(Wo2 * loop.disturbance_to_output).value
+        assert value <= res.gamma * (1 + 1e-6)
+
+
+def test_imc_bad_inputs(rng):
+    G = random_stable(rng, 3, 2, 3)
+    with pytest.raises(lr.DimensionError, match="square"):
+        imc_syn(G, problem="sensitivity")
+    G2 = random_stable(rng, 3, 2, 2)
+    unstable_weight = control.tf([1.0], [1.0, -0.5])
+    with pytest.raises(lr.AssumptionError):
+        imc_syn(G2, unstable_weight)
+    nmp = control.ss(control.tf([1.0, -1.5], [1.0, 0.2], G2.dt))
+    with pytest.raises(lr.AssumptionError, match="minimum phase"):
+        imc_syn(G2, None, nmp, "mixed", method="riccati", check=False)
+    with pytest.raises(lr.InvalidOptionError):
+        imc_syn(G2, problem="three_block")
+    with pytest.raises(lr.InvalidOptionError):
+        imc.imc_from_feedback(control.ss([], [], [], np.zeros((2, 2)), G2.dt), G2, sign=0)
+
+
+# -- delays ------------------------------------------------------------------------------------------
+def _glass_tube(shift):
+    """Measure 3 of Table 8.3 (delays 52, 50; 26, 24 s; T = 2 s): g = k(1−a)·z^-(θ/T − shift)/(z − a)."""
+    T = 2.0
+    theta = np.array([[52, 50], [26, 24]])
+    k = np.array([[1.0, -0.6], [0.8, 0.9]])
+    a = np.array([[0.9, 0.85], [0.8, 0.88]])
+    num = [[[k[i, j] * (1 - a[i, j])] for j in range(2)] for i in range(2)]
+    den = [[list(np.polymul([1, -a[i, j]], [1] + [0] * (int(theta[i, j] / T) - shift))) for j in range(2)]
+           for i in range(2)]
+    return control.ss(control.tf(num, den, T))
+
+
+def test_delay_factorization_reproduces_thesis_example():
+    """Thesis §8.2.2: r = [[25, 12], [24, 11]], τ = (25, 12) samples, with elements of relative degree θ/T − 1."""
+    f = delay_factorization(_glass_tube(shift=2))
+    assert f.prediction.tolist() == [[25, 12], [24, 11]]
+    assert f.delays.tolist() == [25, 12]
+    # with zero-order-hold lags (relative degree θ/T + 1) the same delays give 27 and 14
+    assert delay_factorization(_glass_tube(shift=0)).delays.tolist() == [27, 14]
+
+
+def test_delay_factorization_identity(rng):
+    G0 = random_stable(rng, 2, 2, 2, feedthrough=False)
+    G = add_delays(G0, [3, 1], [0, 2])
+    f = delay_factorization(G)
+    for z in ZS[1::11]:
+        np.testing.assert_allclose(G(z) @ f.inverse(z), f.G_plus(z), atol=1e-8)
+    for i in range(2):
+        for j in range(2):
+            num, den = np.trim_zeros(f.inverse.num[i][j], "f"), np.trim_zeros(f.inverse.den[i][j], "f")
+            assert len(num) <= len(den)  # proper
+
+
+def test_delays_must_be_integer_samples():
+    assert delay_samples(52.0, 2.0) == 26
+    with pytest.raises(lr.InvalidOptionError, match="integer multiple"):
+        delay_samples(51.0, 2.0)
+    with pytest.raises(lr.DimensionError):
+        delay_factorization(control.ss(np.zeros((1, 1)), np.ones((1, 2)), np.ones((1, 1)), np.zeros((1, 2)), 1.0))
