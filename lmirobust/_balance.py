@@ -24,7 +24,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.linalg as sla
 
-__all__ = ["balanced_realization", "psd_factor"]
+__all__ = ["balanced_realization", "balancing_transform", "psd_factor"]
 
 
 def psd_factor(W) -> np.ndarray:
@@ -50,14 +50,25 @@ def balanced_realization(A, B, C, D, rtol: float = 1e-12):
         ``2·Σ`` of the removed ones (H∞ bound on the removal error).
     """
     A, B, C, D = (np.asarray(M, dtype=float) for M in (A, B, C, D))
+    T, Ti, hsv = balancing_transform(A, B, C, rtol)
+    keep = T.shape[1]
+    tail = float(2.0 * np.sum(hsv[keep:]))
+    if keep == 0:
+        return np.zeros((0, 0)), np.zeros((0, B.shape[1])), np.zeros((C.shape[0], 0)), D, hsv, tail
+    return Ti @ A @ T, Ti @ B, C @ T, D, hsv, tail
+
+
+def balancing_transform(A, B, C, rtol: float = 1e-12):
+    """``(T, T⁻¹, hsv)`` of the square-root balancing of (A, B, C), restricted to σ > rtol·σ₁.
+
+    ``T`` is n×r and ``T⁻¹`` r×n (a left inverse on the kept subspace); A ↦ T⁻¹AT, B ↦ T⁻¹B, C ↦ CT.
+    """
+    A, B, C = (np.asarray(M, dtype=float) for M in (A, B, C))
     Lc = psd_factor(sla.solve_discrete_lyapunov(A, B @ B.T))
     Lo = psd_factor(sla.solve_discrete_lyapunov(A.T, C.T @ C))
     U, hsv, Vt = np.linalg.svd(Lo.T @ Lc)
     keep = int(np.sum(hsv > rtol * hsv[0])) if hsv.size and hsv[0] > 0 else 0
-    tail = float(2.0 * np.sum(hsv[keep:]))
-    if keep == 0:
-        return np.zeros((0, 0)), np.zeros((0, B.shape[1])), np.zeros((C.shape[0], 0)), D, hsv, tail
     root = 1.0 / np.sqrt(hsv[:keep])
     T = Lc @ Vt[:keep].T * root[None, :]
     Ti = root[:, None] * U[:, :keep].T @ Lo.T
-    return Ti @ A @ T, Ti @ B, C @ T, D, hsv, tail
+    return T, Ti, hsv

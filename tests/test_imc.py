@@ -187,3 +187,39 @@ def test_delays_must_be_integer_samples():
         delay_samples(51.0, 2.0)
     with pytest.raises(lr.DimensionError):
         delay_factorization(control.ss(np.zeros((1, 1)), np.ones((1, 2)), np.ones((1, 1)), np.zeros((1, 2)), 1.0))
+
+
+# -- convex FIR Youla-Q ------------------------------------------------------------------------------
+@pytest.fixture(scope="module")
+def siso_model():
+    dt = 0.1
+    G = lr.c2d(control.ss(control.tf([1.0], [1.0, 1.0])), dt, "zoh") * lr.c2d(control.ss(control.tf([2.0], [1.0, 2.0])),
+                                                                             dt, "zoh")
+    return control.ss(G), lr.performance_weight(2.0, 1.0, 1e-2, dt)
+
+
+def test_fir_gamma_decreases_to_the_rational_optimum(siso_model):
+    from lmirobust.design.imc_fir import imc_fir_syn
+
+    G, Wo = siso_model
+    for problem, L_close in (("sensitivity", 10), ("mixed", 20)):
+        rational = imc_syn(G, Wo, None, problem, method="riccati", check=False,
+                           epsilon=1e-7 if problem == "sensitivity" else None)
+        gammas = [imc_fir_syn(G, Wo, None, problem, L).gamma_opt for L in (5, 10, L_close)]
+        assert all(b <= a * (1 + 1e-6) for a, b in zip(gammas, gammas[1:]))
+        # no FIR controller beats the rational optimum (a check on imc_syn), and a modest L is within 1 %
+        assert gammas[-1] >= rational.gamma_opt * (1 - 1e-4)
+        assert gammas[-1] <= rational.gamma_opt * 1.01
+
+
+def test_fir_step_constraints_hold_in_simulation(siso_model):
+    from lmirobust.design.imc_fir import imc_fir_syn
+
+    G, Wo = siso_model
+    free = imc_fir_syn(G, Wo, None, "mixed", 10)
+    bounded = imc_fir_syn(G, Wo, None, "mixed", 10, overshoot=0.02, u_max=3.0, horizon=200)
+    assert bounded.gamma_opt >= free.gamma_opt * (1 - 1e-6)
+    sim = imc.simulate_imc(bounded.controller, G, 200, sign=1, reference=[1.0])
+    assert np.max(sim["y"]) <= 1.02 + 1e-6
+    assert np.max(np.abs(sim["u"])) <= 3.0 + 1e-6
+    assert sim["y"][0, -1] == pytest.approx(1.0, abs=1e-4)
