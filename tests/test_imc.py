@@ -223,3 +223,51 @@ def test_fir_step_constraints_hold_in_simulation(siso_model):
     assert np.max(sim["y"]) <= 1.02 + 1e-6
     assert np.max(np.abs(sim["u"])) <= 3.0 + 1e-6
     assert sim["y"][0, -1] == pytest.approx(1.0, abs=1e-4)
+
+
+# -- NCF-IMC -----------------------------------------------------------------------------------------
+def test_ncf_imc_matches_closed_form_and_feedback_design(rng):
+    from lmirobust.design.imc_ncf import imc_ncfsyn
+
+    for n, m, p in ((3, 2, 2), (2, 1, 1), (4, 1, 2)):
+        G = random_stable(rng, n, m, p, radius=(0.3, 0.9))
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", lr.InaccurateSolutionWarning)
+            res = imc_ncfsyn(G, method="riccati", factor=1.2)
+        assert res.verification.crosscheck.agree                       # LMI optimum = γo (3.55)
+        assert res.gamma_opt == pytest.approx(lr.ncf_gamma_opt(G, method="riccati").value, rel=1e-9)
+        # the IMC controller's feedback form robustly stabilises with margin ≥ 1/γ
+        assert res.extras["margin"] >= 1 / res.gamma * (1 - 1e-9)
+        assert lr.ncf_margin(G, res.feedback) == pytest.approx(res.extras["margin"], rel=1e-9)
+        assert lr.spectral_radius(res.controller.A) < 1
+
+
+def test_ncf_imc_with_weights_gives_the_final_controller(rng):
+    from lmirobust.design.imc_ncf import imc_ncfsyn
+
+    G = random_stable(rng, 3, 2, 2, radius=(0.3, 0.9))
+    W1 = lr.discretize_weight(control.tf([1.0, 0.5], [1.0, 1e-3]), G.dt)
+    W1 = control.append(W1, W1)
+    res = imc_ncfsyn(G, W1, None, method="lmi", factor=1.1, check=False)
+    # Q_m = K (I − G K)⁻¹ for the returned K (positive feedback)
+    Qm = imc.imc_from_feedback(res.feedback, G, 1)
+    assert _rel(res.controller, Qm) < 1e-8
+    with pytest.raises(lr.AssumptionError, match="near-integrators"):
+        imc_ncfsyn(G, control.append(*[lr.discretize_weight(control.tf([1.0], [1.0, 0.0]), G.dt,
+                                                            allow_integrators=True)] * 2))
+    with pytest.raises(lr.InvalidOptionError):
+        imc_ncfsyn(G, factor=0.9)
+
+
+def test_conjecture_5_4_1_holds(rng):
+    """X∞ = diag(X∞11, 0) in the thesis's split, on 20 stable plants (SISO and MIMO, orders 1-6)."""
+    from lmirobust.design.imc_ncf import conjecture_5_4_1
+
+    worst = 0.0
+    for k in range(20):
+        m, p = (1, 1) if k % 3 == 0 else (2, 2) if k % 3 == 1 else (1, 2)
+        G = random_stable(rng, int(rng.integers(1, 7)), m, p, radius=(0.2, 0.97))
+        out = conjecture_5_4_1(G, factor=float(rng.uniform(1.01, 2.0)))
+        assert out["observable_states"] == G.nstates
+        worst = max(worst, out["x12"], out["x22"])
+    assert worst < 1e-10

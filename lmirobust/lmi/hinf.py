@@ -241,7 +241,9 @@ def hinf_output_feedback(gp, gamma: float | None = None, *, solver: str | None =
     else:
         gamma_lmi, info = float(gamma), None
         levels = [gamma_lmi]
-        tries = [(gp, 1e8 * max(1.0, gamma_lmi))]
+        # the size bound on R, S is unknown without a minimisation: try tight to loose (a loose
+        # bound alone makes clarabel fail on NCF-IMC plants, measured)
+        tries = [(gp, b * max(1.0, gamma_lmi)) for b in (1e2, 1e4, 1e8)]
     infeasible = None
     for level in levels:
         for plant, bound in tries:
