@@ -6,7 +6,9 @@ verified before it is returned).
 """
 
 from .analysis import h2_norm, hinf_norm
-from .design import lsdp_2dof, mixsyn, mixsyn_plant, musyn, ncfsyn, performance_weight
+from .delays import DelayFactorization, add_delays, delay_factorization
+from .design import (feedback_from_imc, imc_2dof, imc_fir_syn, imc_from_feedback, imc_loop, imc_ncfsyn, imc_syn,
+                     lsdp_2dof, mixsyn, mixsyn_plant, musyn, ncfsyn, performance_weight, simulate_imc)
 from .exceptions import (
     AssumptionError,
     DimensionError,
@@ -27,7 +29,8 @@ from .mu import mu_lower_bound, mu_sweep, mu_upper_bound, robust_performance, ro
 from .ncf import CoprimeFactors, ncf
 from .robust_stabilization import ncf_gamma_opt, ncf_margin
 from .reduction import balred, hankel_singular_values, ncf_reduce
-from .results import (CrossCheck, LoopMaps, LoopShapingResult, MuResult, MusynResult, MuSweep, NormResult,
+from .results import (CrossCheck, ImcLoop, ImcResult, LoopMaps, LoopShapingResult, MuResult, MusynResult, MuSweep,
+                      NormResult,
                       ReductionResult, RobustAnalysis, SolverInfo, SynthesisResult, TwoDofResult,
                       VerificationReport)
 from .synthesis import h2_state_feedback, h2_syn, hinf_state_feedback, hinf_syn, lqg
@@ -50,6 +53,9 @@ __all__ = [
     # structured singular value
     "mu_upper_bound", "mu_lower_bound", "mu_sweep", "robust_stability", "robust_performance", "MuResult",
     "MuSweep", "RobustAnalysis",
+    # internal model control and delays
+    "imc_from_feedback", "feedback_from_imc", "imc_loop", "simulate_imc", "imc_syn", "imc_fir_syn", "imc_ncfsyn",
+    "imc_2dof", "ImcResult", "ImcLoop", "delay_factorization", "DelayFactorization", "add_delays",
     # reduction
     "hankel_singular_values", "balred", "ncf_reduce", "ReductionResult",
     # verification

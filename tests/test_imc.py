@@ -271,3 +271,42 @@ def test_conjecture_5_4_1_holds(rng):
         assert out["observable_states"] == G.nstates
         worst = max(worst, out["x12"], out["x22"])
     assert worst < 1e-10
+
+
+# -- 2-DOF IMC ---------------------------------------------------------------------------------------
+def _two_dof_case(rng, n=2, size=1):
+    dt = 0.1
+    G = random_stable(rng, n, size, size, radius=(0.3, 0.9))
+    w1 = lr.discretize_weight(control.tf([1.0, 2.0], [1.0, 1e-2]), dt)
+    mo = lr.discretize_weight(control.tf([1.0], [0.5, 1.0]), dt)
+    return G, control.append(*[w1] * size), control.append(*[mo] * size)
+
+
+def test_imc_2dof_equals_lsdp_2dof_and_tracks_with_unit_gain(rng):
+    from lmirobust.design.imc_2dof import imc_2dof
+
+    G, W1, Mo = _two_dof_case(rng, n=2, size=1)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", lr.InaccurateSolutionWarning)
+        res = imc_2dof(G, W1, Mo, 1.0, method="riccati")           # LMI route as the check
+    assert res.verification.passed and res.verification.crosscheck.agree
+    assert res.gamma_opt == pytest.approx(lr.lsdp_2dof(G, W1, Mo, 1.0, method="riccati").gamma_opt, rel=1e-5)
+    # nominal: exact unit steady-state gain (Type-1 prefilter); with model error the residual is set by
+    # how close S(1) = I + G_m Q₂(1) is to 0, i.e. by W1's near-integrator (pole 1e-2 rad/s here)
+    perturbed = control.ss(G.A * 0.98, G.B * 1.05, G.C, G.D, G.dt)
+    for plant, tol in ((G, 1e-9), (perturbed, 1e-3)):
+        sim = imc.simulate_imc(res.controller, G, 4000, Gp=plant, Q1=res.prefilter, sign=1, reference=[1.0])
+        assert sim["loop"].stable
+        assert sim["y"][0, -1] == pytest.approx(1.0, abs=tol)
+
+
+def test_conjecture_5_5_1_holds(rng):
+    from lmirobust.design.imc_2dof import conjecture_5_5_1
+
+    worst = 0.0
+    for k in range(6):
+        G, W1, Mo = _two_dof_case(rng, n=int(rng.integers(1, 4)), size=1 + k % 2)
+        out = conjecture_5_5_1(G, W1, Mo, rho=float(rng.uniform(0.5, 2.0)))
+        assert out["hidden_states"] == out["shaped_order"]
+        worst = max(worst, out["x12"], out["x22"])
+    assert worst < 1e-10

@@ -1,8 +1,14 @@
-"""Generalized-plant builders: mixed sensitivity, loop shaping, D-K iteration (more design procedures follow)."""
+"""Generalized-plant builders: mixed sensitivity, loop shaping, D-K iteration, internal model control."""
 
 from .loopshaping import lsdp_2dof, ncfsyn
 from .mixsyn import mixsyn, mixsyn_plant
 from .dk_iteration import musyn
+from .imc import feedback_from_imc, imc_from_feedback, imc_loop, simulate_imc
+from .imc_2dof import imc_2dof
+from .imc_fir import imc_fir_syn
+from .imc_ncf import imc_ncfsyn
+from .imc_syn import imc_syn
 from .weights import performance_weight
 
-__all__ = ["lsdp_2dof", "mixsyn", "mixsyn_plant", "musyn", "ncfsyn", "performance_weight"]
+__all__ = ["lsdp_2dof", "mixsyn", "mixsyn_plant", "musyn", "ncfsyn", "performance_weight", "imc_from_feedback",
+           "feedback_from_imc", "imc_loop", "simulate_imc", "imc_syn", "imc_fir_syn", "imc_ncfsyn", "imc_2dof"]

@@ -29,22 +29,22 @@ from __future__ import annotations
 
 import dataclasses
 
-import control
 import numpy as np
 
 from .. import _validation as V
 from .._frequency import not_stable
-from ..exceptions import AssumptionError, InfeasibleError, InvalidOptionError
+from ..exceptions import AssumptionError, InfeasibleError
 from ..ncf import ncf
 from ..results import CrossCheck, ImcResult, SynthesisResult
 from ..riccati.hinf import _full_information
-from ..riccati.imc import disturbance_feedforward
+from ..riccati.imc import df_controller
 from ..robust_stabilization import ncf_margin
 from ..synthesis import hinf_syn
 from ..systems import lft
 from ..verify import SYNTHESIS_TOL, enforce, relative_gap, verify
 from .imc import feedback_from_imc, stable_model
 from .imc_syn import _minimum_phase_inverse, _static
+from .loopshaping import suboptimality_factor
 
 __all__ = ["imc_ncfsyn", "ncf_imc_plant", "conjecture_5_4_1"]
 
@@ -107,12 +107,7 @@ def imc_ncfsyn(Gm, W1=None, W2=None, method: str = "lmi", factor: float = 1.1, *
         problem, w → [Q; I + G_s Q]M̃⁻¹w), ``extras``: ``q_shaped`` (Q for Gs), ``margin`` =
         b(Gs, K∞), ``shaped_plant``.
     """
-    factor = V.positive_float(factor, "factor")
-    if factor < 1:
-        raise InvalidOptionError(f"factor must be >= 1 (γ = factor·γo and γ < γo is infeasible), got {factor}")
-    if factor == 1:
-        raise InvalidOptionError("factor = 1 asks for the reduced-order optimal NCF-IMC controller (5.72–5.76), "
-                                 "which is not implemented yet; use factor > 1 (e.g. 1.01)")
+    factor = suboptimality_factor(factor, "5.72–5.76")
     V.choice(method, "method", ("lmi", "riccati"))
     G, W1s, W2s, Gs = _shaped(Gm, W1, W2)
     P, factors, M_inv = ncf_imc_plant(Gs)
@@ -144,14 +139,10 @@ def _optimum_crosscheck(P, p, m, gamma_o) -> CrossCheck:
 
 
 def _riccati(P, Gs, factors, M_inv, gamma) -> SynthesisResult:
-    A, B1, B2, C1, D11, D12 = _df_matrices(Gs, M_inv)
-    out, reason = disturbance_feedforward(A, B1, B2, C1, D11, D12, gamma)
-    if out is None:
-        raise InfeasibleError(f"γ = {gamma:.10g} not achievable: {reason}", gamma=gamma, status="riccati")
-    Ak, Bk, Ck, Dk, fi = out
-    Q = control.StateSpace(Ak, Bk, Ck, Dk, Gs.dt) * factors.M
+    Q_tilde, level, fi, history = df_controller(*_df_matrices(Gs, M_inv), Gs.dt, gamma)
+    Q = Q_tilde * factors.M
     closed = lft(P, Q, Gs.noutputs, Gs.ninputs)
-    return SynthesisResult(Q, closed, gamma, "riccati", {"X": fi["X"]}, norm="hinf", gamma_opt=gamma)
+    return SynthesisResult(Q, closed, level, "riccati", {"X": fi["X"]}, norm="hinf", gamma_opt=level)
 
 
 def _df_matrices(Gs, M_inv):

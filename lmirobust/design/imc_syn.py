@@ -34,9 +34,9 @@ import numpy as np
 from .. import _validation as V
 from .._frequency import not_stable
 from ..analysis import hinf_norm
-from ..exceptions import AssumptionError, DimensionError, InfeasibleError
+from ..exceptions import AssumptionError, DimensionError
 from ..results import ImcResult, SynthesisResult
-from ..riccati.imc import df_gamma_iteration, disturbance_feedforward
+from ..riccati.imc import df_controller
 from ..synthesis import _route_crosscheck, hinf_syn
 from ..systems import discretize_weight, lft
 from ..verify import SYNTHESIS_TOL, enforce, verify
@@ -190,16 +190,8 @@ def _riccati_route(G, Wo, Wi, problem, sign, eps, P, gamma) -> SynthesisResult:
          + _static(np.hstack([np.zeros((m, p)), second * np.eye(m)]), dt, rows_offset=p))
     A, B, C, D = (np.asarray(M, dtype=float) for M in (H.A, H.B, H.C, H.D))
     B1, B2, D11, D12 = B[:, :p], B[:, p:], D[:, :p], D[:, p:]
-    if gamma is None:
-        it = df_gamma_iteration(A, B1, B2, C, D11, D12, dt)
-        level, (Ak, Bk, Ck, Dk, fi), history = it.gamma, it.controller, it.history
-    else:
-        out, reason = disturbance_feedforward(A, B1, B2, C, D11, D12, gamma)
-        if out is None:
-            raise InfeasibleError(f"γ = {gamma:.10g} is not achievable by an IMC controller: {reason}", gamma=gamma,
-                                  status="riccati")
-        (Ak, Bk, Ck, Dk, fi), level, history = out, gamma, ()
-    Q = control.StateSpace(Ak, Bk, Ck, Dk, dt) * W_i_inv
+    Q_tilde, level, fi, history = df_controller(A, B1, B2, C, D11, D12, dt, gamma)
+    Q = Q_tilde * W_i_inv
     closed = lft(P, Q, G.noutputs, G.ninputs)
     return SynthesisResult(Q, closed, level, "riccati", {"X": fi["X"]}, norm="hinf", gamma_opt=level,
                            history=history)

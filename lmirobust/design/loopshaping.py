@@ -73,12 +73,7 @@ def ncfsyn(G, W1=None, W2=None, method: str = "lmi", factor: float = 1.1, *, che
     if Gs.ninputs != Gs.noutputs:
         raise AssumptionError(f"the loop-shaping procedure needs a square plant, got {Gs.noutputs}x{Gs.ninputs}: "
                               "square it up with W1/W2 of the right shapes first")
-    factor = checks.positive_float(factor, "factor")
-    if factor < 1:
-        raise InvalidOptionError(f"factor={factor} < 1 asks for γ below the optimum γ_o: no controller exists")
-    if factor == 1:
-        raise InvalidOptionError("factor=1 (the reduced-order optimal controller, thesis 3.73–3.81) is not "
-                                 "available yet; use factor > 1 (e.g. 1.0001 for a near-optimal design)")
+    factor = suboptimality_factor(factor, "3.73–3.81")
     p = Gs.noutputs
     W1d, W2d = _weight(W1, p, Gs.dt, "W1"), _weight(W2, p, Gs.dt, "W2")
     shaped = control.ss(W2d * Gs * W1d)
@@ -98,6 +93,17 @@ def ncfsyn(G, W1=None, W2=None, method: str = "lmi", factor: float = 1.1, *, che
 
 
 ncfsyn.closed_form_method = "riccati"
+
+
+def suboptimality_factor(factor, optimal_equations: str) -> float:
+    """Check γ = factor·γ_o: factor > 1 (factor = 1, the reduced-order optimal controller, is not available)."""
+    factor = checks.positive_float(factor, "factor")
+    if factor < 1:
+        raise InvalidOptionError(f"factor={factor} < 1 asks for γ below the optimum γ_o: no controller exists")
+    if factor == 1:
+        raise InvalidOptionError(f"factor=1 (the reduced-order optimal controller, thesis {optimal_equations}) is not "
+                                 "available yet; use factor > 1 (e.g. 1.0001 for a near-optimal design)")
+    return factor
 
 
 def lsdp_2dof_plant(Gs, Mo, rho: float):

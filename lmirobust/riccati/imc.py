@@ -29,7 +29,7 @@ import numpy as np
 from .hinf import _full_information, gamma_iteration
 from .norms import hinf_norm_pencil
 
-__all__ = ["disturbance_feedforward", "df_gamma_iteration"]
+__all__ = ["disturbance_feedforward", "df_gamma_iteration", "df_controller"]
 
 
 def disturbance_feedforward(A, B1, B2, C1, D11, D12, gamma: float, tol: float = 1e-10):
@@ -67,3 +67,26 @@ def df_gamma_iteration(A, B1, B2, C1, D11, D12, dt, *, lower: float = 0.0, rtol:
         return (Ak, Bk, Ck, Dk, fi), None
 
     return gamma_iteration(accept, lower, rtol=rtol, progress=progress, label="IMC γ-iteration")
+
+
+def df_controller(A, B1, B2, C1, D11, D12, dt, gamma: float | None = None):
+    """Q̃ at level ``gamma`` (or at the bisection's optimum when None), as ``(Q̃, γ, fi, history)``.
+
+    Raises
+    ------
+    InfeasibleError
+        ``gamma`` is below the optimum.
+    """
+    import control
+
+    from ..exceptions import InfeasibleError
+
+    if gamma is None:
+        it = df_gamma_iteration(A, B1, B2, C1, D11, D12, dt)
+        (Ak, Bk, Ck, Dk, fi), level, history = it.controller, it.gamma, it.history
+    else:
+        out, reason = disturbance_feedforward(A, B1, B2, C1, D11, D12, gamma)
+        if out is None:
+            raise InfeasibleError(f"γ = {gamma:.10g} is not achievable: {reason}", gamma=gamma, status="riccati")
+        (Ak, Bk, Ck, Dk, fi), level, history = out, float(gamma), ()
+    return control.StateSpace(Ak, Bk, Ck, Dk, dt), level, fi, history

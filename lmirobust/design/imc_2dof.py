@@ -1,0 +1,153 @@
+"""2-DOF IMC model-following design (thesis §5.5, eqs. 5.77–5.102), both routes.
+
+Start from the 2-DOF loop-shaping plant of (3.87–3.88) for the shaped model
+G_s = G_m W₁ (inputs [r; φ; u], measurements β = ρr and y, see
+:func:`lmirobust.design.loopshaping.lsdp_2dof_plant`) and replace the measured y by
+the IMC signal d̂ = y − G_s u. This adds the on-line model (a second copy of the
+states of G_s, driven by u: the two A_p blocks of 5.90–5.92) and makes P₂₂ = 0:
+a model-matching problem whose controller is the 2-DOF IMC pair,
+
+    u = Q₁' β + Q₂ d̂,   i.e.   u = Q₁ r + Q₂ d̂  with Q₁ = ρ Q₁'   (sign +1).
+
+For a stable G_s the pairs (Q₁, Q₂) are exactly the stabilising 2-DOF controllers
+(K₂ = Q₂(I + G_s Q₂)⁻¹, K₁ = (I − K₂G_s) Q₁), so the optimal γ equals that of
+:func:`lmirobust.lsdp_2dof`: an independent check.
+
+Routes: ``"lmi"`` — :func:`lmirobust.hinf_syn` on the IMC plant; ``"riccati"`` — the
+measurement is [ρr; d̂] = diag(ρI, M̃⁻¹)·[r; φ] (d̂ = M̃⁻¹φ nominally), biproper and
+minimum phase, so the disturbance-feedforward closed form applies (Q̃ = Q·diag(ρI, M̃⁻¹),
+see :mod:`lmirobust.riccati.imc`). Type-1 prefilter scaling (5.10–5.11): Q₁ ← Q₁ S with
+S = (G_s(1) Q₁(1))⁻¹, so that the nominal r → y map has unit steady-state gain.
+For G_m the controller is Q₁,m = W₁ Q₁ S and Q₂,m = W₁ Q₂ (d̂ = y − G_m W₁u).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import control
+import numpy as np
+
+from .. import _validation as V
+from ..exceptions import InfeasibleError
+from ..results import CrossCheck, ImcResult, SynthesisResult
+from ..riccati.hinf import _full_information
+from ..riccati.imc import df_controller, df_gamma_iteration
+from ..synthesis import hinf_syn
+from ..systems import GeneralizedPlant, discretize_weight, lft
+from ..verify import SYNTHESIS_TOL, enforce, relative_gap, verify
+from .imc import feedback_from_imc, static_gain
+from .imc_ncf import _shaped, ncf_imc_plant
+from .imc_syn import _minimum_phase_inverse, _static
+from .loopshaping import lsdp_2dof_plant
+
+__all__ = ["imc_2dof", "imc_2dof_plant", "conjecture_5_5_1"]
+
+
+def imc_2dof_plant(Gs, Mo, rho: float) -> GeneralizedPlant:
+    """The IMC form of (3.87–3.88): the y measurement replaced by d̂ = y − G_s u (model copy added)."""
+    gp = lsdp_2dof_plant(Gs, Mo, rho)
+    A, B, C, D = (np.asarray(X, dtype=float) for X in (Gs.A, Gs.B, Gs.C, Gs.D))
+    n, p = A.shape[0], C.shape[0]
+    N = gp.nx
+    AP = np.block([[gp.A, np.zeros((N, n))], [np.zeros((n, N)), A]])
+    B1 = np.vstack([gp.B1, np.zeros((n, gp.nw))])
+    B2 = np.vstack([gp.B2, B])
+    C1 = np.hstack([gp.C1, np.zeros((gp.nz, n))])
+    C2 = np.hstack([gp.C2, np.vstack([np.zeros((p, n)), -C])])
+    D22 = gp.D22 - np.vstack([np.zeros((p, D.shape[1])), D])
+    return GeneralizedPlant.from_blocks(AP, B1, B2, C1, C2, gp.D11, gp.D12, gp.D21, D22, Gs.dt)
+
+
+def imc_2dof(Gm, W1, Mo, rho: float = 1.0, method: str = "lmi", gamma: float | None = None, *, check=True,
+             strict: bool = True) -> ImcResult:
+    """2-DOF IMC controller that robustly follows the reference model M_o (thesis Theorem 5.5.1).
+
+    Parameters
+    ----------
+    Gm : system
+        Stable, square discrete model.
+    W1 : system or None
+        Stable precompensator (near-integrators for integral action).
+    Mo : system
+        Reference model (continuous ones are discretised by the bilinear map).
+    rho : float
+        Weight of model following against robust stability.
+    method : {"lmi", "riccati"}
+    gamma : float, optional
+        ``None``: the optimum; a number: the controller at that level.
+    check : bool
+        Run the other route too; the optimal levels must agree to 1e-4.
+
+    Returns
+    -------
+    ImcResult
+        ``controller`` = Q₂,m (feedback IMC controller for G_m, sign +1), ``prefilter`` = Q₁,m
+        (Type-1 scaled), ``feedback`` = K₂ = Q₂,m(I + G_m Q₂,m)⁻¹, ``gamma``, ``gamma_opt``,
+        ``extras``: ``q1_shaped``, ``q2_shaped``, ``scaling`` (S), ``shaped_plant``.
+    """
+    rho = V.positive_float(rho, "rho")
+    V.choice(method, "method", ("lmi", "riccati"))
+    G, W1s, _, Gs = _shaped(Gm, W1, None)
+    Mo_d = discretize_weight(Mo, Gs.dt, name="Mo")
+    p = Gs.noutputs
+    gp = imc_2dof_plant(Gs, Mo_d, rho)
+    routes = {"lmi": lambda: hinf_syn(gp, 2 * p, Gs.ninputs, method="lmi", gamma=gamma, check=False),
+              "riccati": lambda: _riccati(gp, Gs, rho, gamma)}
+    primary = routes[method]()
+    crosscheck = None
+    if check:
+        other = routes["riccati" if method == "lmi" else "lmi"]()
+        lmi, cf = (primary, other) if method == "lmi" else (other, primary)
+        ga, gb = (r.gamma_opt if r.gamma_opt is not None else r.gamma for r in (lmi, cf))
+        gap = relative_gap(ga, gb)
+        crosscheck = CrossCheck(lmi=lmi, closed_form=cf, gamma_lmi=ga, gamma_closed_form=gb, rel_gap=gap,
+                                agree=gap <= SYNTHESIS_TOL, tol=SYNTHESIS_TOL)
+    primary = enforce(primary, verify(primary, crosscheck=crosscheck), strict)
+    Qboth = primary.controller
+    Q1 = rho * control.StateSpace(Qboth.A, Qboth.B[:, :p], Qboth.C, Qboth.D[:, :p], Gs.dt)
+    Q2 = control.StateSpace(Qboth.A, Qboth.B[:, p:], Qboth.C, Qboth.D[:, p:], Gs.dt)
+    S = np.linalg.inv(static_gain(Gs) @ static_gain(Q1))
+    Q1m, Q2m = W1s * Q1 * S, W1s * Q2
+    fields = {f.name: getattr(primary, f.name) for f in dataclasses.fields(primary)}
+    fields["controller"] = Q2m
+    return ImcResult(**fields, feedback=feedback_from_imc(Q2m, G, 1), problem="2dof", sign=1, prefilter=Q1m,
+                     extras={"q1_shaped": Q1, "q2_shaped": Q2, "scaling": S, "shaped_plant": Gs, "rho": rho})
+
+
+def _riccati(gp: GeneralizedPlant, Gs, rho, gamma) -> SynthesisResult:
+    _, factors, M_inv = ncf_imc_plant(Gs)
+    p = Gs.noutputs
+    W = control.append(_static(rho * np.eye(p), Gs.dt), M_inv)       # [β; d̂] = W [r; φ]
+    W_inv = _minimum_phase_inverse(W)
+    Q_tilde, level, fi, history = df_controller(gp.A, gp.B1, gp.B2, gp.C1, gp.D11, gp.D12, gp.dt, gamma)
+    Q = Q_tilde * W_inv
+    return SynthesisResult(Q, lft(gp, Q), level, "riccati", {"X": fi["X"]}, norm="hinf", gamma_opt=level,
+                           history=history)
+
+
+def conjecture_5_5_1(Gm, W1, Mo, rho: float = 1.0, factor: float = 1.1) -> dict:
+    """Conjecture 5.5.1 (the 2-DOF analogue of 5.4.1): X∞ vanishes on the states z does not see.
+
+    X∞ (full-information Riccati solution of the IMC 2-DOF plant at γ = factor·γ_opt) is
+    written in coordinates whose second block spans the unobservable subspace of (C₁, A);
+    ``x12`` and ``x22`` (relative to ‖X∞‖) at round-off mean the conjecture holds, and
+    ``hidden_states`` is the dimension of that block (the on-line model copy: the order of G_s).
+    """
+    G, W1s, _, Gs = _shaped(Gm, W1, None)
+    gp = imc_2dof_plant(Gs, discretize_weight(Mo, Gs.dt, name="Mo"), V.positive_float(rho, "rho"))
+    g_opt = df_gamma_iteration(gp.A, gp.B1, gp.B2, gp.C1, gp.D11, gp.D12, gp.dt).gamma
+    gamma = factor * g_opt
+    fi, reason = _full_information(gp.A, gp.B1, gp.B2, gp.C1, gp.D11, gp.D12, gamma, 1e-10)
+    if fi is None:
+        raise InfeasibleError(f"no X∞ at γ = {gamma:.6g}: {reason}", gamma=gamma, status="riccati")
+    X, A, C1 = fi["X"], gp.A, gp.C1
+    n = A.shape[0]
+    O = np.vstack([C1 @ np.linalg.matrix_power(A, k) for k in range(n)])
+    _, sv, Vt = np.linalg.svd(O)
+    rank = int(np.sum(sv > 1e-10 * sv[0]))
+    X_xi = Vt @ X @ Vt.T
+    scale = max(np.linalg.norm(X, 2), 1e-300)
+    return {"gamma": gamma, "X": X, "hidden_states": n - rank, "shaped_order": Gs.nstates,
+            "x12": float(np.linalg.norm(X_xi[:rank, rank:], 2) / scale),
+            "x22": float(np.linalg.norm(X_xi[rank:, rank:], 2) / scale)}
