@@ -8,7 +8,7 @@ verified before it is returned).
 from .analysis import h2_norm, hinf_norm
 from .delays import DelayFactorization, add_delays, delay_factorization
 from .design import (feedback_from_imc, imc_2dof, imc_fir_syn, imc_from_feedback, imc_loop, imc_ncfsyn, imc_syn,
-                     lsdp_2dof, mixsyn, mixsyn_plant, musyn, ncfsyn, performance_weight, simulate_imc)
+                     lq_imf, lsdp_2dof, mixsyn, mixsyn_plant, musyn, ncfsyn, performance_weight, simulate_imc)
 from .exceptions import (
     AssumptionError,
     DimensionError,
@@ -55,7 +55,7 @@ __all__ = [
     "MuSweep", "RobustAnalysis",
     # internal model control and delays
     "imc_from_feedback", "feedback_from_imc", "imc_loop", "simulate_imc", "imc_syn", "imc_fir_syn", "imc_ncfsyn",
-    "imc_2dof", "ImcResult", "ImcLoop", "delay_factorization", "DelayFactorization", "add_delays",
+    "imc_2dof", "lq_imf", "ImcResult", "ImcLoop", "delay_factorization", "DelayFactorization", "add_delays",
     # reduction
     "hankel_singular_values", "balred", "ncf_reduce", "ReductionResult",
     # verification

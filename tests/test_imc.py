@@ -310,3 +310,26 @@ def test_conjecture_5_5_1_holds(rng):
         assert out["hidden_states"] == out["shaped_order"]
         worst = max(worst, out["x12"], out["x22"])
     assert worst < 1e-10
+
+
+# -- LQ implicit model following (baseline) ---------------------------------------------------------
+def test_lq_imf_equals_dlqr_and_follows_the_implicit_model(rng):
+    from lmirobust.design.imc_lqimf import lq_imf
+
+    G = random_stable(rng, 4, 2, 2, feedthrough=False, radius=(0.3, 0.9))
+    Ar, R = np.diag([0.8, 0.7]), 1e-8 * np.eye(2)
+    res = lq_imf(G, Ar, R=R)
+    assert res.verification.crosscheck.agree                       # DARE and LMI LQ gains
+    A, B, C = (np.asarray(M) for M in (G.A, G.B, G.C))
+    ex, eu = C @ A - Ar @ C, C @ B
+    K, _, _ = control.dlqr(A, B, ex.T @ ex, eu.T @ eu + R, ex.T @ eu)   # (5.32)-(5.35) by python-control
+    np.testing.assert_allclose(res.extras["F"], -K, atol=1e-8)
+    poles = np.linalg.eigvals(A + B @ res.extras["F"])
+    for target in (0.8, 0.7):                                    # cheap control: A_r's poles appear
+        assert np.min(np.abs(poles - target)) < 1e-3
+    sim = imc.simulate_imc(res.controller, G, 300, sign=-1, reference=[1.0, -1.0])
+    np.testing.assert_allclose(sim["y"][:, -1], [1.0, -1.0], atol=1e-8)    # static decoupler (5.37)
+    filtered = lq_imf(G, Ar, filter_time_constant=0.5)
+    assert imc.system_type(filtered.controller, G, sign=-1) >= 1
+    with pytest.raises(lr.AssumptionError, match="D_m = 0"):
+        lq_imf(random_stable(rng, 2, 2, 2), Ar)

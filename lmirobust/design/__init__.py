@@ -6,9 +6,10 @@ from .dk_iteration import musyn
 from .imc import feedback_from_imc, imc_from_feedback, imc_loop, simulate_imc
 from .imc_2dof import imc_2dof
 from .imc_fir import imc_fir_syn
+from .imc_lqimf import lq_imf
 from .imc_ncf import imc_ncfsyn
 from .imc_syn import imc_syn
 from .weights import performance_weight
 
 __all__ = ["lsdp_2dof", "mixsyn", "mixsyn_plant", "musyn", "ncfsyn", "performance_weight", "imc_from_feedback",
-           "feedback_from_imc", "imc_loop", "simulate_imc", "imc_syn", "imc_fir_syn", "imc_ncfsyn", "imc_2dof"]
+           "feedback_from_imc", "imc_loop", "simulate_imc", "imc_syn", "imc_fir_syn", "imc_ncfsyn", "imc_2dof", "lq_imf"]
