@@ -102,7 +102,10 @@ def _hinf_level(gp, design, level):
     return (K, closed, central), None
 
 
-def _hinf_riccati(gp, gamma, rtol, max_iter, progress):
+def _hinf_riccati(gp, gamma, rtol, max_iter, progress, scale):
+    """``scale``: the *unpreconditioned* plant's gamma_scale (the state balancing of
+    :func:`_preconditioned` changes B1/C1 norms by up to 1e11 on delay chains, measured, and with
+    them any floor derived from the balanced plant)."""
     design = _without_d22(gp)
     if gamma is not None:
         found, reason = _hinf_level(gp, design, gamma)
@@ -114,7 +117,7 @@ def _hinf_riccati(gp, gamma, rtol, max_iter, progress):
         K, closed, central = found
         return SynthesisResult(K, closed, gamma, "riccati", central.certificates, gamma_opt=None)
     it = gamma_iteration(lambda g: _hinf_level(gp, design, g), parrott_lower_bound(gp), rtol=rtol,
-                         max_iter=max_iter, progress=progress, label="H∞ γ-iteration", floor=1e-7 * gp.gamma_scale())
+                         max_iter=max_iter, progress=progress, label="H∞ γ-iteration", floor=1e-7 * scale)
     K, closed, central = it.controller
     return SynthesisResult(K, closed, it.gamma, "riccati", central.certificates, gamma_opt=it.gamma,
                            history=it.history)
@@ -225,7 +228,8 @@ def hinf_syn(P, nmeas: int, ncon: int, method: str = "lmi", gamma: float | None 
     gamma = _check_options(method, check, gamma)
     check_hinf_plant(gp)
     scaled, unscale = _preconditioned(gp)
-    run = {"riccati": lambda: _in_original(_hinf_riccati(scaled, gamma, rtol, max_iter, progress), gp, unscale),
+    run = {"riccati": lambda: _in_original(_hinf_riccati(scaled, gamma, rtol, max_iter, progress, gp.gamma_scale()),
+                                           gp, unscale),
            "lmi": lambda: _in_original(_hinf_lmi(scaled, gamma, solver), gp, unscale)}
     primary = run[method]()
     other = "riccati" if method == "lmi" else "lmi"

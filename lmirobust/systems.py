@@ -218,15 +218,26 @@ class GeneralizedPlant:
         return cls(ss, ny, nu)
 
     def gamma_scale(self) -> float:
-        """A size of the performance channel, ``‖[C1 D11 D12]‖·‖[B1; D11; D21]‖`` (at least 1e-300).
+        """A size of the performance channel, max σ̄[P₁₁ P₁₂] · max σ̄[P₁₁; P₂₁] on |z| = r (at least 1e-300).
 
         Used as the unit of an *absolute* floor on γ: problems whose optimal γ is
         0 (e.g. square ``D12`` and ``D21`` with full information) are compared and
         solved down to ``1e-7·gamma_scale`` rather than to a relative tolerance
-        that has no meaning at 0.
+        that has no meaning at 0. Transfer-function values on the circle of radius
+        r = 2·max(1, ρ(A)) (8 points) make it independent of the state coordinates:
+        the earlier ‖[C1 D11 D12]‖·‖[B1; D11; D21]‖ grew by 10¹¹ when the state balancing
+        of the synthesis preconditioner met a delay chain (measured), and the floor with it.
         """
-        left = np.linalg.norm(np.hstack([self.C1, self.D11, self.D12]), 2)
-        right = np.linalg.norm(np.vstack([self.B1, self.D11, self.D21]), 2)
+        n = self.nx
+        radius = 2.0 * max(1.0, float(np.max(np.abs(np.linalg.eigvals(self.A)))) if n else 1.0)
+        left = right = 0.0
+        for theta in np.linspace(0.0, np.pi, 8):
+            z = radius * np.exp(1j * theta)
+            resolvent = np.linalg.solve(z * np.eye(n) - self.A, np.hstack([self.B1, self.B2])) if n else \
+                np.zeros((0, self.nw + self.nu))
+            top = self.C1 @ resolvent + np.hstack([self.D11, self.D12])
+            side = np.vstack([self.C1, self.C2]) @ resolvent[:, :self.nw] + np.vstack([self.D11, self.D21])
+            left, right = max(left, np.linalg.norm(top, 2)), max(right, np.linalg.norm(side, 2))
         return float(max(left * right, 1e-300))
 
     def __repr__(self) -> str:

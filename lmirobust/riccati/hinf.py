@@ -370,7 +370,7 @@ def gamma_iteration(accept, lower: float, *, rtol: float = 1e-6, max_iter: int =
                     raise InfeasibleError(f"no γ up to {upper_max:.1e} is achievable ({reason})", gamma=level,
                                           status=reason)
                 level *= 10.0
-            elif (lo > 0 and hi / lo - 1 <= rtol) or hi - lo <= floor:
+            elif (lo > 0 and hi / lo - 1 <= rtol) or hi <= floor:
                 return GammaIteration(hi, lo, best, tuple(history))
             elif lo == 0:
                 level = hi / 10.0
