@@ -18,7 +18,7 @@ from .casestudies import ifac1993_nominal
 from .systems import c2d
 from .verify import relative_gap, verify
 
-__all__ = ["demo_plants", "DemoRow", "run_demo", "run_mu_rows", "dk_rows", "format_table"]
+__all__ = ["demo_plants", "DemoRow", "run_demo", "run_mu_rows", "run_imc_rows", "dk_rows", "format_table"]
 
 
 def _matlab_mimo_example() -> control.StateSpace:
@@ -98,7 +98,7 @@ def run_demo(plants: dict | None = None, synthesis: bool = True) -> list[DemoRow
             ref = _slycot_hinf(G) if quantity == "H-inf norm" else None
             rows.append(DemoRow(name, quantity, a.value, b.value, relative_gap(a.value, b.value), report.passed,
                                 ta, tb, ref))
-    return rows + (run_synthesis_rows() + run_mu_rows() if synthesis else [])
+    return rows + (run_synthesis_rows() + run_mu_rows() + run_imc_rows() if synthesis else [])
 
 
 def synthesis_problems() -> dict:
@@ -161,6 +161,27 @@ def run_mu_rows() -> list[DemoRow]:
         lmi, tl = _timed(mu_upper_bound, M, blocks, method="lmi", check=False)
         rows.append(DemoRow(name, "μ upper", fast.value, lmi.value, relative_gap(fast.value, lmi.value),
                             relative_gap(fast.value, lmi.value) <= 1e-4, tf, tl, _slycot_mu(M, blocks)))
+    return rows
+
+
+def run_imc_rows() -> list[DemoRow]:
+    """IMC model matching (thesis 5.54–5.57) and NCF-IMC (5.64–5.67): closed form against LMI."""
+    from .design import imc_ncfsyn, imc_syn, performance_weight
+
+    dt = 0.1
+    G = control.ss(c2d(control.tf([1.0], [1.0, 1.0]), dt, method="zoh") * c2d(control.tf([2.0], [1.0, 2.0]), dt,
+                                                                            method="zoh"))
+    Wo = performance_weight(2.0, 1.0, 1e-4, dt)
+    rows = []
+    b, tb = _timed(imc_syn, G, Wo, None, "mixed", method="riccati", check=False)
+    a, ta = _timed(imc_syn, G, Wo, None, "mixed", method="lmi", check=False)
+    rows.append(DemoRow("IMC 2-block, 2nd-order lag, Wo A=1e-4", "optimal γ", b.gamma_opt, a.gamma_opt,
+                        relative_gap(a.gamma_opt, b.gamma_opt), a.verification.passed and b.verification.passed,
+                        tb, ta))
+    res, t = _timed(imc_ncfsyn, G, None, None, method="riccati", factor=1.1)
+    cross = res.verification.crosscheck
+    rows.append(DemoRow("NCF-IMC γo (3.55) vs IMC-plant LMI", "optimal γ", cross.gamma_closed_form, cross.gamma_lmi,
+                        cross.rel_gap, res.verification.passed, t, t))
     return rows
 
 

@@ -47,7 +47,7 @@ def _log_magnitude(params: np.ndarray, order: int, z: np.ndarray) -> np.ndarray:
 
 
 def fit_magnitude(theta, magnitude, order: int, dt, *, max_nfev: int = 2000) -> control.StateSpace:
-    """A stable, minimum-phase d(z) of degree ``order`` with |d(e^{jθ})| ≈ ``magnitude`` (log-LS).
+    """A stable, minimum-phase d(z) of degree ``order`` with ``|d(e^{jθ})|`` ≈ ``magnitude`` (log-LS).
 
     Parameters
     ----------
@@ -63,7 +63,7 @@ def fit_magnitude(theta, magnitude, order: int, dt, *, max_nfev: int = 2000) -> 
     Returns
     -------
     control.StateSpace
-        d(z), with ``fit_error`` (max |log fit − log data|) attached as an attribute.
+        d(z), with ``fit_error`` (``max |log fit − log data|``) attached as an attribute.
     """
     theta = np.asarray(theta, dtype=float)
     target = np.log(np.asarray(magnitude, dtype=float))

@@ -5,7 +5,7 @@ fitted scalings (D = I at the start):
 
 1. **μ/D-step.** At each grid frequency, the fast D-scaling bound of the *scaled*
    closed loop D N D⁻¹ gives a correction D̂(ω). As the thesis prescribes, the
-   scalings are multiplied *before* fitting, d_total(ω) = |d_fit(e^{jωT})|·d̂(ω),
+   scalings are multiplied *before* fitting, ``d_total(ω) = |d_fit(e^{jωT})|·d̂(ω)``,
    and the product is fitted afresh to the original plant, so the scaled plant
    never accumulates the states of earlier fits. (Since μ is invariant under
    commuting scalings, d_total is the optimal scaling of N itself, found from a

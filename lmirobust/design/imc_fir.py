@@ -9,7 +9,7 @@ certified upper bound on the rational optimum that decreases with L — a check 
 Time-domain constraints (SISO models): the nominal reference-step response of
 the 1-DOF loop, y = T r with T = −sign·G_m Q, and its control signal
 u = −sign·Q r are linear in the taps, so ``overshoot`` (y_t ≤ 1 + overshoot),
-``undershoot`` (y_t ≥ −undershoot) and ``u_max`` (|u_t| ≤ u_max) are linear
+``undershoot`` (y_t ≥ −undershoot) and ``u_max`` (``|u_t| ≤ u_max``) are linear
 inequalities over a ``horizon``; they imply the Type-1 equality Σθ_k = 1/(−sign·G_m(1)).
 """
 

@@ -133,7 +133,7 @@ class BlockStructure:
         """The structured Δ with σ̄(Δ) = 1 that aligns w (Σr) with a (Σc): the power iteration's step.
 
         A full block gets the rank-one Δᵢ = (wᵢ/‖wᵢ‖)(aᵢ/‖aᵢ‖)ᴴ, which maximises
-        Re(wᵢᴴ Δᵢ aᵢ) over ‖Δᵢ‖ ≤ 1; a scalar block gets δᵢ = conj(wᵢᴴaᵢ)/|wᵢᴴaᵢ|.
+        Re(wᵢᴴ Δᵢ aᵢ) over ‖Δᵢ‖ ≤ 1; a scalar block gets ``δᵢ = conj(wᵢᴴaᵢ)/|wᵢᴴaᵢ|``.
         """
         parts = []
         for b, rs, cs in zip(self.blocks, self.row_slices, self.col_slices):

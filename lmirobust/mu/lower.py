@@ -7,7 +7,7 @@ satisfies M b = β a, Mᴴ z = β w with b = Δa and z = Δᴴw, where for each 
 Δᵢ maximises Re(wᵢᴴ Δᵢ aᵢ) over ‖Δᵢ‖ ≤ 1:
 
 * full block: Δᵢ = (wᵢ/‖wᵢ‖)(aᵢ/‖aᵢ‖)ᴴ (rank one, σ̄ = 1);
-* repeated scalar: δᵢ = conj(wᵢᴴaᵢ)/|wᵢᴴaᵢ|.
+* repeated scalar: ``δᵢ = conj(wᵢᴴaᵢ)/|wᵢᴴaᵢ|``.
 
 The iteration alternates a ← Mb/‖Mb‖, z ← Δᴴw, w ← Mᴴz/‖Mᴴz‖, b ← Δa, with Δ
 rebuilt from (a, w) each time (:meth:`BlockStructure.unit_delta`). Every iterate's
