@@ -19,6 +19,7 @@ import time
 import numpy as np
 
 import lmirobust as lr
+from bench_norms import best_time  # same best-of-repeat timer
 from lmirobust._frequency import frequency_response
 
 
@@ -29,15 +30,6 @@ def system(seed: int = 0):
     A = rng.standard_normal((8, 8))
     A *= 0.9 / np.max(np.abs(np.linalg.eigvals(A)))
     return control.ss(A, rng.standard_normal((8, 6)), rng.standard_normal((6, 8)), rng.standard_normal((6, 6)), 0.1)
-
-
-def best_time(fn, repeat: int):
-    best, value = np.inf, None
-    for _ in range(repeat):
-        start = time.perf_counter()
-        value = fn()
-        best = min(best, time.perf_counter() - start)
-    return best, value
 
 
 def main(argv=None):

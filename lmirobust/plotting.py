@@ -36,11 +36,7 @@ def sigma_plot(sys, norm=None, omega=None, ax=None, title: str | None = None):
     -------
     matplotlib.figure.Figure
     """
-    if ax is None:
-        import matplotlib.pyplot as plt
-        fig, ax = plt.subplots(figsize=(6.4, 4.0))
-    else:
-        fig = ax.figure
+    fig, ax = _figure(ax)
     ss = V.discrete_system(sys)
     nyquist = np.pi / V.sample_time(ss)
     if omega is None:
@@ -75,11 +71,7 @@ def mu_plot(sweep, ax=None, title: str | None = None, label: str | None = None, 
     -------
     matplotlib.figure.Figure
     """
-    if ax is None:
-        import matplotlib.pyplot as plt
-        fig, ax = plt.subplots(figsize=(6.4, 4.0))
-    else:
-        fig = ax.figure
+    fig, ax = _figure(ax)
     omega = np.asarray(sweep.omega)
     keep = omega > 0
     prefix = f"{label}: " if label else ""
@@ -99,3 +91,12 @@ def mu_plot(sweep, ax=None, title: str | None = None, label: str | None = None, 
     if title:
         ax.set_title(title)
     return fig
+
+
+def _figure(ax):
+    """``(figure, axes)``: a new 6.4×4 figure when ``ax`` is None (matplotlib imported lazily)."""
+    if ax is not None:
+        return ax.figure, ax
+    import matplotlib.pyplot as plt
+
+    return plt.subplots(figsize=(6.4, 4.0))
