@@ -14,6 +14,7 @@ closed-loop checks.  Controllers close the lower LFT ``u = K y`` (no sign).
 from __future__ import annotations
 
 import dataclasses
+from types import SimpleNamespace
 
 import control
 import numpy as np
@@ -25,6 +26,7 @@ from .lmi.h2 import h2_output_feedback, h2_state_feedback_lmi
 from .lmi.hinf import hinf_output_feedback, hinf_state_feedback_lmi
 from .results import CrossCheck, SynthesisResult
 from .riccati.h2 import h2_controller
+from .riccati.imc import df_output_feedback, is_disturbance_feedforward
 from .riccati.hinf import (NUMERICAL, central_controller, gamma_iteration, loop_shift, parrott_lower_bound,
                             state_feedback)
 from .riccati.norms import h2_norm_gramian, hinf_norm_pencil
@@ -88,18 +90,44 @@ def _check_options(method, check, gamma):
 # --- H∞ output feedback ----------------------------------------------------------------------------------
 
 def _hinf_level(gp, design, level):
-    """The Riccati central controller at ``level`` if its closed loop is stable with norm ≤ level."""
+    """The Riccati central controller at ``level`` if its closed loop is stable with norm ≤ level.
+
+    When the two-Riccati formulas fail and the plant is of disturbance-feedforward type (D21
+    invertible, A − B1 D21⁻¹ C2 stable), the exact feedforward controller of
+    :func:`lmirobust.riccati.imc.df_output_feedback` (X-Riccati only) is tried at the same level:
+    the filter Riccati equation of such plants carries their stable but near-unit-circle modes
+    and fails where the problem is easy (measured on IMC and 2-DOF plants: up to 10³× the optimum).
+    """
     central = central_controller(design, level)
-    if not central.ok:
-        return None, central.reason
-    K = _controller(gp, central.Ak, central.Bk, central.Ck, central.Dk)
+    if central.ok:
+        found, reason = _verified_level(gp, level, central.Ak, central.Bk, central.Ck, central.Dk, central)
+        if found is not None:
+            return found, None
+    else:
+        reason = central.reason
+    if is_disturbance_feedforward(design.A, design.B1, design.C2, design.D21):
+        out, df_reason = df_output_feedback(design.A, design.B1, design.B2, design.C1, design.C2, design.D11,
+                                            design.D12, design.D21, level)
+        if out is not None:
+            Ak, Bk, Ck, Dk, fi = out
+            certificate = SimpleNamespace(certificates={"X": fi["X"], "route": "disturbance feedforward",
+                                                        "residuals": {"X": fi["residual_X"]}})
+            found, df_reason = _verified_level(gp, level, Ak, Bk, Ck, Dk, certificate)
+            if found is not None:
+                return found, None
+        reason = f"{reason}; disturbance feedforward: {df_reason}"
+    return None, reason
+
+
+def _verified_level(gp, level, Ak, Bk, Ck, Dk, certificate):
+    K = _controller(gp, Ak, Bk, Ck, Dk)
     closed = lft(gp, K)
     if spectral_radius(closed.A) >= 1:
-        return None, f"{NUMERICAL} the central controller does not stabilise the closed loop"
+        return None, f"{NUMERICAL} the controller does not stabilise the closed loop"
     achieved = hinf_norm_pencil(closed).value
     if not achieved <= level * (1 + 1e-8):
         return None, f"{NUMERICAL} the closed-loop norm {achieved:.10g} exceeds γ"
-    return (K, closed, central), None
+    return (K, closed, certificate), None
 
 
 def _hinf_riccati(gp, gamma, rtol, max_iter, progress, scale):

@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 
 import lmirobust as lr
+from conftest import random_stable
 from lmirobust.casestudies import ifac1993_nominal
 
 
@@ -232,3 +233,22 @@ def test_h2_state_feedback_is_the_lqr_gain(index):
     ric = res.verification.crosscheck.closed_form
     assert np.allclose(ric.controller.D, -K, rtol=1e-8, atol=1e-10)         # the LQR gain, exactly
     assert np.allclose(res.controller.D, -K, atol=1e-4)                     # the LMI's: the cost is flat there
+
+
+def test_riccati_route_on_disturbance_feedforward_plants():
+    """Plants whose measurement carries no plant state (IMC model matching, near-integrating weight):
+    the two-Riccati iteration used to stop far above the optimum (measured up to 10³×); the
+    disturbance-feedforward fallback gives the LMI optimum."""
+    import warnings
+
+    from lmirobust.design.imc_syn import imc_plant
+
+    rng = np.random.default_rng(2)
+    for _ in range(2):
+        G = random_stable(rng, 3, 2, 2, feedthrough=False)
+        Wo = lr.performance_weight(2.0, 1.0, 1e-4, 0.1)
+        P, nmeas, ncon = imc_plant(G, Wo, None, "mixed")
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", lr.InaccurateSolutionWarning)
+            res = lr.hinf_syn(P, nmeas, ncon, method="riccati", check="full")
+        assert res.verification.crosscheck.agree, res.verification.crosscheck.summary()

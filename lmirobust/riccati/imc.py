@@ -29,7 +29,8 @@ import numpy as np
 from .hinf import _full_information, gamma_iteration
 from .norms import hinf_norm_pencil
 
-__all__ = ["disturbance_feedforward", "df_gamma_iteration", "df_controller"]
+__all__ = ["disturbance_feedforward", "df_gamma_iteration", "df_controller", "is_disturbance_feedforward",
+           "df_output_feedback"]
 
 
 def disturbance_feedforward(A, B1, B2, C1, D11, D12, gamma: float, tol: float = 1e-10):
@@ -90,3 +91,35 @@ def df_controller(A, B1, B2, C1, D11, D12, dt, gamma: float | None = None):
             raise InfeasibleError(f"γ = {gamma:.10g} is not achievable: {reason}", gamma=gamma, status="riccati")
         (Ak, Bk, Ck, Dk, fi), level, history = out, float(gamma), ()
     return control.StateSpace(Ak, Bk, Ck, Dk, dt), level, fi, history
+
+
+def is_disturbance_feedforward(A, B1, C2, D21, margin: float = 1e-9) -> bool:
+    """True when w can be rebuilt from y by a stable observer: D₂₁ square invertible and A − B₁D₂₁⁻¹C₂ stable."""
+    if D21.shape[0] != D21.shape[1] or D21.size == 0 or np.linalg.cond(D21) > 1e10:
+        return False
+    Aw = A - B1 @ np.linalg.solve(D21, C2)
+    return A.size == 0 or float(np.max(np.abs(np.linalg.eigvals(Aw)))) < 1.0 - margin
+
+
+def df_output_feedback(A, B1, B2, C1, C2, D11, D12, D21, gamma: float, tol: float = 1e-10):
+    """The general disturbance-feedforward output-feedback controller at γ (D₂₂ = 0), or (None, reason).
+
+    With E = D₂₁⁻¹ the observer x̂⁺ = A x̂ + B₁ŵ + B₂u, ŵ = E(y − C₂x̂) reproduces w exactly
+    (the error obeys e⁺ = (A − B₁EC₂)e, stable by assumption), so the full-information law
+    u = K_x x̂ + K_w ŵ achieves the full-information closed loop:
+
+        C_k = K_x − K_w E C₂,  D_k = K_w E,  A_k = A − B₁EC₂ + B₂C_k,  B_k = B₁E + B₂D_k.
+
+    (Zhou, Doyle & Glover 1996, §16.3, for the continuous case; the algebra is the same.)
+    The module's :func:`disturbance_feedforward` is the case C₂ = 0, D₂₁ = I.
+    """
+    fi, reason = _full_information(A, B1, B2, C1, D11, D12, gamma, tol)
+    if fi is None:
+        return None, reason
+    nw = B1.shape[1]
+    Kw = -np.linalg.solve(fi["D22"], fi["Delta"][nw:, :nw])
+    Kx = fi["F2"] - Kw @ fi["F1"]
+    E = np.linalg.inv(D21)
+    Ck = Kx - Kw @ E @ C2
+    Dk = Kw @ E
+    return (A - B1 @ E @ C2 + B2 @ Ck, B1 @ E + B2 @ Dk, Ck, Dk, fi), None
