@@ -243,7 +243,8 @@ def test_riccati_route_on_disturbance_feedforward_plants():
 
     from lmirobust.design.imc_syn import imc_plant
 
-    rng = np.random.default_rng(2)
+    rng = np.random.default_rng(7)
+    routes = []
     for _ in range(2):
         G = random_stable(rng, 3, 2, 2, feedthrough=False)
         Wo = lr.performance_weight(2.0, 1.0, 1e-4, 0.1)
@@ -252,3 +253,5 @@ def test_riccati_route_on_disturbance_feedforward_plants():
             warnings.simplefilter("ignore", lr.InaccurateSolutionWarning)
             res = lr.hinf_syn(P, nmeas, ncon, method="riccati", check="full")
         assert res.verification.crosscheck.agree, res.verification.crosscheck.summary()
+        routes.append(res.certificates.get("route"))
+    assert "disturbance feedforward" in routes      # the fallback was needed (and it is exact)
