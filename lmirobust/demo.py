@@ -18,7 +18,7 @@ from .casestudies import ifac1993_nominal
 from .systems import c2d
 from .verify import relative_gap, verify
 
-__all__ = ["demo_plants", "DemoRow", "run_demo", "run_mu_rows", "run_imc_rows", "dk_rows", "format_table"]
+__all__ = ["demo_plants", "DemoRow", "run_demo", "run_loop_shaping_rows", "run_mu_rows", "run_imc_rows", "dk_rows", "format_table"]
 
 
 def _matlab_mimo_example() -> control.StateSpace:
@@ -98,7 +98,8 @@ def run_demo(plants: dict | None = None, synthesis: bool = True) -> list[DemoRow
             ref = _slycot_hinf(G) if quantity == "H-inf norm" else None
             rows.append(DemoRow(name, quantity, a.value, b.value, relative_gap(a.value, b.value), report.passed,
                                 ta, tb, ref))
-    return rows + (run_synthesis_rows() + run_mu_rows() + run_imc_rows() if synthesis else [])
+    extra = run_synthesis_rows() + run_loop_shaping_rows() + run_mu_rows() + run_imc_rows() if synthesis else []
+    return rows + extra
 
 
 def synthesis_problems() -> dict:
@@ -161,6 +162,26 @@ def run_mu_rows() -> list[DemoRow]:
         lmi, tl = _timed(mu_upper_bound, M, blocks, method="lmi", check=False)
         rows.append(DemoRow(name, "μ upper", fast.value, lmi.value, relative_gap(fast.value, lmi.value),
                             relative_gap(fast.value, lmi.value) <= 1e-4, tf, tl, _slycot_mu(M, blocks)))
+    return rows
+
+
+def run_loop_shaping_rows() -> list[DemoRow]:
+    """Loop shaping on the IFAC 1993 plant: the optimal controller (3.81) and the 2-DOF design, both routes."""
+    from .design import lsdp_2dof, ncfsyn
+
+    G = ifac1993_nominal(0.1)
+    rows = []
+    res, t = _timed(ncfsyn, G, None, None, method="riccati", factor=1)
+    cross = res.verification.crosscheck
+    rows.append(DemoRow(f"ncfsyn optimal (3.81), order {res.kinf.nstates}/{G.nstates}", "optimal γ",
+                        cross.gamma_closed_form, cross.gamma_lmi, cross.rel_gap, res.verification.passed, t, t))
+    W1 = control.tf([1.0, 1.0], [1.0, 1e-3])
+    Mo = control.tf([1.0], [0.5, 1.0])
+    b, tb = _timed(lsdp_2dof, G, W1, Mo, 1.0, method="riccati", check=False)
+    a, ta = _timed(lsdp_2dof, G, W1, Mo, 1.0, method="lmi", check=False)
+    rows.append(DemoRow("lsdp_2dof IFAC 1993, Mo = 1/(0.5s+1)", "optimal γ", b.gamma_opt, a.gamma_opt,
+                        relative_gap(a.gamma_opt, b.gamma_opt), a.verification.passed and b.verification.passed,
+                        tb, ta))
     return rows
 
 

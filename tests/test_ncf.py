@@ -97,8 +97,9 @@ def test_ncfsyn_bad_inputs():
     G = ifac1993_nominal(0.1)
     with pytest.raises(lr.InvalidOptionError, match="below the optimum"):
         lr.ncfsyn(G, factor=0.9)
-    with pytest.raises(lr.InvalidOptionError, match="not available yet"):
-        lr.ncfsyn(G, factor=1)
+    with_feedthrough = control.ss(G.A, G.B, G.C, np.array([[0.3]]), G.dt)
+    with pytest.raises(lr.UnsupportedError, match="strictly proper"):
+        lr.ncfsyn(with_feedthrough, factor=1)
     with pytest.raises(lr.AssumptionError, match="square plant"):
         lr.ncfsyn(control.ss(np.eye(2) * 0.5, np.ones((2, 2)), np.ones((1, 2)), np.zeros((1, 2)), 0.1))
     with pytest.raises(lr.AssumptionError, match="minimum phase"):
@@ -135,3 +136,24 @@ def test_lsdp_2dof_rejects_gamma_below_condition_1i():
     with pytest.raises(lr.InfeasibleError, match="condition 1\\(i\\)"):
         lr.lsdp_2dof(G, lr.c2d(3.33 + 1 / s, 0.1), 1 / (0.5 * s + 1), method="riccati",
                      gamma=0.99 * res.certificates["parrott_bound"])
+
+
+def test_optimal_controller_achieves_gamma_o_with_order_n_minus_r(rng):
+    """Thesis 3.73–3.81: at γ = γo the central controller drops r modes (r = multiplicity of λmax(PQ))
+    and the reduced-order controller attains b(G, K) = 1/γo; checked on stable, unstable, SISO, MIMO plants."""
+    cases = []
+    for k in range(10):
+        n, m = int(rng.integers(2, 6)), 1 + k % 2
+        A = rng.standard_normal((n, n))
+        A *= rng.uniform(0.5, 1.4) / np.max(np.abs(np.linalg.eigvals(A)))
+        cases.append((control.ss(A, rng.standard_normal((n, m)), rng.standard_normal((m, n)), np.zeros((m, m)), 0.1),
+                      1))
+    g = control.ss(control.tf([0.2, 0.1], [1.0, -1.3, 0.4], 0.1))
+    cases.append((control.append(g, g), 2))               # two identical channels: λmax(PQ) is double
+    cases.append((ifac1993_nominal(0.1), 1))
+    for G, r in cases:
+        res = lr.ncfsyn(G, factor=1, method="riccati")
+        assert res.kinf.nstates == G.nstates - r
+        assert res.certificates["modes_removed"] == r
+        assert lr.ncf_margin(G, res.kinf) == pytest.approx(1 / res.gamma_opt, rel=1e-8)
+        assert res.verification.passed and res.verification.crosscheck.agree

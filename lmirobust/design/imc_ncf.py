@@ -29,11 +29,12 @@ from __future__ import annotations
 
 import dataclasses
 
+import control
 import numpy as np
 
 from .. import _validation as V
 from .._frequency import not_stable
-from ..exceptions import AssumptionError, InfeasibleError
+from ..exceptions import AssumptionError, InfeasibleError, UnsupportedError
 from ..ncf import ncf
 from ..results import CrossCheck, ImcResult, SynthesisResult
 from ..riccati.hinf import _full_information
@@ -93,8 +94,11 @@ def imc_ncfsyn(Gm, W1=None, W2=None, method: str = "lmi", factor: float = 1.1, *
         Stable pre- and post-compensators (Gs = W2 Gm W1).
     method : {"lmi", "riccati"}
     factor : float
-        γ = factor·γ_o, > 1 (the central suboptimal controller). ``factor = 1`` (the
-        reduced-order optimal controller of 5.72–5.76) is not implemented yet.
+        γ = factor·γ_o ≥ 1. ``factor > 1``: the central suboptimal controller (5.68–5.71);
+        ``factor = 1``: the optimal one, Q = K_o(I − G_s K_o)⁻¹ from the reduced-order optimal
+        NCF controller K_o of (3.73–3.81) (strictly proper G_s; the thesis's own reduced-state
+        realisation 5.72–5.76 is not reproduced: the OCR garbles it, and this Q has the same
+        transfer function order bound, n − r + n).
     check : bool
         Also minimise γ by the LMI route on the IMC plant and compare the optimum with the closed
         form γ_o (relative 1e-4; a disagreement is a ``VerificationError``).
@@ -107,7 +111,7 @@ def imc_ncfsyn(Gm, W1=None, W2=None, method: str = "lmi", factor: float = 1.1, *
         problem, w → [Q; I + G_s Q]M̃⁻¹w), ``extras``: ``q_shaped`` (Q for Gs), ``margin`` =
         b(Gs, K∞), ``shaped_plant``.
     """
-    factor = suboptimality_factor(factor, "5.72–5.76")
+    factor = suboptimality_factor(factor, "5.72–5.76", allow_optimal=True)
     V.choice(method, "method", ("lmi", "riccati"))
     G, W1s, W2s, Gs = _shaped(Gm, W1, W2)
     P, factors, M_inv = ncf_imc_plant(Gs)
@@ -116,7 +120,7 @@ def imc_ncfsyn(Gm, W1=None, W2=None, method: str = "lmi", factor: float = 1.1, *
     p, m = Gs.noutputs, Gs.ninputs
     routes = {"lmi": lambda: hinf_syn(P, p, m, method="lmi", gamma=gamma, check=False),
               "riccati": lambda: _riccati(P, Gs, factors, M_inv, gamma)}
-    primary = routes[method]()
+    primary = _optimal(P, Gs, factors) if factor == 1 else routes[method]()
     crosscheck = _optimum_crosscheck(P, p, m, gamma_o) if check else None
     primary = enforce(primary, verify(primary, crosscheck=crosscheck), strict)
     Q = primary.controller
@@ -127,6 +131,20 @@ def imc_ncfsyn(Gm, W1=None, W2=None, method: str = "lmi", factor: float = 1.1, *
     fields["controller"] = W1s * Q * W2s
     return ImcResult(**fields, feedback=W1s * K_inf * W2s, problem="ncf", sign=1,
                      extras={"q_shaped": Q, "margin": margin, "shaped_plant": Gs, "gamma_o": gamma_o})
+
+
+def _optimal(P, Gs, factors) -> SynthesisResult:
+    """Q of the reduced-order optimal NCF controller (3.73–3.81): Q = K_o (I − G_s K_o)⁻¹, ‖·‖ = γ_o."""
+    from ..riccati.ncf import ncf_optimal_controller
+
+    if np.any(np.asarray(Gs.D)):
+        raise UnsupportedError("the optimal NCF-IMC controller is built from the optimal NCF controller (thesis "
+                               "3.73–3.81), derived for a strictly proper shaped plant; use factor slightly above 1")
+    A, B, C = (np.asarray(M, dtype=float) for M in (Gs.A, Gs.B, Gs.C))
+    (Ak, Bk, Ck, Dk), gamma_o, removed = ncf_optimal_controller(A, B, C, factors.P, factors.Q)
+    Q = control.feedback(control.ss(Ak, Bk, Ck, Dk, Gs.dt), Gs, sign=1)
+    return SynthesisResult(Q, lft(P, Q, Gs.noutputs, Gs.ninputs), gamma_o, "riccati",
+                           {"modes_removed": removed}, norm="hinf", gamma_opt=gamma_o)
 
 
 def _optimum_crosscheck(P, p, m, gamma_o) -> CrossCheck:

@@ -5,7 +5,9 @@ r"""The H∞ loop-shaping design procedure (thesis §3.3.3): ``G_s = W2 G W1``, 
 3. ``K∞`` = the central controller at ``γ`` of the NCF 4-block plant (3.57–3.58),
    by the Riccati route (central controller of the two-Riccati formulas, which
    for this plant is the controller of Theorem 3.3.1, 3.59) or by the LMI route
-   (the H∞ synthesis LMIs on the same plant).  ``b(G_s, K∞) ≥ 1/γ``.
+   (the H∞ synthesis LMIs on the same plant).  ``b(G_s, K∞) ≥ 1/γ``.  With
+   ``factor = 1``: the reduced-order optimal controller of (3.73–3.81), order n − r,
+   ``b(G_s, K∞) = 1/γ_o`` (:mod:`lmirobust.riccati.ncf`).
 4. ``K = W1 K∞ W2``, in the thesis's positive-feedback loop ``u = K y``.
 
 The reference gain of (3.84–3.85) is computed exactly: with the reference fed
@@ -19,11 +21,12 @@ import control
 import numpy as np
 
 from .. import _validation as checks
-from ..exceptions import AssumptionError, InvalidOptionError
+from ..exceptions import AssumptionError, InvalidOptionError, UnsupportedError
 from ..ncf import ncf_gamma_closed_form, ncf_plant
-from ..results import LoopShapingResult, TwoDofResult
+from ..results import CrossCheck, LoopShapingResult, SynthesisResult, TwoDofResult
 from ..robust_stabilization import margin_on_plant
-from ..systems import discretize_weight, feedback_loop
+from ..systems import discretize_weight, feedback_loop, lft
+from ..verify import SYNTHESIS_TOL, enforce, relative_gap, verify
 
 __all__ = ["ncfsyn", "lsdp_2dof", "lsdp_2dof_plant"]
 
@@ -55,8 +58,10 @@ def ncfsyn(G, W1=None, W2=None, method: str = "lmi", factor: float = 1.1, *, che
         continuous ones are discretised by the bilinear map).  ``None`` is the identity.
     method : {"lmi", "riccati"}
     factor : float
-        ``γ = factor·γ_o``; must be > 1 (``factor = 1``, the reduced-order optimal
-        controller of 3.73–3.81, is not available yet).
+        ``γ = factor·γ_o``, ≥ 1. ``factor = 1`` gives the reduced-order optimal controller
+        of 3.73–3.81 (closed form, :func:`lmirobust.riccati.ncf.ncf_optimal_controller`; strictly
+        proper shaped plants), whatever ``method``: the LMI route then supplies the check
+        of γ_o (``check=True``).
     check, strict, solver
         As in :func:`lmirobust.hinf_syn`.
 
@@ -73,14 +78,19 @@ def ncfsyn(G, W1=None, W2=None, method: str = "lmi", factor: float = 1.1, *, che
     if Gs.ninputs != Gs.noutputs:
         raise AssumptionError(f"the loop-shaping procedure needs a square plant, got {Gs.noutputs}x{Gs.ninputs}: "
                               "square it up with W1/W2 of the right shapes first")
-    factor = suboptimality_factor(factor, "3.73–3.81")
+    factor = suboptimality_factor(factor, "3.73–3.81", allow_optimal=True)
     p = Gs.noutputs
     W1d, W2d = _weight(W1, p, Gs.dt, "W1"), _weight(W2, p, Gs.dt, "W2")
     shaped = control.ss(W2d * Gs * W1d)
     gamma_opt, closed_form = ncf_gamma_closed_form(shaped)
     gamma = factor * gamma_opt
     plant = ncf_plant(shaped, closed_form["factors"])
-    res = hinf_syn(plant, plant.ny, plant.nu, method=method, gamma=gamma, check=check, strict=strict, solver=solver)
+    if factor == 1:
+        res = optimal_ncf_result(shaped, closed_form["factors"], plant, check, strict, solver)
+        gamma = res.gamma
+    else:
+        res = hinf_syn(plant, plant.ny, plant.nu, method=method, gamma=gamma, check=check, strict=strict,
+                       solver=solver)
     kinf = res.controller
     K = control.ss(W1d * kinf * W2d)
     # (I − GK)⁻¹ G W1: the reference enters between K∞ and W1. Built as the loop of G·W1 with K∞·W2, so that
@@ -95,15 +105,45 @@ def ncfsyn(G, W1=None, W2=None, method: str = "lmi", factor: float = 1.1, *, che
 ncfsyn.closed_form_method = "riccati"
 
 
-def suboptimality_factor(factor, optimal_equations: str) -> float:
-    """Check γ = factor·γ_o: factor > 1 (factor = 1, the reduced-order optimal controller, is not available)."""
+def suboptimality_factor(factor, optimal_equations: str, *, allow_optimal: bool = False) -> float:
+    """Check γ = factor·γ_o: factor ≥ 1 (factor = 1 only where the optimal controller is available)."""
     factor = checks.positive_float(factor, "factor")
     if factor < 1:
         raise InvalidOptionError(f"factor={factor} < 1 asks for γ below the optimum γ_o: no controller exists")
-    if factor == 1:
+    if factor == 1 and not allow_optimal:
         raise InvalidOptionError(f"factor=1 (the reduced-order optimal controller, thesis {optimal_equations}) is not "
                                  "available yet; use factor > 1 (e.g. 1.0001 for a near-optimal design)")
     return factor
+
+
+def optimal_ncf_result(shaped, factors, plant, check, strict, solver=None) -> SynthesisResult:
+    """The reduced-order optimal NCF controller K∞ of ``shaped`` (3.73–3.81), verified.
+
+    ``check`` (True or "full") also minimises γ by the LMI route on the NCF plant and compares it
+    with the closed form γ_o.
+    """
+    from ..riccati.ncf import ncf_optimal_controller
+    from ..synthesis import hinf_syn
+
+    if np.any(np.asarray(shaped.D)):
+        raise UnsupportedError("the optimal NCF controller (thesis 3.73–3.81) is derived for a strictly proper "
+                               "shaped plant (D = 0); this one has a feedthrough: use factor slightly above 1 "
+                               "(e.g. 1.0001)")
+    A, B, C = (np.asarray(M, dtype=float) for M in (shaped.A, shaped.B, shaped.C))
+    (Ak, Bk, Ck, Dk), gamma_o, removed = ncf_optimal_controller(A, B, C, factors.P, factors.Q)
+    kinf = control.ss(Ak, Bk, Ck, Dk, shaped.dt)
+    closed = lft(plant, kinf)
+    result = SynthesisResult(kinf, closed, gamma_o, "riccati",
+                             {"P": factors.P, "Q": factors.Q, "modes_removed": removed}, norm="hinf",
+                             gamma_opt=gamma_o)
+    crosscheck = None
+    if check in (True, "full"):
+        lmi = hinf_syn(plant, plant.ny, plant.nu, method="lmi", check=False, solver=solver)
+        g_lmi = lmi.gamma_opt if lmi.gamma_opt is not None else lmi.gamma
+        gap = relative_gap(g_lmi, gamma_o)
+        crosscheck = CrossCheck(lmi=lmi, closed_form=result, gamma_lmi=g_lmi, gamma_closed_form=gamma_o,
+                                rel_gap=gap, agree=gap <= SYNTHESIS_TOL, tol=SYNTHESIS_TOL)
+    return enforce(result, verify(result, crosscheck=crosscheck), strict)
 
 
 def lsdp_2dof_plant(Gs, Mo, rho: float):
