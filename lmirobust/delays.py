@@ -3,7 +3,7 @@
 A delay of θ seconds at sample time T is z^{−θ/T}, which exists only when θ/T is
 an integer; :func:`delay_samples` refuses anything else rather than round.
 
-Delay factorization (thesis §8.2.2, after Holt & Morari [46]): split
+Delay factorization (thesis §8.2.2, after the thesis's ref. [46]): split
 G = G₊ G₋ with G₊ = diag(z^{−τ₁}, …, z^{−τ_p}) holding the delays that no
 controller can remove, so that G₋⁻¹ = G⁻¹ G₊ is proper (realizable). Column j
 of G⁻¹ is multiplied by z^{−τ_j}; writing (G⁻¹)ᵢⱼ = z^{rᵢⱼ} g'ᵢⱼ(z) with g'ᵢⱼ

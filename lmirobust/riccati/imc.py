@@ -110,7 +110,8 @@ def df_output_feedback(A, B1, B2, C1, C2, D11, D12, D21, gamma: float, tol: floa
 
         C_k = K_x − K_w E C₂,  D_k = K_w E,  A_k = A − B₁EC₂ + B₂C_k,  B_k = B₁E + B₂D_k.
 
-    (Zhou, Doyle & Glover 1996, §16.3, for the continuous case; the algebra is the same.)
+    (the disturbance-feedforward problem of Zhou, Doyle & Glover 1996, there in continuous time;
+    the algebra is the same.)
     The module's :func:`disturbance_feedforward` is the case C₂ = 0, D₂₁ = I.
     """
     fi, reason = _full_information(A, B1, B2, C1, D11, D12, gamma, tol)

@@ -10,7 +10,7 @@ Method
 1. *Osborne balancing* of the matrix of block norms Fᵢⱼ = ‖M[rowsᵢ, colsⱼ]‖_F: the
    scalars dᵢ are updated to equalise the off-diagonal row and column norms of
    dᵢFᵢⱼ/dⱼ, which is the classical cheap approximation to the optimal D
-   (Osborne 1960; as used before the LMI in MATLAB's ``mussv``).
+   (Osborne 1960).
 2. *BFGS* (``scipy.optimize.minimize``) on f = log σ̄²(D_L M D_R⁻¹) over the
    parameters of :meth:`BlockStructure.factors`. With the top singular triplet
    N v = σ u of N = D_L M D_R⁻¹, put x = D_R⁻¹v and y = Mx; then
