@@ -72,6 +72,9 @@ def test_type1_scaling_gives_zero_steady_state_error_with_model_error(rng):
     for plant in (G, perturbed):
         sim = imc.simulate_imc(Q1, G, 400, Gp=plant, sign=1, reference=[1.0, -0.5], disturbance=[0.2, 0.1])
         assert sim["loop"].stable
+        assert sim["d_hat"].shape == (2, 400)
+        if plant is G:                                   # no model error: d̂ is the disturbance itself
+            np.testing.assert_allclose(sim["d_hat"], np.tile([[0.2], [0.1]], (1, 400)), atol=1e-9)
         np.testing.assert_allclose(sim["y"][:, -1], [1.0, -0.5], atol=1e-6)
 
 

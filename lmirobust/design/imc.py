@@ -138,7 +138,7 @@ def imc_loop(Q, Gm, Gp=None, Q1=None, sign: int = 1) -> ImcLoop:
 
 
 def _imc_plant(P, G) -> control.StateSpace:
-    """Inputs [r; d; n; u], outputs [y; u; r; d̂] with states [x_p; x_m]."""
+    """Inputs [r; d; n; u], outputs [y; u; d̂ | r; d̂] with states [x_p; x_m] (d̂ also as a performance output)."""
     p, m = G.noutputs, G.ninputs
     Ap, Bp, Cp, Dp = (np.asarray(M, dtype=float) for M in (P.A, P.B, P.C, P.D))
     Am, Bm, Cm, Dm = (np.asarray(M, dtype=float) for M in (G.A, G.B, G.C, G.D))
@@ -146,9 +146,11 @@ def _imc_plant(P, G) -> control.StateSpace:
     Ip, Z = np.eye(p), np.zeros
     A = np.block([[Ap, Z((n_p, n_m))], [Z((n_m, n_p)), Am]])
     B = np.block([[Z((n_p, 3 * p)), Bp], [Z((n_m, 3 * p)), Bm]])
-    C = np.block([[Cp, Z((p, n_m))], [Z((m, n_p)), Z((m, n_m))], [Z((p, n_p)), Z((p, n_m))], [Cp, -Cm]])
+    C = np.block([[Cp, Z((p, n_m))], [Z((m, n_p)), Z((m, n_m))], [Cp, -Cm], [Z((p, n_p)), Z((p, n_m))],
+                  [Cp, -Cm]])
     D = np.block([[Z((p, p)), Ip, Z((p, p)), Dp],
                   [Z((m, 3 * p)), np.eye(m)],
+                  [Z((p, p)), Ip, Ip, Dp - Dm],
                   [Ip, Z((p, 2 * p)), Z((p, m))],
                   [Z((p, p)), Ip, Ip, Dp - Dm]])
     return control.StateSpace(A, B, C, D, G.dt)
