@@ -34,14 +34,10 @@ __all__ = ["disturbance_feedforward", "df_gamma_iteration", "df_controller", "is
 
 
 def disturbance_feedforward(A, B1, B2, C1, D11, D12, gamma: float, tol: float = 1e-10):
-    """Controller matrices (Ak, Bk, Ck, Dk) of Q̃ at level γ, or (None, reason)."""
-    fi, reason = _full_information(A, B1, B2, C1, D11, D12, gamma, tol)
-    if fi is None:
-        return None, reason
+    """Controller matrices (Ak, Bk, Ck, Dk) of Q̃ at level γ, or (None, reason): the case y = w
+    (C₂ = 0, D₂₁ = I) of :func:`df_output_feedback`."""
     nw = B1.shape[1]
-    Kw = -np.linalg.solve(fi["D22"], fi["Delta"][nw:, :nw])
-    Kx = fi["F2"] - Kw @ fi["F1"]
-    return (A + B2 @ Kx, B1 + B2 @ Kw, Kx, Kw, fi), None
+    return df_output_feedback(A, B1, B2, C1, np.zeros((nw, A.shape[0])), D11, D12, np.eye(nw), gamma, tol)
 
 
 def df_gamma_iteration(A, B1, B2, C1, D11, D12, dt, *, lower: float = 0.0, rtol: float = 1e-6,
