@@ -255,3 +255,22 @@ def test_riccati_route_on_disturbance_feedforward_plants():
         assert res.verification.crosscheck.agree, res.verification.crosscheck.summary()
         routes.append(res.certificates.get("route"))
     assert "disturbance feedforward" in routes      # the fallback was needed (and it is exact)
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_parrott_completion_attains_the_least_norm_bound(seed):
+    # the LMI route's controller step: ‖F0 + F1ΘF2‖ minimised in closed form; the bound α is the
+    # least norm (checked against an SDP for min σ̄), and the central completion is below 1 when α < 1
+    import cvxpy as cp
+    from lmirobust.lmi.hinf import _controller_parrott
+
+    rng = np.random.default_rng(seed)
+    F0, F1, F2 = rng.standard_normal((7, 6)), rng.standard_normal((7, 3)), rng.standard_normal((2, 6))
+    Theta = cp.Variable((3, 2))
+    least = cp.Problem(cp.Minimize(cp.sigma_max(F0 + F1 @ Theta @ F2))).solve(solver="CLARABEL")
+    _, alpha = _controller_parrott(F0, F1, F2)
+    assert alpha == pytest.approx(least, rel=1e-6)
+    scale = 1.0 / (alpha * 1.01)
+    Theta_c, alpha_c = _controller_parrott(scale * F0, scale * F1, F2)
+    assert alpha_c < 1
+    assert alpha_c <= np.linalg.norm(scale * (F0 + F1 @ Theta_c @ F2), 2) < 1
