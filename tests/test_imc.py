@@ -260,15 +260,13 @@ def test_ncf_imc_with_weights_gives_the_final_controller(rng):
                                                             allow_integrators=True)] * 2))
     with pytest.raises(lr.InvalidOptionError):
         imc_ncfsyn(G, factor=0.9)
-    with pytest.raises(lr.UnsupportedError, match="strictly proper"):
-        imc_ncfsyn(G, factor=1)                               # random_stable has D ≠ 0
 
 
 def test_optimal_ncf_imc_attains_gamma_o(rng):
     from lmirobust.design.imc_ncf import imc_ncfsyn
 
-    for n, m in ((3, 2), (2, 1), (4, 1)):
-        G = random_stable(rng, n, m, m, radius=(0.3, 0.9), feedthrough=False)
+    for n, m, feedthrough in ((3, 2, False), (2, 1, False), (4, 1, False), (3, 2, True), (2, 1, True)):
+        G = random_stable(rng, n, m, m, radius=(0.3, 0.9), feedthrough=feedthrough)
         res = imc_ncfsyn(G, method="riccati", factor=1)
         assert res.gamma == pytest.approx(res.gamma_opt)
         assert res.extras["margin"] == pytest.approx(1 / res.gamma_opt, rel=1e-8)

@@ -97,9 +97,6 @@ def test_ncfsyn_bad_inputs():
     G = ifac1993_nominal(0.1)
     with pytest.raises(lr.InvalidOptionError, match="below the optimum"):
         lr.ncfsyn(G, factor=0.9)
-    with_feedthrough = control.ss(G.A, G.B, G.C, np.array([[0.3]]), G.dt)
-    with pytest.raises(lr.UnsupportedError, match="strictly proper"):
-        lr.ncfsyn(with_feedthrough, factor=1)
     with pytest.raises(lr.AssumptionError, match="square plant"):
         lr.ncfsyn(control.ss(np.eye(2) * 0.5, np.ones((2, 2)), np.ones((1, 2)), np.zeros((1, 2)), 0.1))
     with pytest.raises(lr.AssumptionError, match="minimum phase"):
@@ -151,6 +148,15 @@ def test_optimal_controller_achieves_gamma_o_with_order_n_minus_r(rng):
     g = control.ss(control.tf([0.2, 0.1], [1.0, -1.3, 0.4], 0.1))
     cases.append((control.append(g, g), 2))               # two identical channels: λmax(PQ) is double
     cases.append((ifac1993_nominal(0.1), 1))
+    # D ≠ 0 (beyond the thesis): the plant is rotated to a strictly proper one with the same margins
+    for k in range(4):
+        n, m = 3 + k % 2, 1 + k % 2
+        A = rng.standard_normal((n, n))
+        A *= rng.uniform(0.5, 1.4) / np.max(np.abs(np.linalg.eigvals(A)))
+        cases.append((control.ss(A, rng.standard_normal((n, m)), rng.standard_normal((m, n)),
+                                 rng.standard_normal((m, m)), 0.1), 1))
+    G = ifac1993_nominal(0.1)
+    cases.append((control.ss(G.A, G.B, G.C, np.array([[0.3]]), G.dt), 1))
     for G, r in cases:
         res = lr.ncfsyn(G, factor=1, method="riccati")
         assert res.kinf.nstates == G.nstates - r

@@ -34,7 +34,7 @@ import numpy as np
 
 from .. import _validation as V
 from .._frequency import not_stable
-from ..exceptions import AssumptionError, InfeasibleError, UnsupportedError
+from ..exceptions import AssumptionError, InfeasibleError
 from ..ncf import ncf
 from ..results import CrossCheck, ImcResult, SynthesisResult
 from ..riccati.hinf import _full_information
@@ -96,7 +96,8 @@ def imc_ncfsyn(Gm, W1=None, W2=None, method: str = "lmi", factor: float = 1.1, *
     factor : float
         γ = factor·γ_o ≥ 1. ``factor > 1``: the central suboptimal controller (5.68–5.71);
         ``factor = 1``: the optimal one, Q = K_o(I − G_s K_o)⁻¹ from the reduced-order optimal
-        NCF controller K_o of (3.73–3.81) (strictly proper G_s; the thesis's own reduced-state
+        NCF controller K_o of (3.73–3.81) (a G_s with a feedthrough is rotated to a strictly proper one
+        first, see :mod:`lmirobust.riccati.ncf`; the thesis's own reduced-state
         realisation 5.72–5.76 is not reproduced: the OCR garbles it, and this Q has the same
         transfer function order bound, n − r + n).
     check : bool
@@ -120,7 +121,7 @@ def imc_ncfsyn(Gm, W1=None, W2=None, method: str = "lmi", factor: float = 1.1, *
     p, m = Gs.noutputs, Gs.ninputs
     routes = {"lmi": lambda: hinf_syn(P, p, m, method="lmi", gamma=gamma, check=False),
               "riccati": lambda: _riccati(P, Gs, factors, M_inv, gamma)}
-    primary = _optimal(P, Gs, factors) if factor == 1 else routes[method]()
+    primary = _optimal(P, Gs) if factor == 1 else routes[method]()
     crosscheck = _optimum_crosscheck(P, p, m, gamma_o) if check else None
     primary = enforce(primary, verify(primary, crosscheck=crosscheck), strict)
     Q = primary.controller
@@ -133,15 +134,11 @@ def imc_ncfsyn(Gm, W1=None, W2=None, method: str = "lmi", factor: float = 1.1, *
                      extras={"q_shaped": Q, "margin": margin, "shaped_plant": Gs, "gamma_o": gamma_o})
 
 
-def _optimal(P, Gs, factors) -> SynthesisResult:
+def _optimal(P, Gs) -> SynthesisResult:
     """Q of the reduced-order optimal NCF controller (3.73–3.81): Q = K_o (I − G_s K_o)⁻¹, ‖·‖ = γ_o."""
-    from ..riccati.ncf import ncf_optimal_controller
+    from ..riccati.ncf import optimal_ncf_controller
 
-    if np.any(np.asarray(Gs.D)):
-        raise UnsupportedError("the optimal NCF-IMC controller is built from the optimal NCF controller (thesis "
-                               "3.73–3.81), derived for a strictly proper shaped plant; use factor slightly above 1")
-    A, B, C = (np.asarray(M, dtype=float) for M in (Gs.A, Gs.B, Gs.C))
-    (Ak, Bk, Ck, Dk), gamma_o, removed = ncf_optimal_controller(A, B, C, factors.P, factors.Q)
+    (Ak, Bk, Ck, Dk), gamma_o, removed, _ = optimal_ncf_controller(Gs.A, Gs.B, Gs.C, Gs.D)
     Q = control.feedback(control.ss(Ak, Bk, Ck, Dk, Gs.dt), Gs, sign=1)
     return SynthesisResult(Q, lft(P, Q, Gs.noutputs, Gs.ninputs), gamma_o, "riccati",
                            {"modes_removed": removed}, norm="hinf", gamma_opt=gamma_o)

@@ -21,7 +21,7 @@ import control
 import numpy as np
 
 from .. import _validation as checks
-from ..exceptions import AssumptionError, InvalidOptionError, UnsupportedError
+from ..exceptions import AssumptionError, InvalidOptionError
 from ..ncf import ncf_gamma_closed_form, ncf_plant
 from ..results import CrossCheck, LoopShapingResult, SynthesisResult, TwoDofResult
 from ..robust_stabilization import margin_on_plant
@@ -59,9 +59,9 @@ def ncfsyn(G, W1=None, W2=None, method: str = "lmi", factor: float = 1.1, *, che
     method : {"lmi", "riccati"}
     factor : float
         ``γ = factor·γ_o``, ≥ 1. ``factor = 1`` gives the reduced-order optimal controller
-        of 3.73–3.81 (closed form, :func:`lmirobust.riccati.ncf.ncf_optimal_controller`; strictly
-        proper shaped plants), whatever ``method``: the LMI route then supplies the check
-        of γ_o (``check=True``).
+        of 3.73–3.81 (closed form, :func:`lmirobust.riccati.ncf.optimal_ncf_controller`; a
+        shaped plant with a feedthrough is first rotated to a strictly proper one with the same
+        margins), whatever ``method``: the LMI route then supplies the check of γ_o (``check=True``).
     check, strict, solver
         As in :func:`lmirobust.hinf_syn`.
 
@@ -86,7 +86,7 @@ def ncfsyn(G, W1=None, W2=None, method: str = "lmi", factor: float = 1.1, *, che
     gamma = factor * gamma_opt
     plant = ncf_plant(shaped, closed_form["factors"])
     if factor == 1:
-        res = optimal_ncf_result(shaped, closed_form["factors"], plant, check, strict, solver)
+        res = optimal_ncf_result(shaped, plant, check, strict, solver)
         gamma = res.gamma
     else:
         res = hinf_syn(plant, plant.ny, plant.nu, method=method, gamma=gamma, check=check, strict=strict,
@@ -116,25 +116,20 @@ def suboptimality_factor(factor, optimal_equations: str, *, allow_optimal: bool 
     return factor
 
 
-def optimal_ncf_result(shaped, factors, plant, check, strict, solver=None) -> SynthesisResult:
+def optimal_ncf_result(shaped, plant, check, strict, solver=None) -> SynthesisResult:
     """The reduced-order optimal NCF controller K∞ of ``shaped`` (3.73–3.81), verified.
 
     ``check`` (True or "full") also minimises γ by the LMI route on the NCF plant and compares it
     with the closed form γ_o.
     """
-    from ..riccati.ncf import ncf_optimal_controller
+    from ..riccati.ncf import optimal_ncf_controller
     from ..synthesis import hinf_syn
 
-    if np.any(np.asarray(shaped.D)):
-        raise UnsupportedError("the optimal NCF controller (thesis 3.73–3.81) is derived for a strictly proper "
-                               "shaped plant (D = 0); this one has a feedthrough: use factor slightly above 1 "
-                               "(e.g. 1.0001)")
-    A, B, C = (np.asarray(M, dtype=float) for M in (shaped.A, shaped.B, shaped.C))
-    (Ak, Bk, Ck, Dk), gamma_o, removed = ncf_optimal_controller(A, B, C, factors.P, factors.Q)
+    (Ak, Bk, Ck, Dk), gamma_o, removed, used = optimal_ncf_controller(shaped.A, shaped.B, shaped.C, shaped.D)
     kinf = control.ss(Ak, Bk, Ck, Dk, shaped.dt)
     closed = lft(plant, kinf)
     result = SynthesisResult(kinf, closed, gamma_o, "riccati",
-                             {"P": factors.P, "Q": factors.Q, "modes_removed": removed}, norm="hinf",
+                             {"P": used.P, "Q": used.Q, "modes_removed": removed}, norm="hinf",
                              gamma_opt=gamma_o)
     crosscheck = None
     if check in (True, "full"):

@@ -21,15 +21,33 @@ x = U₁ζ (3.80) the reduced-order optimal controller is (3.81)
     A_o = Σ₁V₁ᵀΩANU₁,  B_o = Σ₁V₁ᵀΩANPCᵀ,  C_o = −γ_o²BᵀQΩANU₁,  D_o = D_k,
 
 of order n − r; it achieves the margin 1/γ_o exactly (measured: to 1e-14 on random
-plants). The thesis derives these formulas for D = 0 only; a shaped plant with a
-feedthrough is refused.
+plants).
+
+Plants with a feedthrough (not in the thesis)
+---------------------------------------------
+The thesis derives (3.73–3.81) for D = 0. The margin b(G, K) is the inverse norm of
+the projection onto the graph of K along the graph of G in the signal space (u, y)
+(‖[K; I](I − GK)⁻¹M̃⁻¹‖ = ‖[K; I](I − GK)⁻¹[I, −G]‖ because [M̃ Ñ] is co-inner), so it
+is unchanged by a constant orthogonal map Θ of (u, y) applied to both graphs. With
+S_u = (I + DᵀD)^{-1/2}, S_y = (I + DDᵀ)^{-1/2},
+
+    u' = S_u(u + Dᵀy),   y' = S_y(y − Du)         (Θ = [[S_u, S_uDᵀ], [−S_yD, S_y]], ΘΘᵀ = I)
+
+sends the graph of D to y' = 0, and G to the strictly proper
+
+    G̃ = (A − B(I + DᵀD)⁻¹DᵀC,  B S_u,  S_y C,  0)
+
+of the same order. The optimal K̃ of G̃ (above) maps back through u = S_u u' − DᵀS_y y',
+y = D S_u u' + S_y y': K = (S_uK̃ − DᵀS_y)(DS_uK̃ + S_y)⁻¹, again of order n − r, with
+b(G, K) = b(G̃, K̃) = 1/γ_o (:func:`optimal_ncf_controller`).
 """
 
 from __future__ import annotations
 
+import control
 import numpy as np
 
-__all__ = ["ncf_central_controller", "ncf_optimal_controller"]
+__all__ = ["ncf_central_controller", "ncf_optimal_controller", "optimal_ncf_controller"]
 
 
 def _pieces(A, B, C, P, Q, gamma):
@@ -61,3 +79,38 @@ def ncf_optimal_controller(A, B, C, P, Q, *, rtol: float = 1e-8):
     U1, S1, V1t = U[:, :keep], np.diag(s[:keep]), Vt[:keep]
     Ck = -gamma_o ** 2 * B.T @ Q @ core
     return (S1 @ V1t @ core @ U1, S1 @ V1t @ core @ P @ C.T, Ck @ U1, Ck @ P @ C.T), gamma_o, len(s) - keep
+
+
+def optimal_ncf_controller(A, B, C, D, *, rtol: float = 1e-8):
+    """The reduced-order optimal NCF controller of ``(A, B, C, D)``, any ``D`` (module docstring).
+
+    Returns
+    -------
+    ((A_k, B_k, C_k, D_k), gamma_o, r, factors)
+        ``factors`` are the normalized coprime factors of the strictly proper plant the
+        formulas (3.73–3.81) were applied to (``G`` itself when ``D = 0``).
+    """
+    from ..ncf import ncf
+
+    A, B, C, D = (np.atleast_2d(np.asarray(M, dtype=float)) for M in (A, B, C, D))
+    if not np.any(D):
+        factors = ncf(control.ss(A, B, C, D, True))
+        controller, gamma_o, removed = ncf_optimal_controller(A, B, C, factors.P, factors.Q, rtol=rtol)
+        return controller, gamma_o, removed, factors
+    Su = _inverse_sqrt(np.eye(D.shape[1]) + D.T @ D)
+    Sy = _inverse_sqrt(np.eye(D.shape[0]) + D @ D.T)
+    At = A - B @ np.linalg.solve(np.eye(D.shape[1]) + D.T @ D, D.T @ C)
+    Bt, Ct = B @ Su, Sy @ C
+    factors = ncf(control.ss(At, Bt, Ct, np.zeros_like(D), True))
+    (Ak, Bk, Ck, Dk), gamma_o, removed = ncf_optimal_controller(At, Bt, Ct, factors.P, factors.Q, rtol=rtol)
+    # u = a u' + b y', y = c u' + d y' with u' = K̃ y':  y' = F⁻¹(y − c C_k ξ), F = c D_k + d
+    a, b, c, d = Su, -D.T @ Sy, D @ Su, Sy
+    F = c @ Dk + d
+    Fi = np.linalg.inv(F)
+    gain = (a @ Dk + b) @ Fi
+    return (Ak - Bk @ Fi @ c @ Ck, Bk @ Fi, a @ Ck - gain @ c @ Ck, gain), gamma_o, removed, factors
+
+
+def _inverse_sqrt(M):
+    w, V = np.linalg.eigh(M)
+    return (V / np.sqrt(w)) @ V.T
