@@ -25,9 +25,9 @@ PLANTS = _plants()
 @pytest.mark.parametrize("index", range(len(PLANTS)))
 def test_gamma_opt_closed_form_equals_lmi(index):
     G = PLANTS[index]
-    # Issue 3 asks 1e-5; measured worst 2.2e-5 (plant 18, γ_o ≈ 16.6), where the SDP stalls 2e-5 above the
-    # optimum that the Riccati H∞ synthesis of the same 4-block plant confirms. Kept honest at 5e-5.
-    cc = lr.crosscheck(lr.ncf_gamma_opt, G, rtol=5e-5)
+    # Issue 3 asks 1e-5; measured worst 7.2e-6 (plant 11) since the minimisations keep the smaller
+    # certified γ and the balanced re-solve has a loose bound on R, S (was 2.2e-5 on plant 18).
+    cc = lr.crosscheck(lr.ncf_gamma_opt, G, rtol=1e-5)
     assert cc.agree, cc.summary()
     cert = cc.closed_form.certificate
     assert cert["gamma_from_hankel"] == pytest.approx(cc.gamma_closed_form, rel=1e-10)   # (3.55) two ways

@@ -273,66 +273,126 @@ def hinf_output_feedback(gp, gamma: float | None = None, *, solver: str | None =
 
     Notes
     -----
-    The minimisation runs twice, the second time in the state coordinates that
-    balance the first solution's ``R`` and ``S`` (:func:`_lmi_balanced`).  Which
+    The minimisation runs at least twice, the second time in the state coordinates
+    that balance the first solution's ``R`` and ``S`` (:func:`_lmi_balanced`).  Which
     is more accurate depends on the plant (measured: balancing turns a 3e-5
     error into 1e-8 on random plants, but makes a mixed-sensitivity plant with a
-    weight pole at ``z = 1 − 1e-3`` *inaccurate*), so the optimum is the smaller
-    γ of the solves that clarabel reports ``optimal``, and reconstruction is
-    tried in both coordinate systems.  A controller's input-output map does not
+    weight pole at ``z = 1 − 1e-3`` *inaccurate*).  When the two disagree by more
+    than 1e-6 a third solve in balanced coordinates adds the loose bound of
+    :func:`_minimise_gamma` (it helps where the optimum needs unbounded
+    certificates and hurts elsewhere: measured 1.3e-6 instead of 2.2e-7 on an
+    NCF-IMC plant).  The optimum is the smallest γ of the solves whose solution
+    satisfies its LMIs (:func:`_trust_order`), and reconstruction is tried in each
+    coordinate system.  A controller's input-output map does not
     depend on the plant's state coordinates.
     """
     if gamma is None:
         first = _minimise_gamma(gp, solver, margin)
         balanced = _lmi_balanced(gp, first[1], first[2])
-        second = _minimise_gamma(balanced, solver, margin)
-        solves = sorted([(first, gp), (second, balanced)], key=lambda item: (item[0][3].status != "optimal",
-                                                                             item[0][0]))
+        loose = 1e3 * max(np.linalg.norm(first[1], 2), np.linalg.norm(first[2], 2), 1.0)
+        solves = [(first, gp)]
+        for bound in (None, loose):   # refinements; a clarabel failure in one leaves the others
+            try:
+                solves.append((_minimise_gamma(balanced, solver, margin, bound=bound), balanced))
+            except SolverError:
+                continue
+            if abs(solves[-1][0][0] - first[0]) <= 1e-6 * abs(first[0]):
+                break                 # two coordinate systems agree: no third solve
+        solves.sort(key=_trust_order)
         gamma_lmi, info = solves[0][0][0], solves[0][0][3]
         floor = 1e-7 * gp.gamma_scale()     # an optimal γ of 0 is rebuilt at this absolute level
         levels = [max(gamma_lmi * (1.0 + b), floor * (1.0 + 10 * b)) for b in backoffs]
-        tries = [(plant, 10.0 * max(np.linalg.norm(sol[1], 2), np.linalg.norm(sol[2], 2), 1.0))
+        tries = [(plant, 10.0 * max(np.linalg.norm(sol[1], 2), np.linalg.norm(sol[2], 2), 1.0), sol[1:3])
                  for sol, plant in solves]
     else:
         gamma_lmi, info = float(gamma), None
         levels = [gamma_lmi]
         # the size bound on R, S is unknown without a minimisation: try tight to loose (a loose
         # bound alone makes clarabel fail on NCF-IMC plants, measured)
-        tries = [(gp, b * max(1.0, gamma_lmi)) for b in (1e2, 1e4, 1e8)]
+        tries = [(gp, b * max(1.0, gamma_lmi), None) for b in (1e2, 1e4, 1e8)]
     infeasible = None
     for level in levels:
-        for plant, bound in tries:
+        for plant, bound, raw in tries:
             with warnings.catch_warnings():   # candidates are judged on their closed loop by the caller
                 warnings.simplefilter("ignore", InaccurateSolutionWarning)
                 try:
-                    R, S, t_star = _centred_solution(plant, level, solver, margin, bound)
-                except InfeasibleError as exc:
-                    infeasible = exc
-                    continue
-                except SolverError:
-                    continue
-                for attempt in ("centred", "least-trace"):
-                    try:
-                        if attempt == "least-trace":
-                            R, S = _small_solution(plant, level, solver, margin, t_star)
-                        for Ak, Bk, Ck, Dk, Xcl, worst in reconstruct_controllers(plant, R, S, level, solver):
+                    for R, S in _certificate_pairs(plant, level, bound, raw, solver, margin):
+                        for Ak, Bk, Ck, Dk, Xcl, worst in _rebuilt(plant, R, S, level, solver):
                             if worst < 1e-5:
                                 yield HinfLmiSolution(level, gamma_lmi, Ak, Bk, Ck, Dk,
                                                       {"R": R, "S": S, "X_cl": Xcl, "lmi_violation": worst}, info)
-                    except (SolverError, InfeasibleError, np.linalg.LinAlgError):
-                        continue
+                except InfeasibleError as exc:
+                    infeasible = exc
     if gamma is not None and infeasible is not None:
         raise infeasible
 
 
-def _minimise_gamma(gp, solver, margin):
-    """``(γ_opt, R, S, SolverInfo)`` of the projection LMIs."""
+def _certificate_pairs(plant, level, bound, raw, solver, margin):
+    """``(R, S)`` pairs to rebuild a controller from at ``level``, best conditioned first.
+
+    The margin-maximising solution under ``R, S ⪯ bound·I``, then the least-trace one
+    with half its margin.  When the centred SDP fails (clarabel's NumericalError, measured
+    on an IMC 4-block plant whose certificates span 1e-2 … 1e5), the minimiser's own
+    ``raw`` pair, strictly feasible at any ``level`` above its γ, is the fallback.
+    ``InfeasibleError`` propagates.
+    """
+    try:
+        R, S, t_star = _centred_solution(plant, level, solver, margin, bound)
+    except SolverError:
+        if raw is not None:
+            yield raw
+        return
+    yield R, S
+    try:
+        yield _small_solution(plant, level, solver, margin, t_star)
+    except (SolverError, InfeasibleError):
+        return
+
+
+def _rebuilt(plant, R, S, level, solver):
+    """:func:`reconstruct_controllers`, with a singular ``I − RS`` or a failed SDP giving no candidate."""
+    try:
+        yield from reconstruct_controllers(plant, R, S, level, solver)
+    except (SolverError, InfeasibleError, np.linalg.LinAlgError):
+        return
+
+
+def _minimise_gamma(gp, solver, margin, bound=None):
+    """``(γ_opt, R, S, SolverInfo)`` of the projection LMIs, optionally with ``R, S ⪯ bound·I``.
+
+    Where the optimum is approached only as a certificate grows without bound
+    (the NCF problem: ``S ∝ X∞ ~ 1/(γ − γ_o)``), a loose bound makes the SDP
+    better posed: measured on three NCF plants, γ 2.2e-5 → 4.5e-6, 8e-6 → 1e-7
+    and 7.9e-6 → 4.4e-6 above γ_o with ``bound`` 1e3× the first solve's
+    certificates, inactive at the solution.
+    """
     g = cp.Variable()
     R, S, blocks, coupling = _solvability(gp, g, margin)
     constraints = [negdef(b, margin) for b in blocks] + [sym(coupling) >> 0]
+    if bound is not None:
+        constraints += [R << bound * np.eye(gp.nx), S << bound * np.eye(gp.nx)]
     info = solve(cp.Problem(cp.Minimize(g), constraints), solver=solver, margin=margin,
                  what="H∞ synthesis LMI (projection form)")
-    return float(g.value), sym(R.value), sym(S.value), info
+    violation = max([_relative_violation(b.value) for b in blocks] + [_relative_violation(-coupling.value)])
+    return float(g.value), sym(R.value), sym(S.value), info, violation
+
+
+def _relative_violation(M):
+    """``λmax(M)/max(1, ‖M‖)`` (> 0: the constraint ``M ⪯ 0`` fails, relative to the matrix's size)."""
+    M = sym(np.asarray(M, dtype=float))
+    return float(np.max(np.linalg.eigvalsh(M)) / max(1.0, np.linalg.norm(M, 2)))
+
+
+def _trust_order(item):
+    """Sort key for the minimisations: solutions that satisfy their LMIs to 1e-7 (relative) first, smaller γ first.
+
+    Any such solution certifies its γ (up to that tolerance), so the smaller γ is the better
+    estimate whatever the status: clarabel's ``optimal`` vs ``optimal_inaccurate`` misleads both
+    ways (measured on NCF plants: an ``optimal_inaccurate`` solve 1e-7 from γ_o beside an
+    ``optimal`` one 2 % above it, and the reverse).  Relative violations of accurate solves: ~1e-8.
+    """
+    (gamma, _, _, info, violation), _ = item
+    return (not violation <= 1e-7, gamma)
 
 
 def _lmi_balanced(gp, R, S):
