@@ -95,6 +95,31 @@ def test_type2_controller_tracks_ramps_with_model_error():
     assert imc.system_type(Q_type1, Gm, sign=-1) == 1
 
 
+def test_type2_correction_of_a_synthesised_q_tracks_ramps_with_model_error(rng):
+    """Q·(K₀ + K₁z⁻¹) meets (5.12) exactly; I − G_mQC has a double zero at 1, so ramps are tracked
+    with zero steady-state error for the nominal and for perturbed plants (MIMO, H∞-designed Q)."""
+    G = random_stable(rng, 3, 2, 2, radius=(0.3, 0.8))
+    Q = imc_syn(G, None, None, "mixed", method="riccati").controller
+    assert imc.system_type(Q, G, sign=1) == 0
+    Q2 = imc.type2_correction(Q, G, sign=1)
+    assert imc.system_type(Q2, G, sign=1) == 2
+    assert lr.spectral_radius(Q2.A) < 1 and Q2.nstates == Q.nstates + 2
+    steps = 600
+    ramp = np.vstack([np.arange(steps) * 0.01, -np.arange(steps) * 0.004])
+    perturbed = control.ss(G.A * 0.97, G.B * 1.05, G.C, G.D * 0.95, G.dt)
+    for plant in (G, perturbed):
+        sim = imc.simulate_imc(Q2, G, steps, Gp=plant, sign=1, reference=ramp)
+        assert sim["loop"].stable
+        np.testing.assert_allclose(sim["y"][:, -1], ramp[:, -1], atol=1e-6)
+    type1 = Q * imc.type1_scaling(Q, G, sign=1)               # Type 1 only: a constant ramp error remains
+    sim = imc.simulate_imc(type1, G, steps, sign=1, reference=ramp)
+    assert np.max(np.abs(sim["y"][:, -1] - ramp[:, -1])) > 1e-3
+    Q1 = imc.type2_correction(Q, G, Q1=Q)                      # a 2-DOF prefilter, corrected the same way
+    assert imc.system_type(Q, G, Q1=Q1) == 2
+    with pytest.raises(lr.AssumptionError, match="square and invertible"):
+        imc.type2_correction(Q[:, :1], G, sign=1)
+
+
 def test_detuning_filter():
     F = imc.detuning_filter(2.0, 0.5)
     alpha = np.exp(-0.25)
@@ -215,6 +240,16 @@ def test_fir_gamma_decreases_to_the_rational_optimum(siso_model):
         assert gammas[-1] <= rational.gamma_opt * 1.01
 
 
+@pytest.mark.parametrize("problem", ["sensitivity", "mixed", "four_block"])
+def test_imc_routes_agree_with_a_near_integrator_weight(siso_model, problem):
+    # W_o with a pole at z = 0.999: the LMI certificates span 1e-2 … 1e5 (the 4-block problem made clarabel
+    # fail in the centred and the bounded re-solve before the fallbacks in lmi/hinf.py)
+    G, Wo = siso_model
+    res = imc_syn(G, Wo, None, problem, method="lmi", epsilon=1e-4 if problem == "sensitivity" else None)
+    assert res.verification.passed and res.verification.crosscheck.agree, res.verification.crosscheck.summary()
+    assert lr.spectral_radius(res.controller.A) < 1
+
+
 def test_fir_step_constraints_hold_in_simulation(siso_model):
     from lmirobust.design.imc_fir import imc_fir_syn
 
@@ -274,6 +309,33 @@ def test_optimal_ncf_imc_attains_gamma_o(rng):
         assert lr.spectral_radius(res.controller.A) < 1
 
 
+def test_optimal_ncf_imc_is_the_thesis_realisation_5_73_to_5_76(rng):
+    """Q's state-space matrices (not only its transfer function) are (5.73–5.76): states (ζ, x_G),
+    with Ω = (Λ + γo²BBᵀQ)⁻¹, N = (I + PCᵀC)⁻¹, Λ = (γo² − 1)I − PQ = U₁Σ₁V₁ᵀ (rank n − r)."""
+    from lmirobust.design.imc_ncf import imc_ncfsyn
+
+    G = random_stable(rng, 4, 2, 2, radius=(0.3, 0.9), feedthrough=False)
+    res = imc_ncfsyn(G, method="riccati", factor=1)
+    Qs = res.extras["q_shaped"]
+    A, B, C = (np.asarray(M) for M in (G.A, G.B, G.C))
+    f = lr.ncf(G)
+    g2 = res.gamma_opt ** 2
+    Lam = (g2 - 1) * np.eye(4) - f.P @ f.Q
+    Om = np.linalg.inv(Lam + g2 * B @ B.T @ f.Q)
+    ANt = A @ np.linalg.inv(np.eye(4) + f.P @ C.T @ C)
+    U, sv, Vt = np.linalg.svd(Lam)
+    k = int(np.sum(sv > 1e-8 * sv[0]))
+    U1, S1V1t = U[:, :k], np.diag(sv[:k]) @ Vt[:k]
+    Dq = -g2 * B.T @ f.Q @ Om @ ANt @ f.P @ C.T                                     # (5.76)
+    Cq = np.hstack([-g2 * B.T @ f.Q @ Om @ ANt @ U1, Dq @ C])                          # (5.75)
+    Bq = np.vstack([S1V1t @ Om @ ANt @ f.P @ C.T, B @ Dq])                             # (5.74)
+    Aq = np.block([[S1V1t @ Om @ ANt @ U1, S1V1t @ Om @ ANt @ f.P @ C.T @ C],        # (5.73)
+                   [B @ Cq[:, :k], A + B @ Dq @ C]])
+    for ours, thesis in zip((Qs.A, Qs.B, Qs.C, Qs.D), (Aq, Bq, Cq, Dq)):
+        np.testing.assert_allclose(ours, thesis, atol=1e-9 * max(1.0, np.abs(thesis).max()))
+    assert Qs.nstates == 2 * 4 - 1
+
+
 def test_conjecture_5_4_1_holds(rng):
     """X∞ = diag(X∞11, 0) in the thesis's split, on 20 stable plants (SISO and MIMO, orders 1-6)."""
     from lmirobust.design.imc_ncf import conjecture_5_4_1
@@ -313,6 +375,34 @@ def test_imc_2dof_equals_lsdp_2dof_and_tracks_with_unit_gain(rng):
         sim = imc.simulate_imc(res.controller, G, 4000, Gp=plant, Q1=res.prefilter, sign=1, reference=[1.0])
         assert sim["loop"].stable
         assert sim["y"][0, -1] == pytest.approx(1.0, abs=tol)
+
+
+def test_imc_2dof_type2_rejects_ramp_disturbances_and_tracks_ramps(rng):
+    """§8.4: W1 with a stable approximation of double integral action, then (5.12) imposed exactly."""
+    from lmirobust.design.imc_2dof import imc_2dof
+
+    dt = 0.1
+    G = random_stable(rng, 2, 1, 1, radius=(0.3, 0.9))
+    W1 = lr.discretize_weight(control.tf([1.0, 1.0, 0.25], [1.0, 2e-2, 1e-4]), dt)     # (s + 0.5)²/(s + 0.01)²
+    Mo = lr.discretize_weight(control.tf([1.0], [0.5, 1.0]), dt)
+    type1 = imc_2dof(G, W1, Mo, 1.0, method="riccati")
+    type2 = imc_2dof(G, W1, Mo, 1.0, method="riccati", tracking_type=2)
+    assert imc.system_type(type2.controller, G, sign=1) == 2
+    assert imc.system_type(type2.controller, G, Q1=type2.prefilter) == 2
+    assert 0 < type2.extras["model_margin"] <= type1.extras["model_margin"]
+    steps = 3000
+    ramp = np.arange(steps)[None, :] * 0.01
+    perturbed = control.ss(G.A * 0.98, G.B * 1.05, G.C, G.D, G.dt)
+    for plant in (G, perturbed):
+        args = dict(Gp=plant, Q1=type2.prefilter, sign=1)
+        tracking = imc.simulate_imc(type2.controller, G, steps, reference=ramp, **args)
+        rejection = imc.simulate_imc(type2.controller, G, steps, disturbance=ramp, **args)
+        assert tracking["loop"].stable
+        assert abs(tracking["y"][0, -1] - ramp[0, -1]) < 1e-6 and abs(rejection["y"][0, -1]) < 1e-6
+    lag = imc.simulate_imc(type1.controller, G, steps, Q1=type1.prefilter, sign=1, reference=ramp)
+    assert abs(lag["y"][0, -1] - ramp[0, -1]) > 1e-2                 # Type 1 only: a constant ramp error
+    with pytest.raises(lr.InvalidOptionError):
+        imc_2dof(G, W1, Mo, 1.0, method="riccati", tracking_type=3)
 
 
 def test_conjecture_5_5_1_holds(rng):

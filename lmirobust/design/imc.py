@@ -35,7 +35,8 @@ from ..results import ImcLoop
 from ..systems import lft, spectral_radius
 
 __all__ = ["imc_from_feedback", "feedback_from_imc", "imc_loop", "static_gain", "type1_scaling",
-           "system_type", "detuning_filter", "imc_robust_stability", "stable_model", "simulate_imc"]
+           "system_type", "type2_correction", "detuning_filter", "imc_robust_stability", "stable_model",
+           "simulate_imc"]
 
 
 def _sign(sign) -> int:
@@ -209,6 +210,48 @@ def system_type(Q, Gm, sign: int = 1, *, Q1=None, tol: float = 1e-8) -> int:
     resolvent = np.linalg.solve(np.eye(A.shape[0]) - A, B)
     derivative = -C @ np.linalg.solve(np.eye(A.shape[0]) - A, resolvent)
     return 2 if np.max(np.abs(derivative)) <= tol * max(1.0, np.max(np.abs(C)) * np.max(np.abs(B))) else 1
+
+
+def type2_correction(Q, Gm, sign: int = 1, *, Q1=None) -> control.StateSpace:
+    """``Q·C(z)`` with ``C(z) = K₀ + K₁z⁻¹`` chosen so the nominal IMC loop is Type 2 (thesis 5.12).
+
+    With ``H = −sign·G_m Q`` (1-DOF; ``H = G_m Q₁`` for a prefilter ``Q1``, whose corrected
+    version is then returned) the loop ``H·C`` must satisfy ``(HC)(1) = I`` and
+    ``d(HC)/dz(1) = 0``.  Since ``C(1) = K₀ + K₁`` and ``C'(1) = −K₁``:
+
+    ``H(1)C(1) = I`` gives ``C(1) = H(1)⁻¹``, and ``H'(1)C(1) + H(1)C'(1) = 0`` gives
+    ``K₁ = H(1)⁻¹H'(1)H(1)⁻¹``, ``K₀ = H(1)⁻¹ − K₁``, with ``H'(1) = −C_H(I − A_H)⁻²B_H``.
+
+    ``C`` is FIR, so ``Q·C`` stays stable, as IMC needs: this is exact Type 2 without the
+    unstable double integrator that the shaped model of §8.4 cannot hold (the thesis uses stable
+    approximations in ``W1`` plus an explicitly tuned integrator, Figure 8.19).  For the 1-DOF
+    loop ``I − G_m Q C`` then has a double zero at ``z = 1``; with plant/model mismatch the error
+    ``(I − G_mQC)(I + (G_p − G_m)QC)⁻¹r`` keeps it, so ramps are tracked with zero
+    steady-state error for every plant the loop stabilizes.
+
+    Raises
+    ------
+    AssumptionError
+        ``H(1)`` is not square and invertible.
+    """
+    G = stable_model(Gm)
+    target = V.discrete_system(Q if Q1 is None else Q1, "Q" if Q1 is None else "Q1")
+    H = control.ss((-_sign(sign)) * (G * target) if Q1 is None else G * target)
+    A, B, C, D = (np.asarray(M, dtype=float) for M in (H.A, H.B, H.C, H.D))
+    H1 = frequency_response(A, B, C, D, 0.0).real
+    if H1.shape[0] != H1.shape[1] or np.linalg.cond(H1) > 1e12:
+        raise AssumptionError("G_m(1)·Q(1) is not square and invertible: no correction gives zero steady-state "
+                              "error (the plant needs as many inputs as outputs and no zero at z = 1)")
+    if A.size:
+        resolvent = np.linalg.solve(np.eye(A.shape[0]) - A, B)
+        dH = -C @ np.linalg.solve(np.eye(A.shape[0]) - A, resolvent)
+    else:
+        dH = np.zeros_like(H1)
+    inv = np.linalg.inv(H1)
+    K1 = inv @ dH @ inv
+    m = H1.shape[0]
+    correction = control.ss(np.zeros((m, m)), np.eye(m), K1, inv - K1, H.dt)
+    return control.ss(target * correction)
 
 
 def detuning_filter(time_constant: float, dt, size: int = 1) -> control.StateSpace:

@@ -31,12 +31,13 @@ import numpy as np
 from .. import _validation as V
 from ..exceptions import InfeasibleError
 from ..results import CrossCheck, ImcResult, SynthesisResult
+from ..robust_stabilization import ncf_margin
 from ..riccati.hinf import _full_information
 from ..riccati.imc import df_controller, df_gamma_iteration
 from ..synthesis import hinf_syn
 from ..systems import GeneralizedPlant, discretize_weight, lft
 from ..verify import SYNTHESIS_TOL, enforce, relative_gap, verify
-from .imc import feedback_from_imc, static_gain
+from .imc import feedback_from_imc, static_gain, type2_correction
 from .imc_ncf import _shaped, ncf_imc_plant
 from .imc_syn import _minimum_phase_inverse, _static
 from .loopshaping import lsdp_2dof_plant
@@ -60,7 +61,7 @@ def imc_2dof_plant(Gs, Mo, rho: float) -> GeneralizedPlant:
 
 
 def imc_2dof(Gm, W1, Mo, rho: float = 1.0, method: str = "lmi", gamma: float | None = None, *, check=True,
-             strict: bool = True) -> ImcResult:
+             strict: bool = True, tracking_type: int = 1) -> ImcResult:
     """2-DOF IMC controller that robustly follows the reference model M_o (thesis Theorem 5.5.1).
 
     Parameters
@@ -78,16 +79,25 @@ def imc_2dof(Gm, W1, Mo, rho: float = 1.0, method: str = "lmi", gamma: float | N
         ``None``: the optimum; a number: the controller at that level.
     check : bool
         Run the other route too; the optimal levels must agree to 1e-4.
+    tracking_type : {1, 2}
+        1: the prefilter is scaled statically for unit steady-state gain (5.11).  2 (§8.4): the
+        conditions (5.12) are imposed exactly by the FIR correction of
+        :func:`lmirobust.design.imc.type2_correction` on the feedback Q₂,m (ramp disturbances
+        rejected, for perturbed plants too) and on the prefilter (ramps tracked nominally).  Pair it
+        with a W1 holding stable approximations of double integrators, as the thesis does, so the
+        correction stays close to I and the H∞ design is barely changed.
 
     Returns
     -------
     ImcResult
         ``controller`` = Q₂,m (feedback IMC controller for G_m, sign +1), ``prefilter`` = Q₁,m
         (Type-1 scaled), ``feedback`` = K₂ = Q₂,m(I + G_m Q₂,m)⁻¹, ``gamma``, ``gamma_opt``,
-        ``extras``: ``q1_shaped``, ``q2_shaped``, ``scaling`` (S), ``shaped_plant``.
+        ``extras``: ``q1_shaped``, ``q2_shaped``, ``scaling`` (S), ``shaped_plant``,
+        ``tracking_type``, ``model_margin`` = b(G_m, K₂) (what the Type-2 correction costs in robustness).
     """
     rho = V.positive_float(rho, "rho")
     V.choice(method, "method", ("lmi", "riccati"))
+    V.choice(tracking_type, "tracking_type", (1, 2))
     G, W1s, _, Gs = _shaped(Gm, W1, None)
     Mo_d = discretize_weight(Mo, Gs.dt, name="Mo")
     p = Gs.noutputs
@@ -109,10 +119,15 @@ def imc_2dof(Gm, W1, Mo, rho: float = 1.0, method: str = "lmi", gamma: float | N
     Q2 = control.StateSpace(Qboth.A, Qboth.B[:, p:], Qboth.C, Qboth.D[:, p:], Gs.dt)
     S = np.linalg.inv(static_gain(Gs) @ static_gain(Q1))
     Q1m, Q2m = W1s * Q1 * S, W1s * Q2
+    if tracking_type == 2:
+        Q2m = type2_correction(Q2m, G, sign=1)
+        Q1m = type2_correction(Q2m, G, Q1=W1s * Q1)
     fields = {f.name: getattr(primary, f.name) for f in dataclasses.fields(primary)}
     fields["controller"] = Q2m
-    return ImcResult(**fields, feedback=feedback_from_imc(Q2m, G, 1), problem="2dof", sign=1, prefilter=Q1m,
-                     extras={"q1_shaped": Q1, "q2_shaped": Q2, "scaling": S, "shaped_plant": Gs, "rho": rho})
+    K2 = feedback_from_imc(Q2m, G, 1)
+    return ImcResult(**fields, feedback=K2, problem="2dof", sign=1, prefilter=Q1m,
+                     extras={"q1_shaped": Q1, "q2_shaped": Q2, "scaling": S, "shaped_plant": Gs, "rho": rho,
+                             "tracking_type": tracking_type, "model_margin": ncf_margin(G, K2)})
 
 
 def _riccati(gp: GeneralizedPlant, Gs, rho, gamma) -> SynthesisResult:

@@ -97,9 +97,10 @@ def imc_ncfsyn(Gm, W1=None, W2=None, method: str = "lmi", factor: float = 1.1, *
         γ = factor·γ_o ≥ 1. ``factor > 1``: the central suboptimal controller (5.68–5.71);
         ``factor = 1``: the optimal one, Q = K_o(I − G_s K_o)⁻¹ from the reduced-order optimal
         NCF controller K_o of (3.73–3.81) (a G_s with a feedthrough is rotated to a strictly proper one
-        first, see :mod:`lmirobust.riccati.ncf`; the thesis's own reduced-state
-        realisation 5.72–5.76 is not reproduced: the OCR garbles it, and this Q has the same
-        transfer function order bound, n − r + n).
+        first, see :mod:`lmirobust.riccati.ncf`), realised with states (ζ, x_G) as in the
+        thesis's reduced-state form (5.73–5.76): A_Q = [[A_o, B_oC], [BC_o, A + BD_oC]],
+        B_Q = [B_o; BD_o], C_Q = [C_o, D_oC], D_Q = D_o, of order 2n − r (strictly proper G_s;
+        the garbled OCR read this way matches entry by entry, see the tests).
     check : bool
         Also minimise γ by the LMI route on the IMC plant and compare the optimum with the closed
         form γ_o (relative 1e-4; a disagreement is a ``VerificationError``).

@@ -1,4 +1,4 @@
-"""Closed-form NCF loop-shaping controllers of a strictly proper shaped plant (thesis 3.59–3.81).
+"""Closed-form NCF loop-shaping controllers (thesis 3.59–3.81), for strictly proper plants and, by a rotation, any D.
 
 With the filter and control Riccati solutions P and Q of the normalized coprime
 factorization (3.28–3.29, D = 0), X∞ = γ²Q((γ² − 1)I − PQ)⁻¹ (3.73), and the
