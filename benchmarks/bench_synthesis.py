@@ -50,10 +50,14 @@ def sb10dd_bisection(P, rtol: float) -> float:
     return hi
 
 
-def timed(fn):
-    start = time.perf_counter()
-    value = fn()
-    return time.perf_counter() - start, value
+def timed(fn, repeat: int = 1):
+    """Best wall time of ``repeat`` runs (the Riccati and SB10DD runs take 0.05-2 s: one run is noise)."""
+    best, value = np.inf, None
+    for _ in range(repeat):
+        start = time.perf_counter()
+        value = fn()
+        best = min(best, time.perf_counter() - start)
+    return best, value
 
 
 def main(argv=None):
@@ -67,9 +71,9 @@ def main(argv=None):
           f"{'γ riccati':>14s} {'γ sb10dd':>14s} {'γ LMI':>14s}")
     for n in args.sizes:
         P = random_plant(n, seed=n)
-        tr, ric = timed(lambda: lr.hinf_syn(P, 1, 1, method="riccati", check=False, rtol=args.rtol).gamma)
+        tr, ric = timed(lambda: lr.hinf_syn(P, 1, 1, method="riccati", check=False, rtol=args.rtol).gamma, 3)
         try:
-            ts, sly = timed(lambda: sb10dd_bisection(P, args.rtol))
+            ts, sly = timed(lambda: sb10dd_bisection(P, args.rtol), 3)
         except ImportError:
             ts, sly = np.nan, np.nan
         if n <= args.lmi_max:

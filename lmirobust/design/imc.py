@@ -229,6 +229,11 @@ def type2_correction(Q, Gm, sign: int = 1, *, Q1=None) -> control.StateSpace:
     ``(I − G_mQC)(I + (G_p − G_m)QC)⁻¹r`` keeps it, so ramps are tracked with zero
     steady-state error for every plant the loop stabilizes.
 
+    The correction is small only when ``H`` is nearly Type 2 already (``H(1) ≈ I``, ``H'(1) ≈ 0``);
+    otherwise ``K₁`` is large and robustness suffers (measured on the delayed 2×2 process of
+    notebook 06: b(G_m, K) 0.46 → 0.02 from a single near-integrator design, 0.32 → 0.14 from a
+    design with a double near-integrator in W1).  Design for Type 2 first, then correct.
+
     Raises
     ------
     AssumptionError
