@@ -29,7 +29,7 @@ from .riccati.h2 import h2_controller
 from .riccati.imc import df_output_feedback, is_disturbance_feedforward
 from .riccati.hinf import (NUMERICAL, central_controller, gamma_iteration, loop_shift, parrott_lower_bound,
                             state_feedback)
-from .riccati.norms import h2_norm_gramian, hinf_norm_pencil
+from .riccati.norms import h2_norm_gramian, hinf_norm_below, hinf_norm_pencil
 from .systems import GeneralizedPlant, lft, spectral_radius
 from .verify import SYNTHESIS_TOL, enforce, relative_gap, verify
 
@@ -100,7 +100,7 @@ def _hinf_level(gp, design, level):
     """
     central = central_controller(design, level)
     if central.ok:
-        found, reason = _verified_level(gp, level, central.Ak, central.Bk, central.Ck, central.Dk, central)
+        found, reason = _verified_level(gp, design, level, central.Ak, central.Bk, central.Ck, central.Dk, central)
         if found is not None:
             return found, None
     else:
@@ -112,22 +112,44 @@ def _hinf_level(gp, design, level):
             Ak, Bk, Ck, Dk, fi = out
             certificate = SimpleNamespace(certificates={"X": fi["X"], "route": "disturbance feedforward",
                                                         "residuals": {"X": fi["residual_X"]}})
-            found, df_reason = _verified_level(gp, level, Ak, Bk, Ck, Dk, certificate)
+            found, df_reason = _verified_level(gp, design, level, Ak, Bk, Ck, Dk, certificate)
             if found is not None:
                 return found, None
         reason = f"{reason}; disturbance feedforward: {df_reason}"
     return None, reason
 
 
-def _verified_level(gp, level, Ak, Bk, Ck, Dk, certificate):
-    K = _controller(gp, Ak, Bk, Ck, Dk)
-    closed = lft(gp, K)
-    if spectral_radius(closed.A) >= 1:
+@dataclasses.dataclass(frozen=True)
+class _Accepted:
+    """A level's verified controller, kept as matrices; :meth:`build` makes the systems (once, at the end)."""
+
+    gp: GeneralizedPlant
+    matrices: tuple
+    certificate: object
+
+    def build(self):
+        K = _controller(self.gp, *self.matrices)
+        return K, lft(self.gp, K), self.certificate
+
+
+def _verified_level(gp, design, level, Ak, Bk, Ck, Dk, certificate):
+    """Accept the controller if its closed loop (of ``design``, D22 = 0, before loop shifting) is stable
+    with norm ≤ level: numpy closed-loop matrices and one pencil test (:func:`hinf_norm_below`)."""
+    Acl, Bcl, Ccl, Dcl = _closed_loop(design, Ak, Bk, Ck, Dk)
+    if spectral_radius(Acl) >= 1:
         return None, f"{NUMERICAL} the controller does not stabilise the closed loop"
-    achieved = hinf_norm_pencil(closed).value
-    if not achieved <= level * (1 + 1e-8):
-        return None, f"{NUMERICAL} the closed-loop norm {achieved:.10g} exceeds γ"
-    return (K, closed, certificate), None
+    if not hinf_norm_below(Acl, Bcl, Ccl, Dcl, level * (1 + 1e-8)):
+        return None, f"{NUMERICAL} the closed-loop norm exceeds γ"
+    return _Accepted(gp, (Ak, Bk, Ck, Dk), certificate), None
+
+
+def _closed_loop(design, Ak, Bk, Ck, Dk):
+    """Closed-loop matrices of a D22 = 0 plant with ``u = K y`` (states: plant, then controller)."""
+    d = design
+    A = np.block([[d.A + d.B2 @ Dk @ d.C2, d.B2 @ Ck], [Bk @ d.C2, Ak]])
+    B = np.vstack([d.B1 + d.B2 @ Dk @ d.D21, Bk @ d.D21])
+    C = np.hstack([d.C1 + d.D12 @ Dk @ d.C2, d.D12 @ Ck])
+    return A, B, C, d.D11 + d.D12 @ Dk @ d.D21
 
 
 def _hinf_riccati(gp, gamma, rtol, max_iter, progress, scale):
@@ -142,11 +164,11 @@ def _hinf_riccati(gp, gamma, rtol, max_iter, progress, scale):
                                    max_iter=max_iter).gamma
             raise InfeasibleError(f"γ = {gamma:.10g} is below the optimum ({reason}); the smallest achievable γ is "
                                   f"about {best:.8g}", gamma=gamma, status=reason)
-        K, closed, central = found
+        K, closed, central = found.build()
         return SynthesisResult(K, closed, gamma, "riccati", central.certificates, gamma_opt=None)
     it = gamma_iteration(lambda g: _hinf_level(gp, design, g), parrott_lower_bound(gp), rtol=rtol,
                          max_iter=max_iter, progress=progress, label="H∞ γ-iteration", floor=1e-7 * scale)
-    K, closed, central = it.controller
+    K, closed, central = it.controller.build()
     return SynthesisResult(K, closed, it.gamma, "riccati", central.certificates, gamma_opt=it.gamma,
                            history=it.history)
 

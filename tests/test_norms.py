@@ -168,3 +168,19 @@ def test_sample_time_scales_the_frequency_not_the_value():
     r1, r2 = lr.hinf_norm(G1), lr.hinf_norm(G2)
     assert r1.value == pytest.approx(r2.value, rel=1e-12)
     assert r2.frequency == pytest.approx(r1.frequency / 0.01, rel=1e-9)
+
+
+def test_hinf_norm_below_agrees_with_the_norm(rng):
+    # the γ-iteration's acceptance test: one pencil QZ plus midpoint checks when candidates appear
+    from lmirobust.riccati.norms import hinf_norm_below
+
+    systems = [random_stable(rng, int(rng.integers(1, 8)), 2, 2, radius=(0.3, 0.99)) for _ in range(10)]
+    # a weight pole at 1 − 1e-7 that hardly reaches the output (mixed-sensitivity plants with A = 1e-6)
+    systems.append(control.ss(np.diag([1 - 1e-7, 0.5]), [[1e-4], [1.0]], [[1e-4, 1.0]], [[0.0]], 0.1))
+    for G in systems:
+        value = lr.hinf_norm(G, method="pencil").value
+        A, B, C, D = (np.asarray(M) for M in (G.A, G.B, G.C, G.D))
+        assert hinf_norm_below(A, B, C, D, value * (1 + 1e-6))
+        assert not hinf_norm_below(A, B, C, D, value * (1 - 1e-6))
+    unstable = control.ss([[1.01]], [[1.0]], [[1.0]], [[0.0]], 1.0)
+    assert not hinf_norm_below(unstable.A, unstable.B, unstable.C, unstable.D, 1e6)

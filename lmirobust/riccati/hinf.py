@@ -139,32 +139,52 @@ class _ZSolution:
 
 
 def _z_riccati(At, Bt, Cbar, Rbar, S, X, Y, gamma) -> _ZSolution:
-    """The Z-Riccati solution, from its own DARE or from ``Z = γ⁻²Y(I − γ⁻²XY)⁻¹``.
+    """The Z-Riccati solution, from ``Z = γ⁻²Y(I − γ⁻²XY)⁻¹`` or from its own DARE.
 
     The identity links the transformed filter equation to the thesis's Y∞ (it
     is checked, not assumed: the candidate with the smaller Z-residual wins).
     Near the optimal γ the Z equation is ill-conditioned while Y∞ is not, so the
-    second form keeps the γ-iteration accurate to 1e-6 where QZ on the Z pencil
-    leaves residuals of 1e-3.
+    first form keeps the γ-iteration accurate to 1e-6 where QZ on the Z pencil
+    leaves residuals of 1e-3.  The identity is tried first; the Z DARE is solved
+    only when that candidate is missing, not stabilizing or has a residual above
+    1e-12 (a third of the Riccati work per accepted level saved).  With Y∞ ⪰ 0 and
+    ρ(X∞Y∞) ≥ γ² the level fails the thesis's coupling condition and no Z is sought.
     """
-    direct = solve_dare(At.T, Cbar.T, Bt @ Bt.T, Rbar, S, residual_tol=np.inf)
-    best = direct if direct.X is not None and direct.F is not None else None
-    if Y is not None:
-        n = X.shape[0]
-        M = np.eye(n) - X @ Y / gamma**2
-        if np.linalg.cond(M) < 1e14 and np.min(np.real(np.linalg.eigvals(M))) > 0:
-            Z = sym(Y @ np.linalg.inv(M)) / gamma**2
-            Delta, F, residual = _gain_and_residual(At.T, Cbar.T, Bt @ Bt.T, Rbar, S, Z)
-            if F is not None and (best is None or residual < best.residual):
-                radius = float(np.max(np.abs(np.linalg.eigvals(At.T + Cbar.T @ F)))) if n else 0.0
-                best = DareSolution(Z, F, Delta, residual, radius,
-                                    None if radius < 1 else "the Z solution is not stabilizing")
+    if Y is not None and _coupling_fails(X, Y, gamma):
+        return _ZSolution(None, None, np.inf, "ρ(X∞Y∞) ≥ γ² (the thesis's coupling condition)", Y)
+    best = _z_from_y(At, Bt, Cbar, Rbar, S, X, Y, gamma) if Y is not None else None
+    direct = None
+    if best is None or best.reason is not None or best.residual > 1e-12:
+        direct = solve_dare(At.T, Cbar.T, Bt @ Bt.T, Rbar, S, residual_tol=np.inf)
+        if direct.X is not None and direct.F is not None and (best is None or direct.residual < best.residual):
+            best = direct
     if best is None:
         return _ZSolution(None, None, np.inf, direct.reason or "no stabilizing solution", Y)
     reason = best.reason
     if reason is None and best.residual > 1e-5:
         reason = f"Riccati residual {best.residual:.1e} too large (ill-conditioned equation)"
     return _ZSolution(best.X, best.Delta, best.residual, reason, Y)
+
+
+def _coupling_fails(X, Y, gamma) -> bool:
+    """``Y ⪰ 0`` (within PSD_TOL) and ``ρ(XY) ≥ γ²``: the existence condition (iii) fails."""
+    if _min_eig(Y) < -PSD_TOL * max(1.0, np.linalg.norm(Y, 2)):
+        return False          # let the Z equation (and its PSD test) decide
+    return float(np.max(np.abs(np.linalg.eigvals(X @ Y)))) >= gamma**2
+
+
+def _z_from_y(At, Bt, Cbar, Rbar, S, X, Y, gamma):
+    """The candidate ``Z = γ⁻²Y(I − γ⁻²XY)⁻¹`` with its residual in the Z equation, or None."""
+    n = X.shape[0]
+    M = np.eye(n) - X @ Y / gamma**2
+    if not (np.linalg.cond(M) < 1e14 and np.min(np.real(np.linalg.eigvals(M))) > 0):
+        return None
+    Z = sym(Y @ np.linalg.inv(M)) / gamma**2
+    Delta, F, residual = _gain_and_residual(At.T, Cbar.T, Bt @ Bt.T, Rbar, S, Z)
+    if F is None:
+        return None
+    radius = float(np.max(np.abs(np.linalg.eigvals(At.T + Cbar.T @ F)))) if n else 0.0
+    return DareSolution(Z, F, Delta, residual, radius, None if radius < 1 else "the Z solution is not stabilizing")
 
 
 def central_controller(gp, gamma: float, *, tol: float = _DEF_TOL) -> CentralController:

@@ -57,7 +57,7 @@ from .._frequency import balanced_matrices, max_sigma_over, not_stable, peak_can
 from ..exceptions import IterationLimitError, LmiRobustWarning
 from ..results import NormResult
 
-__all__ = ["hinf_norm_pencil", "h2_norm_gramian", "unit_circle_crossings", "UNIT_CIRCLE_TOL"]
+__all__ = ["hinf_norm_pencil", "hinf_norm_below", "h2_norm_gramian", "unit_circle_crossings", "UNIT_CIRCLE_TOL"]
 
 #: An eigenvalue λ of the pencil counts as on the unit circle when ||λ| − 1| < this.
 UNIT_CIRCLE_TOL = 1e-6
@@ -89,6 +89,32 @@ def unit_circle_crossings(A, B, C, D, gamma: float, uc_tol: float = UNIT_CIRCLE_
     lam = alpha[finite] / beta[finite]
     on_circle = lam[np.abs(np.abs(lam) - 1.0) < uc_tol]
     return np.unique(np.round(np.abs(np.angle(on_circle)), 14))
+
+
+def hinf_norm_below(A, B, C, D, gamma: float) -> bool:
+    """``‖G‖∞ ≤ γ`` for a discrete ``(A, B, C, D)``: one pencil test instead of the norm itself.
+
+    True when ``A`` is stable, ``σ̄(G(1)) < γ`` and ``γ`` is a singular value of
+    ``G(e^{jθ})`` at no θ (no unit-circle eigenvalue of the pencil at ``γ``): by continuity
+    ``σ̄(G(e^{jθ}))`` then stays below ``γ`` on the whole circle.  Eigenvalues within
+    :data:`UNIT_CIRCLE_TOL` of the circle are candidate crossings, a superset of the true
+    ones; σ̄ at the midpoints between candidates then decides.  The γ-iteration uses it to
+    accept a level at the cost of one QZ (the norm takes several).
+    """
+    A, B, C, D = (np.asarray(M, dtype=float) for M in (A, B, C, D))
+    if not_stable(A):
+        return False
+    A, B, C, D, _ = balanced_matrices(A, B, C, D)
+    if not sigma_max(A, B, C, D, 0.0) < gamma:
+        return False
+    crossings = unit_circle_crossings(A, B, C, D, gamma) if A.shape[0] else np.zeros(0)
+    if crossings.size == 0:
+        return True
+    # Candidates include eigenvalues that are near the circle only because a lightly damped pole is
+    # (a weight pole at 1 − 1e-7, measured): between consecutive candidates σ̄ − γ keeps its sign, so
+    # the midpoints decide.
+    points = np.unique(np.concatenate([crossings, [0.0, np.pi]]))
+    return max_sigma_over(A, B, C, D, 0.5 * (points[:-1] + points[1:]))[0] < gamma
 
 
 def hinf_norm_pencil(sys, tol: float = 1e-9, max_iter: int = 60) -> NormResult:
