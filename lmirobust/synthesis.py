@@ -27,7 +27,7 @@ from .lmi.hinf import hinf_output_feedback, hinf_state_feedback_lmi
 from .results import CrossCheck, SynthesisResult
 from .riccati.h2 import h2_controller
 from .riccati.imc import df_output_feedback, is_disturbance_feedforward
-from .riccati.hinf import (NUMERICAL, central_controller, gamma_iteration, loop_shift, parrott_lower_bound,
+from .riccati.hinf import (NUMERICAL, Rejection, central_controller, gamma_iteration, loop_shift, parrott_lower_bound,
                             state_feedback)
 from .riccati.norms import h2_norm_gramian, hinf_norm_below, hinf_norm_pencil
 from .systems import GeneralizedPlant, lft, spectral_radius
@@ -104,7 +104,8 @@ def _hinf_level(gp, design, level):
         if found is not None:
             return found, None
     else:
-        reason = central.reason
+        rho = central.certificates.get("rho_XY")
+        reason = Rejection(central.reason, None if rho is None else 1.0 - rho)
     if is_disturbance_feedforward(design.A, design.B1, design.C2, design.D21):
         out, df_reason = df_output_feedback(design.A, design.B1, design.B2, design.C1, design.C2, design.D11,
                                             design.D12, design.D21, level)
@@ -143,6 +144,12 @@ def _verified_level(gp, design, level, Ak, Bk, Ck, Dk, certificate):
     return _Accepted(gp, (Ak, Bk, Ck, Dk), certificate), None
 
 
+def _coupling_margin(accepted) -> float | None:
+    """``1 − ρ(X∞Y∞)/γ²`` of an accepted level (the γ-iteration's secant indicator), if Y∞ was computed."""
+    rho = getattr(accepted.certificate, "certificates", {}).get("rho_XY")
+    return None if rho is None else 1.0 - rho
+
+
 def _closed_loop(design, Ak, Bk, Ck, Dk):
     """Closed-loop matrices of a D22 = 0 plant with ``u = K y`` (states: plant, then controller)."""
     d = design
@@ -167,7 +174,8 @@ def _hinf_riccati(gp, gamma, rtol, max_iter, progress, scale):
         K, closed, central = found.build()
         return SynthesisResult(K, closed, gamma, "riccati", central.certificates, gamma_opt=None)
     it = gamma_iteration(lambda g: _hinf_level(gp, design, g), parrott_lower_bound(gp), rtol=rtol,
-                         max_iter=max_iter, progress=progress, label="H∞ γ-iteration", floor=1e-7 * scale)
+                         max_iter=max_iter, progress=progress, label="H∞ γ-iteration", floor=1e-7 * scale,
+                         indicator=_coupling_margin)
     K, closed, central = it.controller.build()
     return SynthesisResult(K, closed, it.gamma, "riccati", central.certificates, gamma_opt=it.gamma,
                            history=it.history)
@@ -230,8 +238,9 @@ def hinf_syn(P, nmeas: int, ncon: int, method: str = "lmi", gamma: float | None 
         Number of measurements (last outputs) and controls (last inputs).
     method : {"lmi", "riccati"}
         ``"lmi"``: projection LMIs (Gahinet & Apkarian) minimised by clarabel,
-        controller rebuilt from the LMI solution; ``"riccati"``: central
-        controller from the X- and Z-Riccati equations, γ by bisection.
+        controller rebuilt from the LMI solution (Parrott completion); ``"riccati"``:
+        central controller from the X- and Z-Riccati equations, γ by bisection with
+        regula-falsi steps on the coupling margin 1 − ρ(X∞Y∞)/γ² where it binds.
     gamma : float, optional
         ``None``: the (near-)optimal controller; a number: the controller at that
         level (``InfeasibleError`` below the optimum, with the optimum in the message).

@@ -274,3 +274,30 @@ def test_parrott_completion_attains_the_least_norm_bound(seed):
     Theta_c, alpha_c = _controller_parrott(scale * F0, scale * F1, F2)
     assert alpha_c < 1
     assert alpha_c <= np.linalg.norm(scale * (F0 + F1 @ Theta_c @ F2), 2) < 1
+
+
+@pytest.mark.parametrize("other_binds", [False, True])
+def test_gamma_iteration_regula_falsi_on_the_coupling_margin(other_binds):
+    # a synthetic level test: coupling margin m(γ) = 1 − (γ_c/γ)^3 crossing 0 at γ_c = 7.3; when another
+    # condition binds first (γ_o = 7.5 > γ_c) the margin's root is not the optimum and bisection must resume
+    from lmirobust.riccati.hinf import Rejection, gamma_iteration
+
+    gamma_c, gamma_o = 7.3, 7.5 if other_binds else 7.3
+
+    def margin(g):
+        return 1.0 - (gamma_c / g) ** 3
+
+    def accept(g):
+        if g < gamma_c:
+            return None, Rejection("coupling", margin(g))
+        if g < gamma_o:
+            return None, "another condition"
+        return g, None
+
+    plain = gamma_iteration(accept, 0.5, rtol=1e-8)
+    fast = gamma_iteration(accept, 0.5, rtol=1e-8, indicator=margin)
+    for it in (plain, fast):
+        assert it.gamma == pytest.approx(gamma_o, rel=1e-8) and it.lower <= gamma_o <= it.gamma
+    assert len(fast.history) <= len(plain.history) + 12
+    if not other_binds:
+        assert len(fast.history) < len(plain.history) - 10

@@ -45,8 +45,9 @@ Controller reconstruction
    ``M1 = [[0, B2], [I, 0], [0, D12]]``, ``M2 = [[0, I, 0], [C2, 0, D21]]``.
    A norm bound on an affine matrix is a Parrott problem, solved in closed form
    (:func:`_controller_parrott`); the projection LMIs are precisely its two
-   solvability conditions.  Only if that completion fails the bound (it has not
-   on the test set) a small SDP in ``Θ`` maximises the margin of the Schur form
+   solvability conditions.  Only if that completion fails the bound (measured: 4
+   times in the test suite, NCF plants with cond(X_cl) ≈ 1e15) an SDP in ``Θ``
+   maximises the margin of the Schur form
    ``Ψ + ΓΘΛ + (ΓΘΛ)ᵀ ≺ 0`` (size ``4n + n_w + n_z``) after the congruence
    ``diag(X_cl^{1/2}, X_cl^{-1/2}, I, I)``.  The controller is then verified on the
    closed loop by the pencil routine, independently of all this.

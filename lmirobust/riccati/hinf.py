@@ -151,7 +151,7 @@ def _z_riccati(At, Bt, Cbar, Rbar, S, X, Y, gamma) -> _ZSolution:
     ρ(X∞Y∞) ≥ γ² the level fails the thesis's coupling condition and no Z is sought.
     """
     if Y is not None and _coupling_fails(X, Y, gamma):
-        return _ZSolution(None, None, np.inf, "ρ(X∞Y∞) ≥ γ² (the thesis's coupling condition)", Y)
+        return _ZSolution(None, None, np.inf, COUPLING_FAILS, Y)
     best = _z_from_y(At, Bt, Cbar, Rbar, S, X, Y, gamma) if Y is not None else None
     direct = None
     if best is None or best.reason is not None or best.residual > 1e-12:
@@ -170,7 +170,11 @@ def _coupling_fails(X, Y, gamma) -> bool:
     """``Y ⪰ 0`` (within PSD_TOL) and ``ρ(XY) ≥ γ²``: the existence condition (iii) fails."""
     if _min_eig(Y) < -PSD_TOL * max(1.0, np.linalg.norm(Y, 2)):
         return False          # let the Z equation (and its PSD test) decide
-    return float(np.max(np.abs(np.linalg.eigvals(X @ Y)))) >= gamma**2
+    return _rho(X, Y) >= gamma**2
+
+
+def _rho(X, Y) -> float:
+    return float(np.max(np.abs(np.linalg.eigvals(X @ Y)))) if X.size else 0.0
 
 
 def _z_from_y(At, Bt, Cbar, Rbar, S, X, Y, gamma):
@@ -222,7 +226,8 @@ def central_controller(gp, gamma: float, *, tol: float = _DEF_TOL) -> CentralCon
     Rbar[ny:, ny:] -= np.eye(nu)
     sol = _z_riccati(At, Bt, Cbar, Rbar, Bt @ Dbar.T, fi["X"], _dual_y(A, B1, C1, C2, D11, D21, gamma), gamma)
     if not sol.ok:
-        return _fail(gamma, f"Z-Riccati equation: {sol.reason}", X=fi["X"])
+        extra = {"rho_XY": _rho(fi["X"], sol.Y) / gamma**2} if sol.reason == COUPLING_FAILS else {}
+        return _fail(gamma, f"Z-Riccati equation: {sol.reason}", X=fi["X"], **extra)
     Z = sol.X
     if _min_eig(Z) < -PSD_TOL * max(1.0, np.linalg.norm(Z, 2)):
         return _fail(gamma, "Z∞ is not positive semidefinite (equivalently ρ(X∞Y∞) ≥ γ² or Y∞ ⋡ 0)", X=fi["X"])
@@ -243,7 +248,7 @@ def central_controller(gp, gamma: float, *, tol: float = _DEF_TOL) -> CentralCon
                     "residuals": {"X": fi["residual_X"], "Z": sol.residual}}
     if sol.Y is not None:
         certificates["Y"] = sol.Y
-        certificates["rho_XY"] = float(np.max(np.abs(np.linalg.eigvals(fi["X"] @ sol.Y)))) / gamma**2
+        certificates["rho_XY"] = _rho(fi["X"], sol.Y) / gamma**2
     return CentralController(gamma, True, None, Ak, Bk, Ck, Dk, certificates)
 
 
@@ -328,9 +333,57 @@ class GammaIteration:
     history: tuple
 
 
+#: Reason given when ρ(X∞Y∞) ≥ γ² (the γ-iteration's secant keys on it).
+COUPLING_FAILS = "ρ(X∞Y∞) ≥ γ² (the thesis's coupling condition)"
+#: Most regula-falsi steps one γ-iteration takes (:func:`gamma_iteration`, ``indicator``).
+SECANT_STEPS = 12
+
+
+class Rejection(str):
+    """A rejection reason that also carries the indicator's value (< 0) at the rejected level."""
+
+    margin: float | None = None
+
+    def __new__(cls, text, margin: float | None = None):
+        obj = super().__new__(cls, text)
+        obj.margin = margin
+        return obj
+
+
+class _Bracket:
+    """[lo, hi] with the indicator's values at the ends, and the Illinois variant of regula falsi.
+
+    With ``m(lo) < 0 < m(hi)`` the root of the chord is proposed; when the same end moves twice
+    in a row, the other end's value is halved in the formula (Illinois), which keeps both ends
+    converging superlinearly instead of one end sticking.
+    """
+
+    def __init__(self):
+        self.m_lo = self.m_hi = None
+        self.last = None
+        self.weight = {"lo": 1.0, "hi": 1.0}
+
+    def moved(self, end: str, margin):
+        setattr(self, "m_" + end, margin if margin is not None and np.isfinite(margin) else None)
+        other = "hi" if end == "lo" else "lo"
+        self.weight[end] = 1.0
+        self.weight[other] = 0.5 * self.weight[other] if self.last == end else 1.0
+        self.last = end
+
+    def root(self, lo, hi, rtol):
+        """The chord's root, kept ``rtol/2`` inside the bracket so that the bracket keeps closing
+        (a root that lands on an end would be proposed again and again)."""
+        if self.m_lo is None or self.m_hi is None or not self.m_lo < 0 < self.m_hi:
+            return None
+        a, b = self.weight["lo"] * self.m_lo, self.weight["hi"] * self.m_hi
+        root = lo - a * (hi - lo) / (b - a)
+        return float(min(max(root, lo * (1 + rtol / 2)), hi * (1 - rtol / 2)))
+
+
 def gamma_iteration(accept, lower: float, *, rtol: float = 1e-6, max_iter: int = 200, upper_max: float = 1e12,
-                    progress: bool = False, label: str = "γ-iteration", floor: float = 1e-12) -> GammaIteration:
-    """Bisection on γ (thesis §2.4.4) between a lower bound and a found upper bound.
+                    progress: bool = False, label: str = "γ-iteration", floor: float = 1e-12,
+                    indicator=None) -> GammaIteration:
+    """Bisection on γ (thesis §2.4.4) between a lower bound and a found upper bound, regula falsi where it can.
 
     Parameters
     ----------
@@ -353,12 +406,23 @@ def gamma_iteration(accept, lower: float, *, rtol: float = 1e-6, max_iter: int =
     floor : float
         Absolute resolution: stop when the accepted level is below it (problems
         whose optimal γ is 0) or when ``upper − lower ≤ floor``.
+    indicator : callable, optional
+        ``indicator(controller) -> float or None``: a continuous margin, > 0 at
+        accepted levels, that crosses 0 where its condition fails (for H∞ output
+        feedback ``1 − ρ(X∞Y∞)/γ²``); a rejection by that condition returns a
+        :class:`Rejection` carrying the (negative) margin.  While both ends of the
+        bracket have margins of opposite sign the next level is the Illinois
+        regula-falsi point (at most :data:`SECANT_STEPS` of them), otherwise the
+        geometric mean.  A rejection for another reason leaves the lower end
+        without a margin, so bisection resumes: never worse than bisection plus
+        the secant steps.
 
     The geometric mean is used, so the iteration count is ``log2(log(ub/lb)/rtol)``.
     """
     from ..exceptions import InfeasibleError, IterationLimitError
 
     history, best, hi, strikes = [], None, None, 0
+    bracket, secant_steps = _Bracket(), SECANT_STEPS if indicator is not None else 0
     lo = max(lower, 0.0)
     level = max(10.0 * lo, floor * 1e7)
     bar = None
@@ -378,13 +442,16 @@ def gamma_iteration(accept, lower: float, *, rtol: float = 1e-6, max_iter: int =
                 best, hi = controller, level
                 if hi <= lo:          # accepted below a rejected level: keep only the guaranteed bound
                     lo = max(lower, 0.0)
+                    bracket.moved("lo", None)
+                bracket.moved("hi", indicator(controller) if indicator is not None else None)
             elif numerical and hi is not None and strikes < 3:
                 # The existence conditions held but the closed loop failed: a numerical accident near the
                 # optimum, not a proof that the level is infeasible. Try closer to the accepted level.
                 level = float(np.sqrt(level * hi))
                 continue
-            else:
-                lo = max(lo, level)
+            elif level >= lo:
+                lo = level
+                bracket.moved("lo", getattr(reason, "margin", None))
             if hi is None:
                 if level >= upper_max:
                     raise InfeasibleError(f"no γ up to {upper_max:.1e} is achievable ({reason})", gamma=level,
@@ -395,7 +462,9 @@ def gamma_iteration(accept, lower: float, *, rtol: float = 1e-6, max_iter: int =
             elif lo == 0:
                 level = hi / 10.0
             else:
-                level = float(np.sqrt(hi * lo))
+                root = bracket.root(lo, hi, rtol) if secant_steps > 0 else None
+                level = float(np.sqrt(hi * lo)) if root is None else root
+                secant_steps -= root is not None
     finally:
         if bar is not None:
             bar.close()
