@@ -29,10 +29,11 @@ LMIs have size ``n + n_z + n_w − n_u`` and ``n + n_w + n_z − n_y`` (against
 
 Controller reconstruction
 -------------------------
-1. ``γ`` is minimised; then ``R, S`` are re-computed at ``γ_r = (1 + δ)γ`` as
-   the analytic-centre-like solution that maximises the margin ``t`` in
-   ``LMIs ⪯ −t I`` (bounded by ``‖R‖, ‖S‖ ≤ bound``), so the reconstruction
-   works on strictly feasible data.
+1. ``γ`` is minimised; the controller is rebuilt at ``γ_r = (1 + δ)γ`` from the
+   minimiser's ``R, S``, and, if that one does not verify, from ``R, S``
+   re-computed at ``γ_r`` as the analytic-centre-like solution that maximises the
+   margin ``t`` in ``LMIs ⪯ −t I`` (bounded by ``‖R‖, ‖S‖ ≤ bound``), so the
+   reconstruction works on strictly feasible data.
 2. ``X_cl`` from ``R, S``: ``I − RS = M Nᵀ`` by an SVD, and ``X_cl`` solves
    ``X_cl [[R, I], [Mᵀ, 0]] = [[I, S], [0, Nᵀ]]``.
 3. With ``X_cl`` fixed the closed-loop bounded-real lemma reads
@@ -329,19 +330,21 @@ def hinf_output_feedback(gp, gamma: float | None = None, *, solver: str | None =
 
 
 def _certificate_pairs(plant, level, bound, raw, solver, margin):
-    """``(R, S)`` pairs to rebuild a controller from at ``level``, best conditioned first.
+    """``(R, S)`` pairs to rebuild a controller from at ``level``, cheapest first.
 
-    The margin-maximising solution under ``R, S ⪯ bound·I``, then the least-trace one
-    with half its margin.  When the centred SDP fails (clarabel's NumericalError, measured
-    on an IMC 4-block plant whose certificates span 1e-2 … 1e5), the minimiser's own
-    ``raw`` pair, strictly feasible at any ``level`` above its γ, is the fallback.
+    The minimiser's own ``raw`` pair first: at a level above its γ it is strictly
+    feasible in the γ blocks, and the Parrott completion usually rebuilds a
+    controller that verifies (measured on 9 random plants: 8, with entries ≤ 18),
+    which saves the centred SDP (13 of 63 s at 30 states).  Then the
+    margin-maximising solution under ``R, S ⪯ bound·I``, then the least-trace one
+    with half its margin (better-conditioned ``X_cl`` when the raw pair fails).
     ``InfeasibleError`` propagates.
     """
+    if raw is not None:
+        yield raw
     try:
         R, S, t_star = _centred_solution(plant, level, solver, margin, bound)
     except SolverError:
-        if raw is not None:
-            yield raw
         return
     yield R, S
     try:
