@@ -33,7 +33,7 @@ NORM_TOL = 1e-6
 #: Relative agreement required between the two routes for a synthesis γ.
 SYNTHESIS_TOL = 1e-4
 #: Names of certificate matrices that must be positive semidefinite.
-PSD_CERTIFICATES = ("P", "X", "Y", "Wo", "W", "Q")
+PSD_CERTIFICATES = ("P", "X", "Y", "Wo", "W", "Q", "R", "S", "X_cl")
 
 
 def relative_gap(a: float, b: float) -> float:

@@ -53,6 +53,9 @@ def test_verify_synthesis_result_checks_the_closed_loop():
     assert "not stable" in lr.verify(unstable).messages[0]
     not_psd = dataclasses.replace(ok, certificates={"X": -np.eye(1)})
     assert not lr.verify(not_psd).passed
+    for key in ("R", "S", "X_cl"):                  # the LMI route's solvability and closed-loop certificates
+        forged = dataclasses.replace(ok, method="lmi", certificates={key: -np.eye(2)})
+        assert not lr.verify(forged).passed
 
 
 def test_crosscheck_reports_both_routes():
