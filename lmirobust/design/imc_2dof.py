@@ -91,7 +91,7 @@ def imc_2dof(Gm, W1, Mo, rho: float = 1.0, method: str = "lmi", gamma: float | N
     -------
     ImcResult
         ``controller`` = Q₂,m (feedback IMC controller for G_m, sign +1), ``prefilter`` = Q₁,m
-        (Type-1 scaled), ``feedback`` = K₂ = Q₂,m(I + G_m Q₂,m)⁻¹, ``gamma``, ``gamma_opt``,
+        (Type-1 scaled, or Type-2 corrected), ``feedback`` = K₂ = Q₂,m(I + G_m Q₂,m)⁻¹, ``gamma``, ``gamma_opt``,
         ``extras``: ``q1_shaped``, ``q2_shaped``, ``scaling`` (S), ``shaped_plant``,
         ``tracking_type``, ``model_margin`` = b(G_m, K₂) (what the Type-2 correction costs in robustness).
     """
