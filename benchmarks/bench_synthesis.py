@@ -13,13 +13,13 @@ bisection; LMI <= 5 s at 30 states.
 from __future__ import annotations
 
 import argparse
-import time
 import warnings
 
 import control
 import numpy as np
 
 import lmirobust as lr
+from bench_norms import best_time  # best of repeat: the sub-second routes are timed 3 times
 
 
 def random_plant(n: int, seed: int) -> control.StateSpace:
@@ -50,16 +50,6 @@ def sb10dd_bisection(P, rtol: float) -> float:
     return hi
 
 
-def timed(fn, repeat: int = 1):
-    """Best wall time of ``repeat`` runs (the Riccati and SB10DD runs take 0.05-2 s: one run is noise)."""
-    best, value = np.inf, None
-    for _ in range(repeat):
-        start = time.perf_counter()
-        value = fn()
-        best = min(best, time.perf_counter() - start)
-    return best, value
-
-
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--sizes", type=int, nargs="+", default=[4, 8, 16, 24, 30])
@@ -71,13 +61,13 @@ def main(argv=None):
           f"{'γ riccati':>14s} {'γ sb10dd':>14s} {'γ LMI':>14s}")
     for n in args.sizes:
         P = random_plant(n, seed=n)
-        tr, ric = timed(lambda: lr.hinf_syn(P, 1, 1, method="riccati", check=False, rtol=args.rtol).gamma, 3)
+        tr, ric = best_time(lambda: lr.hinf_syn(P, 1, 1, method="riccati", check=False, rtol=args.rtol).gamma, 3)
         try:
-            ts, sly = timed(lambda: sb10dd_bisection(P, args.rtol), 3)
+            ts, sly = best_time(lambda: sb10dd_bisection(P, args.rtol), 3)
         except ImportError:
             ts, sly = np.nan, np.nan
         if n <= args.lmi_max:
-            tl, lmi = timed(lambda: lr.hinf_syn(P, 1, 1, method="lmi", check=False).gamma_opt)
+            tl, lmi = best_time(lambda: lr.hinf_syn(P, 1, 1, method="lmi", check=False).gamma_opt, 1)
         else:
             tl, lmi = np.nan, np.nan
         print(f"{n:3d} {tr:12.3f} {ts:16.3f} {tr / ts:7.2f} {tl:9.2f} {ric:14.8g} {sly:14.8g} {lmi:14.8g}")
