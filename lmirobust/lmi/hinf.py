@@ -202,7 +202,7 @@ def _violation(Psi, Gamma, Lam, Theta):
     return float(np.max(np.linalg.eigvalsh(sym(Psi + closed + closed.T))))
 
 
-def reconstruct_controllers(gp, R, S, gamma, solver=None):
+def reconstruct_controllers(gp, R, S, gamma, solver=None, *, fallback: bool = True):
     """Candidate controllers ``(A_K, B_K, C_K, D_K, X_cl, violation)`` from solvability data ``R, S`` at ``gamma``.
 
     The Parrott completion comes first; the margin-maximising SDP in ``Θ`` follows
@@ -210,7 +210,8 @@ def reconstruct_controllers(gp, R, S, gamma, solver=None):
     are slightly infeasible, or ``X_cl`` is too ill-conditioned for the bound to
     be read off: measured cond(X_cl) ≈ 1e15 on NCF plants at the optimum).
     ``violation`` is how far the bounded-real LMI is from holding (< 0: it holds);
-    the caller verifies every candidate on its closed loop.
+    the caller verifies every candidate on its closed loop.  ``fallback=False``
+    skips the SDP.
 
     Raises
     ------
@@ -222,7 +223,7 @@ def reconstruct_controllers(gp, R, S, gamma, solver=None):
     F0, F1, F2 = _closed_loop_affine(gp, Xcl, gamma)
     Theta, alpha = _controller_parrott(F0, F1, F2)
     yield (*_split(Theta, n), Xcl, np.linalg.norm(F0 + F1 @ Theta @ F2, 2) - 1.0)
-    if alpha < 1.0:
+    if alpha < 1.0 or not fallback:
         return
     Psi, Gamma, Lam = _closed_loop_data(gp, Xcl, gamma)
     # Congruence W = diag(X^{1/2}, X^{-1/2}, I, I) turns the ±X blocks into ∓I (same LMI, entries of unit size).
@@ -289,22 +290,11 @@ def hinf_output_feedback(gp, gamma: float | None = None, *, solver: str | None =
     depend on the plant's state coordinates.
     """
     if gamma is None:
-        first = _minimise_gamma(gp, solver, margin)
-        balanced = _lmi_balanced(gp, first[1], first[2])
-        loose = 1e3 * max(np.linalg.norm(first[1], 2), np.linalg.norm(first[2], 2), 1.0)
-        solves = [(first, gp)]
-        for bound in (None, loose):   # refinements; a clarabel failure in one leaves the others
-            try:
-                solves.append((_minimise_gamma(balanced, solver, margin, bound=bound), balanced))
-            except SolverError:
-                continue
-            if abs(solves[-1][0][0] - first[0]) <= 1e-6 * abs(first[0]):
-                break                 # two coordinate systems agree: no third solve
-        solves.sort(key=_trust_order)
+        solves = _minimisations(gp, solver, margin)
         gamma_lmi, info = solves[0][0][0], solves[0][0][3]
         floor = 1e-7 * gp.gamma_scale()     # an optimal γ of 0 is rebuilt at this absolute level
         levels = [max(gamma_lmi * (1.0 + b), floor * (1.0 + 10 * b)) for b in backoffs]
-        tries = [(plant, 10.0 * max(np.linalg.norm(sol[1], 2), np.linalg.norm(sol[2], 2), 1.0), sol[1:3])
+        tries = [(plant, 10.0 * max(np.linalg.norm(sol[1], 2), np.linalg.norm(sol[2], 2), 1.0), sol[:3])
                  for sol, plant in solves]
     else:
         gamma_lmi, info = float(gamma), None
@@ -318,8 +308,8 @@ def hinf_output_feedback(gp, gamma: float | None = None, *, solver: str | None =
             with warnings.catch_warnings():   # candidates are judged on their closed loop by the caller
                 warnings.simplefilter("ignore", InaccurateSolutionWarning)
                 try:
-                    for R, S in _certificate_pairs(plant, level, bound, raw, solver, margin):
-                        for Ak, Bk, Ck, Dk, Xcl, worst in _rebuilt(plant, R, S, level, solver):
+                    for R, S, fallback in _certificate_pairs(plant, level, bound, raw, solver, margin):
+                        for Ak, Bk, Ck, Dk, Xcl, worst in _rebuilt(plant, R, S, level, solver, fallback):
                             if worst < 1e-5:
                                 yield HinfLmiSolution(level, gamma_lmi, Ak, Bk, Ck, Dk,
                                                       {"R": R, "S": S, "X_cl": Xcl, "lmi_violation": worst}, info)
@@ -329,34 +319,51 @@ def hinf_output_feedback(gp, gamma: float | None = None, *, solver: str | None =
         raise infeasible
 
 
+def _minimisations(gp, solver, margin):
+    """The γ minimisations of :func:`hinf_output_feedback` (Notes), most trusted first, with their plants."""
+    first = _minimise_gamma(gp, solver, margin)
+    balanced = _lmi_balanced(gp, first[1], first[2])
+    loose = 1e3 * max(np.linalg.norm(first[1], 2), np.linalg.norm(first[2], 2), 1.0)
+    solves = [(first, gp)]
+    for bound in (None, loose):       # refinements; a clarabel failure in one leaves the others
+        try:
+            solves.append((_minimise_gamma(balanced, solver, margin, bound=bound), balanced))
+        except SolverError:
+            continue
+        if abs(solves[-1][0][0] - first[0]) <= 1e-6 * abs(first[0]):
+            break                     # two coordinate systems agree: no third solve
+    return sorted(solves, key=_trust_order)
+
+
 def _certificate_pairs(plant, level, bound, raw, solver, margin):
     """``(R, S)`` pairs to rebuild a controller from at ``level``, cheapest first.
 
-    The minimiser's own ``raw`` pair first: at a level above its γ it is strictly
-    feasible in the γ blocks, and the Parrott completion usually rebuilds a
+    The minimiser's own pair first (``raw = (γ, R, S)``, offered only at levels above
+    its γ, and without the Θ-SDP fallback: it is the cheap attempt): there it is
+    strictly feasible in the γ blocks, and the Parrott completion usually rebuilds a
     controller that verifies (measured on 9 random plants: 8, with entries ≤ 18),
     which saves the centred SDP (13 of 63 s at 30 states).  Then the
     margin-maximising solution under ``R, S ⪯ bound·I``, then the least-trace one
     with half its margin (better-conditioned ``X_cl`` when the raw pair fails).
     ``InfeasibleError`` propagates.
     """
-    if raw is not None:
-        yield raw
+    if raw is not None and raw[0] < level:
+        yield raw[1], raw[2], False
     try:
         R, S, t_star = _centred_solution(plant, level, solver, margin, bound)
     except SolverError:
         return
-    yield R, S
+    yield R, S, True
     try:
-        yield _small_solution(plant, level, solver, margin, t_star)
+        yield (*_small_solution(plant, level, solver, margin, t_star), True)
     except (SolverError, InfeasibleError):
         return
 
 
-def _rebuilt(plant, R, S, level, solver):
+def _rebuilt(plant, R, S, level, solver, fallback):
     """:func:`reconstruct_controllers`, with a singular ``I − RS`` or a failed SDP giving no candidate."""
     try:
-        yield from reconstruct_controllers(plant, R, S, level, solver)
+        yield from reconstruct_controllers(plant, R, S, level, solver, fallback=fallback)
     except (SolverError, InfeasibleError, np.linalg.LinAlgError):
         return
 
