@@ -21,6 +21,8 @@ With ``A = U S Uᴴ`` (``S`` upper triangular) and ``R`` the triangular factor o
   (expanding ``r₁₂ᴴr₁₂ + vᴴv − zᴴz`` with ``α² = 1 − |λ|²`` gives exactly ``uᴴu``),
   so the same step repeats on ``S₂`` with the triangular factor of ``[R₂₂; u]``.
 
+The triangular factor of ``[R₂₂; u]`` is a rank-one update of ``R₂₂``
+(``scipy.linalg.qr_insert``, Givens rotations, O(m²)), so the sweep costs O(n³) in all.
 Every quantity is a sum of squares: nothing cancels, and tiny Hankel values
 keep their relative accuracy.  Finally ``W_o = (YUᴴ)ᴴ(YUᴴ)``; a real triangular
 factor follows from the QR decomposition of ``[Re(YUᴴ); Im(YUᴴ)]``.
@@ -45,6 +47,16 @@ def _triangular_factor(M) -> np.ndarray:
     R = sla.qr(M, mode="r")[0]
     R = np.vstack([R, np.zeros((max(n - R.shape[0], 0), n), dtype=R.dtype)])[:n]
     return R
+
+
+#: LAPACK's triangular solve, called directly: the scipy wrapper's checks cost more than the solve here.
+_trtrs = sla.get_lapack_funcs("trtrs", dtype=complex)
+
+
+def _append_row(R, u) -> np.ndarray:
+    """Triangular factor of ``[R; u]`` for upper-triangular ``R``: a Givens update, O(m²) instead of a new QR."""
+    m = R.shape[0]
+    return sla.qr_insert(np.eye(m, dtype=R.dtype), R, u, m, which="row", check_finite=False)[1][:m]
 
 
 def stein_cholesky(A, C) -> np.ndarray:
@@ -81,11 +93,14 @@ def stein_cholesky(A, C) -> np.ndarray:
         y = r11 / alpha
         s, S2 = S[k, k + 1:], S[k + 1:, k + 1:]
         rhs = y * s + alpha * (r12 @ S2)
-        v = sla.solve_triangular((np.eye(n - k - 1) - np.conj(lam) * S2).T, rhs, lower=True) if k < n - 1 else rhs
+        if k < n - 1:
+            v, info = _trtrs(np.eye(n - k - 1) - np.conj(lam) * S2, rhs, lower=0, trans=1)
+        else:
+            v = rhs
         z = np.conj(lam) * v + alpha * r12
         u = alpha * v - lam * r12
         Y[k, k], Y[k, k + 1:] = y, z
-        R = _triangular_factor(np.vstack([R[1:, 1:], u[None, :]])) if k < n - 1 else R
+        R = _append_row(R[1:, 1:], u) if k < n - 1 else R
     F = Y @ U.conj().T
     return _triangular_factor(np.vstack([F.real, F.imag]))
 
