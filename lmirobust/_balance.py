@@ -13,16 +13,17 @@ The square-root method (Laub, Heath, Paige & Ward 1987; Tombs & Postlethwaite
 whose Hankel singular value is below ``rtol·σ₁`` are removed; the H∞ error of
 that removal is at most ``2·Σ σ_tail`` (returned), which the caller reports.
 
-The Gramians come from ``scipy.linalg.solve_discrete_lyapunov`` and their
-factors from a symmetric eigendecomposition (robust for singular Gramians of
-non-minimal systems); the Hammarling Cholesky-factor solver of the model
-reduction module is the accurate alternative for tiny Hankel values.
+The Gramian factors come from Hammarling's method (:mod:`lmirobust.gramians`),
+computed from ``B`` and ``C`` themselves, never from ``BBᵀ`` and ``CᵀC``, so tiny
+Hankel values (non-minimal or nearly non-minimal states) are accurate and the
+removal bound is a bound.
 """
 
 from __future__ import annotations
 
 import numpy as np
-import scipy.linalg as sla
+
+from .gramians import stein_cholesky
 
 __all__ = ["balanced_realization", "balancing_transform", "psd_factor"]
 
@@ -62,10 +63,13 @@ def balancing_transform(A, B, C, rtol: float = 1e-12):
     """``(T, T⁻¹, hsv)`` of the square-root balancing of (A, B, C), restricted to σ > rtol·σ₁.
 
     ``T`` is n×r and ``T⁻¹`` r×n (a left inverse on the kept subspace); A ↦ T⁻¹AT, B ↦ T⁻¹B, C ↦ CT.
+    The Gramian factors are Hammarling's (:func:`lmirobust.gramians.stein_cholesky`), so the Hankel
+    values — and the truncation bound built from them — keep their relative accuracy far below
+    ``sqrt(eps)·σ₁``, where factors of ``solve_discrete_lyapunov``'s Gramians are noise.
     """
     A, B, C = (np.asarray(M, dtype=float) for M in (A, B, C))
-    Lc = psd_factor(sla.solve_discrete_lyapunov(A, B @ B.T))
-    Lo = psd_factor(sla.solve_discrete_lyapunov(A.T, C.T @ C))
+    Lc = stein_cholesky(A.T, B.T).T
+    Lo = stein_cholesky(A, C).T
     U, hsv, Vt = np.linalg.svd(Lo.T @ Lc)
     keep = int(np.sum(hsv > rtol * hsv[0])) if hsv.size and hsv[0] > 0 else 0
     root = 1.0 / np.sqrt(hsv[:keep])
