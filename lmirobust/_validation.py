@@ -23,6 +23,9 @@ __all__ = [
     "sample_time",
     "partition_sizes",
     "positive_float",
+    "tolerance",
+    "count",
+    "seed",
     "choice",
 ]
 
@@ -212,6 +215,34 @@ def positive_float(value, name: str, *, allow_zero: bool = False) -> float:
         kind = "non-negative" if allow_zero else "positive"
         raise InvalidOptionError(f"{name} must be a finite {kind} number, got {value}")
     return value
+
+
+def tolerance(value, name: str, *, upper: float = 1e-2) -> float:
+    """A relative tolerance: a real number with ``0 < value < upper``, or raise ``InvalidOptionError``."""
+    value = positive_float(value, name)
+    if not value < upper:
+        raise InvalidOptionError(f"{name}={value} is not a relative tolerance: give a number between 0 and {upper} "
+                                 "(e.g. 1e-9)")
+    return value
+
+
+def count(value, name: str, *, minimum: int = 1) -> int:
+    """An integer ``≥ minimum`` (iteration bounds, numbers of restarts), or raise."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+        raise InputTypeError(f"{name} must be an integer, got {value!r}")
+    if value < minimum:
+        raise InvalidOptionError(f"{name}={value} must be at least {minimum}")
+    return int(value)
+
+
+def seed(value, name: str = "seed"):
+    """A random seed: ``None``, a non-negative integer or a ``numpy.random.Generator``, or raise."""
+    if value is None or isinstance(value, np.random.Generator):
+        return value
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < 0:
+        raise InputTypeError(f"{name} must be None, a non-negative integer or a numpy.random.Generator, "
+                             f"got {value!r}")
+    return int(value)
 
 
 def choice(value, name: str, choices) -> str:
