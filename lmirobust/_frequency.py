@@ -7,9 +7,8 @@ These are plain numerical helpers (no LMI, no Riccati), so ``lmi/`` and
 from __future__ import annotations
 
 import numpy as np
-import scipy.linalg as sla
 
-__all__ = ["MARGINAL_TOL", "not_stable", "balanced_matrices", "frequency_response", "sigma_max",
+__all__ = ["MARGINAL_TOL", "not_stable", "system_balance", "balanced_matrices", "frequency_response", "sigma_max",
            "peak_candidates", "max_sigma_over"]
 
 
@@ -24,17 +23,52 @@ def not_stable(A) -> bool:
     return A.size > 0 and float(np.max(np.abs(np.linalg.eigvals(A)))) >= 1.0 - MARGINAL_TOL
 
 
-def balanced_matrices(A, B, C, D):
-    """Diagonal similarity ``T`` that balances ``A`` (``scipy.linalg.matrix_balance``).
+def system_balance(A, B, C, max_sweeps: int = 60) -> np.ndarray:
+    """Diagonal state scaling ``t`` (powers of 2) that balances the whole realization.
 
-    Returns ``(T⁻¹AT, T⁻¹B, CT, D, t)`` with ``T = diag(t)``; the transfer
-    function is unchanged and the entries are of comparable size, which helps
-    both QZ and interior-point solvers.
+    The rows and columns of the system matrix ``[[A, B], [C, 0]]`` that belong to the
+    states are balanced (2-norms, diagonal of ``A`` excluded) by a Gauss–Seidel sweep
+    of the Osborne/Parlett–Reinsch iteration, as SLICOT ``TB01ID`` does; inputs and
+    outputs are not scaled, so the transfer function — and every norm of it — is
+    unchanged.  Balancing ``A`` alone (``scipy.linalg.matrix_balance``) leaves
+    ``B = [[1e6], [0]], C = [[0, 1e-6]]`` as it is, and the symplectic pencil of such a
+    realization then misses unit-circle crossings (35 % low, measured).  Powers of 2
+    make the scaling exact in floating point.  Written by hand: scipy balances square
+    matrices only and would scale the inputs and outputs too.
+    """
+    A, B, C = (np.abs(np.asarray(M, dtype=float)) for M in (A, B, C))
+    n = A.shape[0]
+    off = A.copy()
+    np.fill_diagonal(off, 0.0)
+    e = np.zeros(n)
+    for _ in range(max_sweeps):
+        changed = False
+        for i in range(n):
+            t = np.exp2(e)
+            col = np.hypot(np.linalg.norm(off[:, i] * (t[i] / t)), np.linalg.norm(C[:, i]) * t[i])
+            row = np.hypot(np.linalg.norm(off[i, :] * (t / t[i])), np.linalg.norm(B[i, :]) / t[i])
+            if col == 0.0 or row == 0.0:
+                continue
+            k = np.round(0.5 * np.log2(row / col))
+            if k != 0.0:
+                e[i] += k
+                changed = True
+        if not changed:
+            break
+    return np.exp2(e)
+
+
+def balanced_matrices(A, B, C, D):
+    """The realization scaled by :func:`system_balance` (a diagonal similarity ``T = diag(t)``).
+
+    Returns ``(T⁻¹AT, T⁻¹B, CT, D, t)``; the transfer function is unchanged and
+    the entries of ``A``, ``B`` and ``C`` are of comparable size, which both QZ and
+    interior-point solvers need.
     """
     A, B, C, D = (np.asarray(M, dtype=float) for M in (A, B, C, D))
     if A.size == 0:
         return A, B, C, D, np.ones(0)
-    _, (t, _) = sla.matrix_balance(A, permute=False, separate=True)
+    t = system_balance(A, B, C)
     return A * (1.0 / t)[:, None] * t[None, :], B / t[:, None], C * t[None, :], D, t
 
 
@@ -59,7 +93,9 @@ def peak_candidates(A) -> np.ndarray:
 
 
 def max_sigma_over(A, B, C, D, thetas) -> tuple[float, float]:
-    """``(max σ̄, argmax θ)`` of ``G(e^{jθ})`` over ``thetas``."""
+    """``(max σ̄, argmax θ)`` of ``G(e^{jθ})`` over ``thetas`` (``(-inf, 0.0)`` for no θ)."""
+    if len(thetas) == 0:
+        return -np.inf, 0.0
     values = [sigma_max(A, B, C, D, t) for t in thetas]
     k = int(np.argmax(values))
     return float(values[k]), float(thetas[k])

@@ -53,22 +53,25 @@ import numpy as np
 import scipy.linalg as sla
 
 from .. import _validation as V
+from .._balance import balanced_realization
 from .._frequency import balanced_matrices, max_sigma_over, not_stable, peak_candidates, sigma_max
 from ..exceptions import IterationLimitError, LmiRobustWarning
 from ..results import NormResult
 
-__all__ = ["hinf_norm_pencil", "hinf_norm_below", "h2_norm_gramian", "unit_circle_crossings", "UNIT_CIRCLE_TOL"]
+__all__ = ["hinf_norm_pencil", "hinf_norm_below", "h2_norm_gramian", "pencil_eigenvalues", "circle_angles",
+           "unit_circle_crossings", "UNIT_CIRCLE_TOL", "SUSPECT_TOL"]
 
 #: An eigenvalue λ of the pencil counts as on the unit circle when ||λ| − 1| < this.
 UNIT_CIRCLE_TOL = 1e-6
 
 
-def unit_circle_crossings(A, B, C, D, gamma: float, uc_tol: float = UNIT_CIRCLE_TOL) -> np.ndarray:
-    """Angles θ ∈ [0, π] (sorted) at which ``γ`` is a singular value of ``G(e^{jθ})``.
+#: Eigenvalues this close to the circle (``||λ| − 1| <``) are checked by σ̄ before a level is accepted: an
+#: ill-conditioned pencil moves a true crossing off the circle by more than :data:`UNIT_CIRCLE_TOL`.
+SUSPECT_TOL = 1e-2
 
-    Computed from the QZ eigenvalues of the extended symplectic pencil of the
-    module docstring, built for ``G/γ`` (so the pencil's entries are of unit size).
-    """
+
+def pencil_eigenvalues(A, B, C, D, gamma: float) -> np.ndarray:
+    """Finite generalized eigenvalues of the extended symplectic pencil of ``G/γ`` (module docstring)."""
     n, m, p = A.shape[0], B.shape[1], C.shape[0]
     Cg, Dg = C / gamma, D / gamma
     In, Im, Ip = np.eye(n), np.eye(m), np.eye(p)
@@ -86,9 +89,22 @@ def unit_circle_crossings(A, B, C, D, gamma: float, uc_tol: float = UNIT_CIRCLE_
     ])
     alpha, beta = sla.eig(M, N, right=False, homogeneous_eigvals=True)
     finite = np.abs(beta) > 1e-12 * np.abs(alpha)
-    lam = alpha[finite] / beta[finite]
+    return alpha[finite] / beta[finite]
+
+
+def circle_angles(lam, uc_tol: float = UNIT_CIRCLE_TOL) -> np.ndarray:
+    """Angles θ ∈ [0, π] (sorted, unique) of the eigenvalues ``lam`` with ``||λ| − 1| < uc_tol``."""
     on_circle = lam[np.abs(np.abs(lam) - 1.0) < uc_tol]
     return np.unique(np.round(np.abs(np.angle(on_circle)), 14))
+
+
+def unit_circle_crossings(A, B, C, D, gamma: float, uc_tol: float = UNIT_CIRCLE_TOL) -> np.ndarray:
+    """Angles θ ∈ [0, π] (sorted) at which ``γ`` is a singular value of ``G(e^{jθ})``.
+
+    Computed from the QZ eigenvalues of the extended symplectic pencil of the
+    module docstring, built for ``G/γ`` (so the pencil's entries are of unit size).
+    """
+    return circle_angles(pencil_eigenvalues(A, B, C, D, gamma), uc_tol)
 
 
 def hinf_norm_below(A, B, C, D, gamma: float) -> bool:
@@ -107,9 +123,12 @@ def hinf_norm_below(A, B, C, D, gamma: float) -> bool:
     A, B, C, D, _ = balanced_matrices(A, B, C, D)
     if not sigma_max(A, B, C, D, 0.0) < gamma:
         return False
-    crossings = unit_circle_crossings(A, B, C, D, gamma) if A.shape[0] else np.zeros(0)
-    if crossings.size == 0:
+    if A.shape[0] == 0:
         return True
+    lam = pencil_eigenvalues(A, B, C, D, gamma)
+    crossings = circle_angles(lam)
+    if crossings.size == 0:
+        return max_sigma_over(A, B, C, D, circle_angles(lam, SUSPECT_TOL))[0] < gamma
     # Candidates include eigenvalues that are near the circle only because a lightly damped pole is
     # (a weight pole at 1 − 1e-7, measured): between consecutive candidates σ̄ − γ keeps its sign, so
     # the midpoints decide.
@@ -120,12 +139,19 @@ def hinf_norm_below(A, B, C, D, gamma: float) -> bool:
 def hinf_norm_pencil(sys, tol: float = 1e-9, max_iter: int = 60) -> NormResult:
     """H∞ norm of a discrete system by the symplectic-pencil iteration.
 
+    The pencil is built on a *balanced* realization: the states are first scaled by
+    :func:`lmirobust._frequency.system_balance` and then Gramian-balanced by the square-root
+    method with Hammarling factors (:func:`lmirobust._balance.balanced_realization`), so the
+    value does not depend on the state coordinates the system was given in (tested under
+    similarities of condition number 1e8 and ``B → kB, C → C/k``).  States with Hankel value
+    below ``1e-13·σ₁`` are removed; their bound ``2·Σσ_tail`` widens the bracket.
+
     Parameters
     ----------
     sys : system
         Discrete-time system (see :func:`lmirobust.as_discrete`).
     tol : float
-        Relative accuracy: the result satisfies ``value ≤ ‖G‖∞ ≤ (1 + 2·tol)·value``.
+        Relative accuracy, ``0 < tol < 0.01``: ``value ≤ ‖G‖∞ ≤ (1 + 2·tol)·value``.
     max_iter : int
         Iteration bound (the iteration converges quadratically; a handful of
         steps is typical).
@@ -133,50 +159,77 @@ def hinf_norm_pencil(sys, tol: float = 1e-9, max_iter: int = 60) -> NormResult:
     Returns
     -------
     NormResult
-        ``value`` (``inf`` when unstable), ``frequency`` in rad/s of the peak,
-        ``certificate = {"lower", "upper", "iterations", "theta"}`` where
-        ``upper`` is a level at which the pencil has no unit-circle eigenvalue.
+        ``value`` (``inf`` when unstable) is ``σ̄`` of the given realization at
+        ``frequency`` (rad/s); ``certificate = {"lower", "upper", "iterations", "theta",
+        "truncation_bound"}`` is a certified bracket ``lower ≤ ‖G‖∞ ≤ upper``: ``upper`` is a
+        level at which the pencil has no unit-circle eigenvalue and σ̄ stays below it at
+        every eigenvalue within :data:`SUSPECT_TOL` of the circle, plus the truncation bound.
 
     Raises
     ------
     IterationLimitError
-        ``max_iter`` reached before the tolerance (does not happen in practice;
-        the message gives the bounds reached).
+        ``max_iter`` reached before the tolerance (the message gives the bounds reached).
     """
     ss = V.discrete_system(sys)
-    tol = V.positive_float(tol, "tol")
+    tol = V.tolerance(tol, "tol")
+    max_iter = V.count(max_iter, "max_iter")
     dt = V.sample_time(ss)
     A, B, C, D = (np.asarray(M, dtype=float) for M in (ss.A, ss.B, ss.C, ss.D))
     if not_stable(A):
         return NormResult(np.inf, None, "pencil", {"reason": "unstable"}, "hinf", ss)
-    A, B, C, D, _ = balanced_matrices(A, B, C, D)
-    lower, theta = max_sigma_over(A, B, C, D, peak_candidates(A))
-    if A.shape[0] == 0 or not np.any(B) or not np.any(C) or lower == 0.0:
+    exact = balanced_matrices(A, B, C, D)[:4]
+    if np.any(B) and np.any(C):
+        *pencil, _, tail = balanced_realization(*exact, rtol=1e-13)
+    else:   # G = D: no state is both reachable and observable
+        pencil, tail = (np.zeros((0, 0)), np.zeros((0, B.shape[1])), np.zeros((C.shape[0], 0)), D), 0.0
+    if pencil[0].shape[0] == 0:
         value = float(np.linalg.norm(D, 2))
-        return NormResult(value, 0.0, "pencil", {"lower": value, "upper": value, "iterations": 0, "theta": 0.0},
-                          "hinf", ss)
+        certificate = {"lower": max(value - tail, 0.0), "upper": value + tail, "iterations": 0, "theta": 0.0,
+                       "truncation_bound": tail}
+        return NormResult(value, 0.0, "pencil", certificate, "hinf", ss)
+    value, theta, upper, iterations = _peak(exact, pencil, tol, max_iter)
+    certificate = {"lower": max(value - tail, 0.0), "upper": upper + tail, "iterations": iterations,
+                   "theta": theta, "truncation_bound": tail}
+    return NormResult(value, theta / dt, "pencil", certificate, "hinf", ss)
+
+
+def _peak(exact, pencil, tol: float, max_iter: int):
+    """``(lower, θ, upper, iterations)``: the Bruinsma–Steinbuch iteration of the module docstring.
+
+    ``exact`` is the given realization up to a power-of-2 state scaling (its σ̄ is the
+    transfer function's, to rounding); ``pencil`` its Gramian-balanced truncation, whose
+    pencil is well conditioned.  ``lower = σ̄(G(e^{jθ}))`` is evaluated on ``exact`` and
+    attained; ``upper = (1 + 2·tol)·lower`` is accepted only when the pencil at that level
+    has no unit-circle eigenvalue *and* σ̄ stays below it at the angles of all eigenvalues
+    within :data:`SUSPECT_TOL` of the circle (an ill-conditioned pencil moves true crossings
+    off the circle by more than :data:`UNIT_CIRCLE_TOL`).  σ̄ is never evaluated on the
+    balanced realization: its ``T⁻¹AT`` is rounded, which moves a pole at ``1 − 1e-7`` by
+    an ulp and the DC gain by 1e-9 relative (measured on a Tustin near-integrator).
+    """
+    A, B, C, D = exact
+    lower, theta = max_sigma_over(A, B, C, D, peak_candidates(A))
     for iteration in range(1, max_iter + 1):
         level = (1.0 + 2.0 * tol) * lower
-        crossings = unit_circle_crossings(A, B, C, D, level)
+        lam = pencil_eigenvalues(*pencil, level)
+        crossings = circle_angles(lam)
         if crossings.size == 0:
-            return NormResult(lower, theta / dt, "pencil",
-                              {"lower": lower, "upper": level, "iterations": iteration, "theta": theta}, "hinf", ss)
-        points = np.concatenate([crossings, [0.0, np.pi]])
-        points = np.unique(points)
-        midpoints = 0.5 * (points[:-1] + points[1:])
-        best, best_theta = max_sigma_over(A, B, C, D, midpoints)
+            best, best_theta = max_sigma_over(A, B, C, D, circle_angles(lam, SUSPECT_TOL))
+            if best <= level:
+                return lower, theta, level, iteration
+            lower, theta = best, best_theta
+            continue
+        points = np.unique(np.concatenate([crossings, [0.0, np.pi]]))
+        best, best_theta = max_sigma_over(A, B, C, D, 0.5 * (points[:-1] + points[1:]))
         if best <= lower:
             # Crossings that no midpoint confirms are near-tangencies just above a sharp peak
             # (|λ| − 1 ~ sqrt(2·tol/curvature)): the peak is found; prove an upper level.
-            upper = _proven_upper_level(A, B, C, D, lower, tol)
-            return NormResult(lower, theta / dt, "pencil",
-                              {"lower": lower, "upper": upper, "iterations": iteration, "theta": theta}, "hinf", ss)
+            return lower, theta, _proven_upper_level(exact, pencil, lower, tol), iteration
         lower, theta = best, best_theta
     raise IterationLimitError(f"H∞ pencil iteration reached max_iter={max_iter} with lower bound {lower:.12g}; "
                               "raise max_iter or tol")
 
 
-def _proven_upper_level(A, B, C, D, lower: float, tol: float) -> float:
+def _proven_upper_level(exact, pencil, lower: float, tol: float) -> float:
     """Smallest level ``(1 + 2·tol·10^k)·lower``, k = 0..7, with no confirmed unit-circle crossing.
 
     A crossing at ``level`` means ``σ̄(G(e^{jθ})) ≥ level`` there; a candidate θ
@@ -187,7 +240,7 @@ def _proven_upper_level(A, B, C, D, lower: float, tol: float) -> float:
     for k in range(0, 8):
         level = (1.0 + 2.0 * tol * 10.0**k) * lower
         half = 0.5 * (lower + level)
-        if not any(sigma_max(A, B, C, D, t) >= half for t in unit_circle_crossings(A, B, C, D, level)):
+        if not any(sigma_max(*exact, t) >= half for t in unit_circle_crossings(*pencil, level)):
             return level
     warnings.warn(f"the pencil still has unit-circle eigenvalues at {level:.12g}; the H∞ value {lower:.12g} is "
                   "a lower bound attained at the reported frequency", LmiRobustWarning, stacklevel=3)

@@ -1,0 +1,102 @@
+"""Certified values under badly scaled coordinates (issue 12): reproductions and property tests.
+
+Every quantity here is a property of the transfer function, so it must not move under a change of
+state coordinates.  The similarities are ``T = Q·diag(2^k)`` with ``Q`` orthogonal and integer ``k``
+(condition numbers to 1e8): such a ``T`` changes the matrices only by rounding of order eps·‖A‖, so
+the transformed data still describe the same transfer function to working accuracy.  (A general
+``T = UΣVᵀ`` of condition 1e8 does not: the rounding of ``T⁻¹AT`` itself moves the transfer function,
+1 % measured on a 4-state example against an exact-arithmetic evaluation, and no algorithm can
+recover what the data no longer hold.)
+"""
+
+import control
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+import lmirobust as lr
+from lmirobust._frequency import sigma_max
+
+from conftest import random_stable, slycot_hinf
+
+
+def scaled_similarity(rng, n, log2_cond):
+    """``(T, T⁻¹)`` with ``T = Q·diag(2^k)``, ``k`` spread over ``[0, log2_cond]``."""
+    Q, _ = np.linalg.qr(rng.standard_normal((n, n)))
+    k = np.round(rng.uniform(0, log2_cond, n))
+    return Q * np.exp2(k)[None, :], np.exp2(-k)[:, None] * Q.T
+
+
+def transformed(G, T, Ti, k=1.0):
+    """``(T⁻¹AT, k·T⁻¹B, CT/k, D)``: the same transfer function in other coordinates."""
+    return control.ss(Ti @ G.A @ T, k * (Ti @ G.B), (G.C @ T) / k, G.D, G.dt)
+
+
+def grid_peak(G, points=4000):
+    """Largest σ̄ on a uniform grid of the upper half circle plus the pole angles (a lower bound)."""
+    thetas = np.concatenate([np.linspace(0, np.pi, points), np.abs(np.angle(np.linalg.eigvals(G.A)))])
+    return max(sigma_max(G.A, G.B, G.C, G.D, t) for t in thetas)
+
+
+def near_circle(rng, n, m, p, margin):
+    """A random stable system with a complex pole pair at radius ``1 − margin``."""
+    G = random_stable(rng, n, m, p)
+    theta = rng.uniform(0.2, 2.9)
+    r = 1.0 - margin
+    A = G.A.copy()
+    A[:2, :2] = r * np.array([[np.cos(theta), -np.sin(theta)], [np.sin(theta), np.cos(theta)]])
+    A[:2, 2:] = 0.0
+    return control.ss(A, G.B, G.C, G.D, G.dt)
+
+
+# --- reproductions ------------------------------------------------------------------------------
+
+def test_hinf_norm_with_b_and_c_twelve_decades_apart():
+    # issue 12 item 1: returned 4.7341395 with upper 4.7341396; σ̄ at θ = 0.9964 is 4.7368421
+    th = 1.0
+    A = 0.9 * np.array([[np.cos(th), -np.sin(th)], [np.sin(th), np.cos(th)]])
+    G = control.ss(A, [[1e6], [0]], [[0, 1e-6]], [[0]], 1)
+    res = lr.hinf_norm(G)
+    assert res.value == pytest.approx(4.7368421, rel=1e-7)
+    assert sigma_max(G.A, G.B, G.C, G.D, res.frequency) == pytest.approx(res.value, rel=1e-12)
+    assert res.certificate["lower"] <= res.value <= res.certificate["upper"] <= res.value * (1 + 3e-9)
+    ref, _ = slycot_hinf(control.ss(A, [[1], [0]], [[0, 1]], [[0]], 1))
+    assert res.value == pytest.approx(ref, rel=1e-9)
+
+
+# --- property tests -------------------------------------------------------------------------------
+
+cases = st.tuples(st.integers(0, 2**32 - 1), st.integers(2, 8), st.integers(1, 2), st.integers(1, 2),
+                  st.sampled_from([1e-1, 1e-3, 1e-6]), st.floats(0, 26.5), st.sampled_from([1.0, 1e-6, 1e3, 1e6]))
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(cases)
+def test_hinf_norm_is_invariant_and_certified(case):
+    seed, n, m, p, margin, log2_cond, k = case
+    rng = np.random.default_rng(seed)
+    G = near_circle(rng, n, m, p, margin)
+    T, Ti = scaled_similarity(rng, n, log2_cond)
+    G2 = transformed(G, T, Ti, k)
+    ref, _ = slycot_hinf(G)
+    res = lr.hinf_norm(G2)
+    assert res.value == pytest.approx(ref, rel=1e-7)
+    lower, upper = res.certificate["lower"], res.certificate["upper"]
+    # the value is attained at the returned frequency, and the proved upper bound is above the grid
+    assert sigma_max(G2.A, G2.B, G2.C, G2.D, res.frequency * G2.dt) >= lower * (1 - 1e-9)  # σ̄ near a pole: κ ~ eps/margin
+    assert upper >= grid_peak(G2) * (1 - 1e-12)
+    assert upper >= ref * (1 - 1e-9)
+
+
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(cases)
+def test_h2_norm_and_hankel_values_are_invariant(case):
+    seed, n, m, p, margin, log2_cond, k = case
+    rng = np.random.default_rng(seed)
+    G = near_circle(rng, n, m, p, max(margin, 1e-3))
+    T, Ti = scaled_similarity(rng, n, log2_cond)
+    G2 = transformed(G, T, Ti, k)
+    assert lr.h2_norm(G2).value == pytest.approx(lr.h2_norm(G).value, rel=1e-8)
+    hsv, hsv2 = lr.hankel_singular_values(G), lr.hankel_singular_values(G2)
+    assert np.allclose(hsv2, hsv, rtol=1e-6, atol=1e-9 * hsv[0])
