@@ -44,6 +44,7 @@ from __future__ import annotations
 
 import cvxpy as cp
 import numpy as np
+import scipy.linalg as sla
 
 from .. import _validation as V
 from .._frequency import balanced_matrices, max_sigma_over, not_stable, peak_candidates
@@ -155,19 +156,27 @@ def hinf_norm_lmi(sys, *, solver: str | None = None, margin: float = 0.0) -> Nor
 def h2_norm_lmi(sys, *, solver: str | None = None, margin: float = 0.0) -> NormResult:
     """H2 norm by the Gramian-bound LMIs (module docstring).
 
+    The LMIs are posed on the *input-normal* form of the balanced realization
+    (``A ↦ Σ^{-1/2} A Σ^{1/2}``, ``B ↦ Σ^{-1/2} B``, ``C ↦ C Σ^{1/2}``), in which the
+    controllability Gramian is ``I``: the optimal ``P`` is of unit size in every
+    direction, where in balanced form it spans the decades of the Hankel values
+    (2 % high with poles at ``1 − 1e-6`` in balanced form, measured).  The value is
+    not the solver's ``trace W`` but the bound the solver's ``P`` proves:
+    ``P_c = P + ε·X`` with ``ε = max(0, −λ_min(P − APAᵀ − BBᵀ))`` and ``X − AXAᵀ = I``
+    satisfies ``P_c − A P_c Aᵀ − BBᵀ ⪰ 0``, so ``P_c ⪰ W_c`` and
+    ``‖G‖₂² ≤ trace(C P_c Cᵀ + DDᵀ)`` — an upper bound whatever the solver's accuracy.
+
     Returns
     -------
     NormResult
-        ``value = sqrt(trace W)`` at the solver's optimum, plus the bound
-        ``sqrt(min(m, p))·2Σσ_tail`` of the removed states; ``inf`` if not
-        stable.  ``P ⪰ A P Aᵀ + B Bᵀ`` is checked by ``eigvalsh``, to a
-        tolerance that moves the value by about 1e-7 relative.
-        ``certificate = {"P", "realization", "truncation_bound"}``.
+        ``value = sqrt(trace(C P_c Cᵀ + DDᵀ))`` plus the bound ``sqrt(min(m, p))·2Σσ_tail``
+        of the removed states; ``inf`` if not stable.
+        ``certificate = {"P", "realization", "truncation_bound"}`` with ``P = P_c``.
 
     Raises
     ------
     SolverError
-        The solver failed or its ``P`` does not bound the Gramian.
+        The solver failed, or its ``P`` needs a correction ``ε·X`` of more than 1e-6 of the value.
     """
     ss = V.discrete_system(sys)
     prepared = _prepare(ss)
@@ -180,23 +189,37 @@ def h2_norm_lmi(sys, *, solver: str | None = None, margin: float = 0.0) -> NormR
         value = (float(np.linalg.norm(D, "fro")) + tail_h2) * scale
         return NormResult(value, None, "lmi", {"P": np.zeros((0, 0)), "realization": (A, B, C * scale, D * scale),
                                                "truncation_bound": tail_h2 * scale}, "h2", ss)
+    A, B, C = _input_normal(A, B, C)
     P = cp.Variable((n, n), symmetric=True)
     W = cp.Variable((p, p), symmetric=True)
     gramian = cp.bmat([[P, A @ P, B], [P @ A.T, P, np.zeros((n, m))], [B.T, np.zeros((m, n)), np.eye(m)]])
     output = cp.bmat([[W, C @ P, D], [P @ C.T, P, np.zeros((n, m))], [D.T, np.zeros((m, n)), np.eye(m)]])
     info = solve(cp.Problem(cp.Minimize(cp.trace(W)), [posdef(gramian, margin), posdef(output, margin)]),
                  solver=solver, margin=margin, what="discrete H2 LMI")
-    Pv = sym_np(P.value)
-    slack = Pv - A @ Pv @ A.T - B @ B.T
-    # A violation ε of the Gramian bound moves trace(CPCᵀ) by about ε·‖C‖_F²/(1 − ρ²); allow 1e-7 of the value.
-    rho = float(np.max(np.abs(np.linalg.eigvals(A))))
-    allowed = 1e-7 * (1 - rho**2) * max(float(np.trace(W.value)), 1e-300) / max(float(np.sum(C * C)), 1e-300)
-    if np.min(np.linalg.eigvalsh(sym_np(slack))) < -allowed:
-        raise SolverError("the H2 LMI solution does not bound the Gramian (P - APAᵀ - BBᵀ not ⪰ 0): the solver "
-                          "did not converge; use h2_norm(method='gramian')")
-    value = (float(np.sqrt(max(np.trace(W.value), 0.0))) + tail_h2) * scale
-    certificate = {"P": Pv, "realization": (A, B, C * scale, D * scale), "truncation_bound": tail_h2 * scale}
+    Pc = _gramian_bound(A, B, sym_np(P.value))
+    squared = float(np.trace(C @ Pc @ C.T) + np.sum(D * D))
+    if squared > (1 + 2e-6) * max(float(np.trace(W.value)), 0.0) + 1e-300:
+        raise SolverError("the H2 LMI solution does not bound the Gramian (P − APAᵀ − BBᵀ far from ⪰ 0): the "
+                          "solver did not converge; use h2_norm(method='gramian')")
+    value = (float(np.sqrt(squared)) + tail_h2) * scale
+    certificate = {"P": Pc, "realization": (A, B, C * scale, D * scale), "truncation_bound": tail_h2 * scale}
     return NormResult(value, None, "lmi", certificate, "h2", ss, info)
+
+
+def _input_normal(A, B, C):
+    """Input-normal form of a balanced realization (controllability Gramian ``I``)."""
+    wc = np.diag(sla.solve_discrete_lyapunov(A, B @ B.T)).copy()
+    h = np.sqrt(np.clip(wc, np.finfo(float).tiny, None))
+    return A * (1.0 / h)[:, None] * h[None, :], B / h[:, None], C * h[None, :]
+
+
+def _gramian_bound(A, B, P) -> np.ndarray:
+    """``P + ε·X`` with ``X − AXAᵀ = I``: the smallest such shift of ``P`` that bounds the Gramian."""
+    eps = max(0.0, -float(np.min(np.linalg.eigvalsh(sym_np(P - A @ P @ A.T - B @ B.T)))))
+    if eps == 0.0:
+        return P
+    X = sym_np(sla.solve_discrete_lyapunov(A, np.eye(A.shape[0])))
+    return P + 1.01 * eps * X
 
 
 def lyapunov_stability_lmi(A, *, solver: str | None = None, margin: float = 1e-7):
