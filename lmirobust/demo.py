@@ -7,6 +7,8 @@ verification, and the times.  Later problem families add rows here.
 
 from __future__ import annotations
 
+import inspect
+
 import time
 from dataclasses import dataclass
 
@@ -130,7 +132,10 @@ def run_synthesis_rows() -> list[DemoRow]:
     rows = []
     for name, (fn, args) in synthesis_problems().items():
         options = {} if fn is ncf_gamma_opt else {"check": False}
-        b, tb = _timed(fn, *args, method="riccati")
+        # The Riccati optimum is the upper end of a bracket of relative width rtol (default 1e-6); the
+        # demo compares the routes to 1e-6, so the bracket must be narrower than that.
+        tight = {"rtol": 1e-9} if "rtol" in inspect.signature(fn).parameters else {}
+        b, tb = _timed(fn, *args, method="riccati", **tight)
         a, ta = _timed(fn, *args, method="lmi", **options)
         ga = getattr(a, "gamma_opt", None) or a.gamma
         gb = getattr(b, "gamma_opt", None) or b.gamma
