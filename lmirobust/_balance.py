@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .gramians import stein_cholesky
+from .gramians import stein_factors
 
 __all__ = ["balanced_realization", "balancing_transform", "psd_factor"]
 
@@ -63,13 +63,13 @@ def balancing_transform(A, B, C, rtol: float = 1e-12):
     """``(T, T⁻¹, hsv)`` of the square-root balancing of (A, B, C), restricted to σ > rtol·σ₁.
 
     ``T`` is n×r and ``T⁻¹`` r×n (a left inverse on the kept subspace); A ↦ T⁻¹AT, B ↦ T⁻¹B, C ↦ CT.
-    The Gramian factors are Hammarling's (:func:`lmirobust.gramians.stein_cholesky`), so the Hankel
+    The Gramian factors are Hammarling's (:func:`lmirobust.gramians.stein_factors`), so the Hankel
     values — and the truncation bound built from them — keep their relative accuracy far below
     ``sqrt(eps)·σ₁``, where factors of ``solve_discrete_lyapunov``'s Gramians are noise.
     """
     A, B, C = (np.asarray(M, dtype=float) for M in (A, B, C))
-    Lc = stein_cholesky(A.T, B.T).T
-    Lo = stein_cholesky(A, C).T
+    Rc, Ro = stein_factors(A, B, C)
+    Lc, Lo = Rc.T, Ro.T
     U, hsv, Vt = np.linalg.svd(Lo.T @ Lc)
     keep = int(np.sum(hsv > rtol * hsv[0])) if hsv.size and hsv[0] > 0 else 0
     root = 1.0 / np.sqrt(hsv[:keep])

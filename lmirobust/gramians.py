@@ -36,7 +36,7 @@ import scipy.linalg as sla
 from . import _validation as checks
 from .exceptions import AssumptionError
 
-__all__ = ["stein_cholesky", "gramian_factors"]
+__all__ = ["stein_cholesky", "stein_factors", "gramian_factors"]
 
 
 def _triangular_factor(M) -> np.ndarray:
@@ -59,6 +59,17 @@ def _append_row(R, u) -> np.ndarray:
     return sla.qr_insert(np.eye(m, dtype=R.dtype), R, u, m, which="row", check_finite=False)[1][:m]
 
 
+def _complex_schur(A):
+    """``(S, U)`` with ``A = U S Uᴴ``, ``S`` upper triangular: the real Schur form made complex (half the cost of
+    a complex QR iteration on a real matrix)."""
+    return sla.rsf2csf(*sla.schur(A, output="real"), check_finite=False)
+
+
+def _transposed_schur(S, U):
+    """Schur form of ``Aᵀ`` from that of ``A``: ``Aᵀ = (ŪJ)(J SᵀJ)(ŪJ)ᴴ`` with ``J`` the reversal permutation."""
+    return S.T[::-1, ::-1].copy(), U.conj()[:, ::-1].copy()
+
+
 def stein_cholesky(A, C) -> np.ndarray:
     """Upper-triangular real ``R`` with ``W = RᵀR`` and ``AᵀWA − W + CᵀC = 0`` (module docstring).
 
@@ -77,7 +88,12 @@ def stein_cholesky(A, C) -> np.ndarray:
     C = checks.real_matrix(C, "C", shape=(None, n)) if n else np.zeros((0, 0))
     if n == 0:
         return np.zeros((0, 0))
-    S, U = sla.schur(A.astype(complex), output="complex")
+    return _stein_cholesky_schur(*_complex_schur(A), C)
+
+
+def _stein_cholesky_schur(S, U, C) -> np.ndarray:
+    """:func:`stein_cholesky` for ``A = U S Uᴴ`` given in complex Schur form."""
+    n = S.shape[0]
     if np.max(np.abs(np.diag(S))) >= 1.0:
         raise AssumptionError("the Gramian exists only for a Schur-stable A (all |λ| < 1): use ncf_reduce for "
                               "unstable systems")
@@ -92,7 +108,7 @@ def stein_cholesky(A, C) -> np.ndarray:
         alpha = np.sqrt(1.0 - abs(lam) ** 2)
         y = r11 / alpha
         s, S2 = S[k, k + 1:], S[k + 1:, k + 1:]
-        rhs = y * s + alpha * (r12 @ S2)
+        rhs = y * s + alpha * np.einsum("i,ij->j", r12, S2)   # not BLAS: a threaded gemv costs more here
         if k < n - 1:
             v, info = _trtrs(np.eye(n - k - 1) - np.conj(lam) * S2, rhs, lower=0, trans=1)
         else:
@@ -106,7 +122,19 @@ def stein_cholesky(A, C) -> np.ndarray:
 
 
 def gramian_factors(sys):
-    """Real upper-triangular ``(R_c, R_o)`` with ``W_c = R_cᵀR_c`` and ``W_o = R_oᵀR_o`` of a stable discrete system."""
+    """Real upper-triangular ``(R_c, R_o)`` with ``W_c = R_cᵀR_c`` and ``W_o = R_oᵀR_o`` of a stable discrete system.
+
+    One Schur decomposition serves both factors (:func:`_transposed_schur`).
+    """
     ss = checks.discrete_system(sys)
     A, B, C = (np.asarray(M, dtype=float) for M in (ss.A, ss.B, ss.C))
-    return stein_cholesky(A.T, B.T), stein_cholesky(A, C)
+    return stein_factors(A, B, C)
+
+
+def stein_factors(A, B, C):
+    """``(R_c, R_o)`` of :func:`gramian_factors` for plain matrices (``A`` Schur stable)."""
+    n = A.shape[0]
+    if n == 0:
+        return np.zeros((0, 0)), np.zeros((0, 0))
+    S, U = _complex_schur(A)
+    return _stein_cholesky_schur(*_transposed_schur(S, U), B.T), _stein_cholesky_schur(S, U, C)

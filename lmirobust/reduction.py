@@ -42,10 +42,11 @@ import numpy as np
 
 from . import _validation as checks
 from .exceptions import AssumptionError, DimensionError
+from ._frequency import balanced_matrices
 from .gramians import gramian_factors
 from .results import ReductionResult
 from .ncf import normalized_lcf
-from .riccati.norms import hinf_norm_pencil
+from .riccati.norms import hinf_bracket
 from .systems import spectral_radius
 
 __all__ = ["hankel_singular_values", "balred", "ncf_reduce"]
@@ -60,6 +61,19 @@ def _stable(sys, name="sys"):
     return ss
 
 
+def _scaled(ss):
+    """``ss`` with its states scaled by powers of 2 (:func:`lmirobust._frequency.system_balance`).
+
+    The Gramian factors are accurate in the coordinates they are computed in, but the small
+    singular values of ``R_o R_cᵀ`` carry an absolute error ``eps·‖R_o‖‖R_c‖``: with
+    ``B``, ``C`` graded over decades and a similarity of condition 8e6, ``σ₂ = 5.59e-6`` came
+    out as ``8.09e-6`` although the two realizations differ by 1e-16 in H∞ norm (measured).
+    An exact diagonal scaling first brings ``‖R_o‖‖R_c‖`` down to the size of ``σ₁``.
+    """
+    A, B, C, D, _ = balanced_matrices(ss.A, ss.B, ss.C, ss.D)
+    return control.StateSpace(A, B, C, D, ss.dt)
+
+
 def _svd_of_factors(ss):
     Rc, Ro = gramian_factors(ss)
     U, hsv, Vt = np.linalg.svd(Ro @ Rc.T)
@@ -71,7 +85,7 @@ def hankel_singular_values(sys) -> np.ndarray:
     ss = _stable(sys)
     if ss.nstates == 0:
         return np.zeros(0)
-    return _svd_of_factors(ss)[3]
+    return _svd_of_factors(_scaled(ss))[3]
 
 
 def _balanced(ss, m, factors):
@@ -107,10 +121,12 @@ def _order(hsv, order, tol):
 
 
 def _reduce_stable(ss, order, method, tol):
+    """``(reduced, hsv, bound, error)``; the error ``‖G − G_r‖∞`` by the pencil, in balanced coordinates."""
     checks.choice(method, "method", ("spa", "truncate"))
     n = ss.nstates
     if n == 0:
-        return ss, np.zeros(0), 0.0
+        return ss, np.zeros(0), 0.0, 0.0
+    ss = _scaled(ss)
     factors = _svd_of_factors(ss)
     hsv = factors[3]
     r = _order(hsv, order, tol)
@@ -122,11 +138,25 @@ def _reduce_stable(ss, order, method, tol):
         Ar, Br, Cr, Dr = _spa(A, B, C, D, keep)
     else:
         Ar, Br, Cr, Dr = A[:keep, :keep], B[:keep], C[:, :keep], D
-    return control.StateSpace(Ar, Br, Cr, Dr, ss.dt), hsv, bound
+    reduced = control.StateSpace(Ar, Br, Cr, Dr, ss.dt)
+    return reduced, hsv, bound, _error((A, B, C, D), (Ar, Br, Cr, Dr))
 
 
-def _error(ss, reduced):
-    return hinf_norm_pencil(control.ss(ss) - control.ss(reduced)).value if ss.nstates else 0.0
+def _error(full, reduced) -> float:
+    """``‖G − G_r‖∞`` for balanced ``full`` and its reduction (both as ``(A, B, C, D)``).
+
+    The error system ``diag(A, A_r), [B; B_r], [C, −C_r], D − D_r`` is formed in the
+    balanced coordinates and then Gramian-balanced again inside
+    :func:`lmirobust.riccati.norms.hinf_bracket`: its kept states nearly cancel against
+    their copies in ``G_r``, and a pencil built on such a realization misses the peak
+    (4× low on a 5-state SISO reduction to 1 state, measured) unless the cancelling
+    directions are balanced away.
+    """
+    (A, B, C, D), (Ar, Br, Cr, Dr) = full, reduced
+    if A.shape[0] == 0:
+        return float(np.linalg.norm(D - Dr, 2)) if D.size else 0.0
+    Ae = np.block([[A, np.zeros((A.shape[0], Ar.shape[0]))], [np.zeros((Ar.shape[0], A.shape[0])), Ar]])
+    return hinf_bracket(Ae, np.vstack([B, Br]), np.hstack([C, -Cr]), D - Dr)[0]
 
 
 def balred(sys, order: int | None = None, method: str = "spa", *, tol: float | None = None) -> ReductionResult:
@@ -158,8 +188,8 @@ def balred(sys, order: int | None = None, method: str = "spa", *, tol: float | N
     True
     """
     ss = _stable(sys)
-    reduced, hsv, bound = _reduce_stable(ss, order, method, tol)
-    return ReductionResult(reduced, hsv, bound, _error(ss, reduced), method)
+    reduced, hsv, bound, error = _reduce_stable(ss, order, method, tol)
+    return ReductionResult(reduced, hsv, bound, error, method)
 
 
 def ncf_reduce(sys, order: int | None = None, method: str = "spa", *, tol: float | None = None) -> ReductionResult:
@@ -180,7 +210,7 @@ def ncf_reduce(sys, order: int | None = None, method: str = "spa", *, tol: float
     """
     ss = checks.discrete_system(sys)
     N, M, NM = normalized_lcf(ss)[:3]
-    NMr, hsv, bound = _reduce_stable(NM, order, method, tol)
+    NMr, hsv, bound, error = _reduce_stable(NM, order, method, tol)
     m = ss.ninputs
     Ar, Br, Cr, Dr = (np.asarray(X, dtype=float) for X in (NMr.A, NMr.B, NMr.C, NMr.D))
     Bn, Bm, Dn, Dm = Br[:, :m], Br[:, m:], Dr[:, :m], Dr[:, m:]
@@ -188,5 +218,4 @@ def ncf_reduce(sys, order: int | None = None, method: str = "spa", *, tol: float
     reduced = control.StateSpace(Ar - Bm @ Dmi @ Cr, Bn - Bm @ Dmi @ Dn, Dmi @ Cr, Dmi @ Dn, ss.dt)
     Nr = control.StateSpace(Ar, Bn, Cr, Dn, ss.dt)
     Mr = control.StateSpace(Ar, Bm, Cr, Dm, ss.dt)
-    error = _error(NM, NMr)
     return ReductionResult(reduced, hsv, bound, error, f"ncf-{method}", {"N": N, "M": M, "N_r": Nr, "M_r": Mr})

@@ -50,6 +50,14 @@ def near_circle(rng, n, m, p, margin):
     return control.ss(A, G.B, G.C, G.D, G.dt)
 
 
+def graded_system(rng, n):
+    """Stable upper-triangular ``A`` with ``B``, ``C`` graded over 6 and 3 decades: tiny reduction errors."""
+    A = np.diag(np.sort(rng.uniform(0.05, 0.99, n))) + np.triu(rng.standard_normal((n, n)) * 0.1, 1)
+    B = rng.standard_normal((n, 1)) * np.logspace(0, -6, n)[:, None]
+    C = rng.standard_normal((1, n)) * np.logspace(0, -3, n)[None, :]
+    return control.ss(A, B, C, [[0]], 1)
+
+
 # --- reproductions ------------------------------------------------------------------------------
 
 def test_hinf_norm_with_b_and_c_twelve_decades_apart():
@@ -100,3 +108,40 @@ def test_h2_norm_and_hankel_values_are_invariant(case):
     assert lr.h2_norm(G2).value == pytest.approx(lr.h2_norm(G).value, rel=1e-8)
     hsv, hsv2 = lr.hankel_singular_values(G), lr.hankel_singular_values(G2)
     assert np.allclose(hsv2, hsv, rtol=1e-6, atol=1e-9 * hsv[0])
+    # Hankel values graded over 10 decades: each to 1e-12·σ₁ (|Δσᵢ| ≤ ‖G − G₂‖∞ ≈ 1e-16)
+    H = graded_system(rng, n)
+    H2 = transformed(H, T, Ti, k)
+    hsv, hsv2 = lr.hankel_singular_values(H), lr.hankel_singular_values(H2)
+    assert np.allclose(hsv2, hsv, rtol=1e-4, atol=1e-12 * hsv[0])
+
+
+def test_balred_error_of_a_graded_system():
+    # issue 12 item 2: a 5-state SISO system reduced to 1 state reported 2.21e-6 (4× low): the pencil of
+    # G − G_r, whose kept states nearly cancel, missed the peak; the error system is now re-balanced
+    rng = np.random.default_rng(285)
+    G = graded_system(rng, 5)
+    res = lr.balred(G, 1)
+    E = control.ss(G) - control.ss(res.reduced)
+    assert res.error == pytest.approx(grid_peak(E, 20000), rel=1e-7)
+    assert res.error == pytest.approx(8.8592153e-06, rel=1e-6)
+    assert res.error <= res.error_bound
+    for k in (1e-6, 1e6):
+        # the rounding of T⁻¹AT (eps·κ(T) ≈ 1e-8) moves the reduced model itself by ~1e-8·‖G‖ = 1e-3 of the
+        # error; the error of *that* model is checked against the grid, the invariance to that accuracy
+        T, Ti = scaled_similarity(rng, 5, 26)
+        G2 = transformed(G, T, Ti, k)
+        res2 = lr.balred(G2, 1)
+        assert res2.error == pytest.approx(res.error, rel=1e-3)
+        assert res2.error == pytest.approx(grid_peak(control.ss(G2) - control.ss(res2.reduced), 20000), rel=1e-7)
+
+
+@settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(cases, st.sampled_from(["spa", "truncate"]))
+def test_reduction_error_is_invariant(case, method):
+    seed, n, m, p, margin, log2_cond, k = case
+    rng = np.random.default_rng(seed)
+    G = near_circle(rng, n + 2, m, p, max(margin, 1e-3))
+    T, Ti = scaled_similarity(rng, n + 2, log2_cond)
+    a, b = lr.balred(G, n // 2, method), lr.balred(transformed(G, T, Ti, k), n // 2, method)
+    assert b.error == pytest.approx(a.error, rel=1e-6, abs=1e-9 * a.hsv[0])
+    assert b.error <= b.error_bound * (1 + 1e-8) + 1e-12 * a.hsv[0]

@@ -140,17 +140,30 @@ def hinf_norm_lmi(sys, *, solver: str | None = None, margin: float = 0.0) -> Nor
         value = (float(np.linalg.norm(D, 2)) + tail) * scale
         return NormResult(value, None, "lmi", {"P": np.zeros((0, 0)), "realization": (A, B, C * scale, D * scale),
                                                "truncation_bound": tail * scale, "gamma": value}, "hinf", ss)
+    try:
+        level, P, info = _minimise_brl(A, B, C, D, solver, margin)
+    except SolverError:
+        # The dual realization (Aᵀ, Cᵀ, Bᵀ, Dᵀ) has the same norm and an equivalent, differently rounded SDP;
+        # with poles within 1e-5 of the circle the solver fails on one of a pair of realizations that
+        # differ only in signs (measured), so one retry on the dual is worth it.
+        A, B, C, D = A.T, C.T, B.T, D.T
+        level, P, info = _minimise_brl(A, B, C, D, solver, margin)
+    # Multiplying the LMI for G/s by s shows that s·P certifies ‖G_r‖ < s·level.
+    value = (level + tail) * scale
+    certificate = {"P": P * scale, "realization": (A, B, C * scale, D * scale),
+                   "truncation_bound": tail * scale, "gamma": value}
+    return NormResult(value, None, "lmi", certificate, "hinf", ss, info)
+
+
+def _minimise_brl(A, B, C, D, solver, margin):
+    """``(certified level, P, solver info)`` of the bounded-real LMI's γ-minimisation."""
+    n = A.shape[0]
     P = cp.Variable((n, n), symmetric=True)
     g = cp.Variable()
     constraints = [posdef(P, margin), negdef(brl_matrix(A, B, C, D, P, g), margin)]
     info = solve(cp.Problem(cp.Minimize(g), constraints), solver=solver, margin=margin,
                  what="discrete bounded-real LMI")
-    level = _certified_level(A, B, C, D, sym_np(P.value), float(g.value))
-    # Multiplying the LMI for G/s by s shows that s·P certifies ‖G_r‖ < s·level.
-    value = (level + tail) * scale
-    certificate = {"P": sym_np(P.value) * scale, "realization": (A, B, C * scale, D * scale),
-                   "truncation_bound": tail * scale, "gamma": value}
-    return NormResult(value, None, "lmi", certificate, "hinf", ss, info)
+    return _certified_level(A, B, C, D, sym_np(P.value), float(g.value)), sym_np(P.value), info
 
 
 def h2_norm_lmi(sys, *, solver: str | None = None, margin: float = 0.0) -> NormResult:

@@ -58,7 +58,7 @@ from .._frequency import balanced_matrices, max_sigma_over, not_stable, peak_can
 from ..exceptions import IterationLimitError, LmiRobustWarning
 from ..results import NormResult
 
-__all__ = ["hinf_norm_pencil", "hinf_norm_below", "h2_norm_gramian", "pencil_eigenvalues", "circle_angles",
+__all__ = ["hinf_norm_pencil", "hinf_bracket", "hinf_norm_below", "h2_norm_gramian", "pencil_eigenvalues", "circle_angles",
            "unit_circle_crossings", "UNIT_CIRCLE_TOL", "SUSPECT_TOL"]
 
 #: An eigenvalue λ of the pencil counts as on the unit circle when ||λ| − 1| < this.
@@ -177,20 +177,29 @@ def hinf_norm_pencil(sys, tol: float = 1e-9, max_iter: int = 60) -> NormResult:
     A, B, C, D = (np.asarray(M, dtype=float) for M in (ss.A, ss.B, ss.C, ss.D))
     if not_stable(A):
         return NormResult(np.inf, None, "pencil", {"reason": "unstable"}, "hinf", ss)
+    value, theta, upper, iterations, tail = hinf_bracket(A, B, C, D, tol=tol, max_iter=max_iter)
+    certificate = {"lower": max(value - tail, 0.0), "upper": upper, "iterations": iterations, "theta": theta,
+                   "truncation_bound": tail}
+    return NormResult(value, theta / dt, "pencil", certificate, "hinf", ss)
+
+
+def hinf_bracket(A, B, C, D, *, tol: float = 1e-9, max_iter: int = 60):
+    """``(value, θ, upper, iterations, tail)`` for a stable ``(A, B, C, D)``.
+
+    ``value = σ̄(G(e^{jθ}))`` is attained, and ``value − tail ≤ ‖G‖∞ ≤ upper``
+    (``tail`` bounds the states the pencil's balancing removed).
+    """
     exact = balanced_matrices(A, B, C, D)[:4]
-    if np.any(B) and np.any(C):
+    tail = 0.0
+    if not (np.any(B) and np.any(C)):   # G = D: no state is both reachable and observable
+        pencil = (np.zeros((0, 0)), np.zeros((0, B.shape[1])), np.zeros((C.shape[0], 0)), D)
+    else:
         *pencil, _, tail = balanced_realization(*exact, rtol=1e-13)
-    else:   # G = D: no state is both reachable and observable
-        pencil, tail = (np.zeros((0, 0)), np.zeros((0, B.shape[1])), np.zeros((C.shape[0], 0)), D), 0.0
     if pencil[0].shape[0] == 0:
         value = float(np.linalg.norm(D, 2))
-        certificate = {"lower": max(value - tail, 0.0), "upper": value + tail, "iterations": 0, "theta": 0.0,
-                       "truncation_bound": tail}
-        return NormResult(value, 0.0, "pencil", certificate, "hinf", ss)
+        return value, 0.0, value + tail, 0, tail
     value, theta, upper, iterations = _peak(exact, pencil, tol, max_iter)
-    certificate = {"lower": max(value - tail, 0.0), "upper": upper + tail, "iterations": iterations,
-                   "theta": theta, "truncation_bound": tail}
-    return NormResult(value, theta / dt, "pencil", certificate, "hinf", ss)
+    return value, theta, upper + tail, iterations, tail
 
 
 def _peak(exact, pencil, tol: float, max_iter: int):
@@ -208,8 +217,11 @@ def _peak(exact, pencil, tol: float, max_iter: int):
     """
     A, B, C, D = exact
     lower, theta = max_sigma_over(A, B, C, D, peak_candidates(A))
+    # Absolute resolution of the data: a system whose σ̄ vanishes at every candidate (an exactly
+    # cancelled error system) is tested at this level instead of at 0.
+    floor = 1e-14 * (np.linalg.norm(pencil[1], 2) * np.linalg.norm(pencil[2], 2) + np.linalg.norm(D, 2))
     for iteration in range(1, max_iter + 1):
-        level = (1.0 + 2.0 * tol) * lower
+        level = max((1.0 + 2.0 * tol) * lower, floor)
         lam = pencil_eigenvalues(*pencil, level)
         crossings = circle_angles(lam)
         if crossings.size == 0:
