@@ -5,9 +5,11 @@ See :mod:`lmirobust.ncf` for the factorizations and the derivations.
 
 from __future__ import annotations
 
+import control
 import numpy as np
 
 from . import _validation as checks
+from .exceptions import SolverError
 from .ncf import ncf_gamma_closed_form, ncf_plant
 from .results import NormResult
 from .riccati.norms import hinf_norm_pencil
@@ -49,12 +51,34 @@ def ncf_gamma_opt(G, method: str = "lmi", *, solver: str | None = None) -> NormR
     if method == "riccati":
         gamma, certificate = ncf_gamma_closed_form(G)
         return NormResult(gamma, None, "riccati", certificate, "ncf", checks.discrete_system(G, "G"))
+    return _ncf_gamma_lmi(checks.discrete_system(G, "G"), solver)
+
+
+def _ncf_gamma_lmi(ss, solver):
+    """γ_o by the H∞ synthesis LMIs on the 4-block plant of the state-scaled ``G``, compared with the closed form.
+
+    ``γ_o`` does not depend on the state coordinates, but the SDP does: with
+    ``B = [[1e3], [1e3]]``, ``C = [[1e-3, .5e-3]]`` clarabel stopped at 4.03 for an optimum of
+    2.2276 (measured).  The states of a badly scaled realization (a state scaled by 16 or more) are
+    first scaled by powers of 2 (:func:`lmirobust._frequency.system_balance`).  The SDP's optimum is then compared
+    with the closed form (3.55): a level more than 1e-4 (relative) above it is the
+    solver's failure, raised as ``SolverError`` rather than returned.
+    """
+    from ._frequency import balanced_matrices
     from .synthesis import hinf_syn
 
-    plant = ncf_plant(G)
+    A, B, C, D, t = balanced_matrices(ss.A, ss.B, ss.C, ss.D)
+    # Scalings of every state within a factor 16 of 1 are left alone: they do not help the SDP and move its optimum by ~1e-5.
+    scaled = control.ss(A, B, C, D, ss.dt) if t.size and max(np.max(t), 1 / np.min(t)) >= 16 else ss
+    plant = ncf_plant(scaled)
     result = hinf_syn(plant, plant.ny, plant.nu, method="lmi", check=False, solver=solver)
-    return NormResult(result.gamma_opt, None, "lmi", {"controller": result.controller, "synthesis": result},
-                      "ncf", checks.discrete_system(G, "G"), result.solver)
+    closed_form, _ = ncf_gamma_closed_form(ss)
+    if result.gamma_opt > closed_form * (1 + 1e-4):
+        raise SolverError(f"the LMI route's γ_o = {result.gamma_opt:.10g} is above the closed form's "
+                          f"{closed_form:.10g} (3.55) by more than 1e-4: the SDP did not reach its optimum; use "
+                          "ncf_gamma_opt(G, method='riccati')")
+    return NormResult(result.gamma_opt, None, "lmi", {"controller": result.controller, "synthesis": result,
+                                                      "closed_form": closed_form}, "ncf", ss, result.solver)
 
 
 ncf_gamma_opt.closed_form_method = "riccati"
