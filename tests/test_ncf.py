@@ -97,8 +97,8 @@ def test_ncfsyn_bad_inputs():
     G = ifac1993_nominal(0.1)
     with pytest.raises(lr.InvalidOptionError, match="below the optimum"):
         lr.ncfsyn(G, factor=0.9)
-    with pytest.raises(lr.AssumptionError, match="square plant"):
-        lr.ncfsyn(control.ss(np.eye(2) * 0.5, np.ones((2, 2)), np.ones((1, 2)), np.zeros((1, 2)), 0.1))
+    with pytest.raises(lr.AssumptionError, match="must be square 2x2"):
+        lr.ncfsyn(control.ss(np.eye(2) * 0.5, np.ones((2, 2)), np.ones((1, 2)), np.zeros((1, 2)), 0.1), W1=2.0)
     with pytest.raises(lr.AssumptionError, match="minimum phase"):
         lr.ncfsyn(G, W1=lr.c2d((1 - s) / (s + 1), 0.1))
     with pytest.raises(lr.AssumptionError, match="not stable"):

@@ -17,11 +17,13 @@ and ``R = [(I − GK)⁻¹ G W1](z = 1)⁻¹`` gives unit steady-state gain.
 
 from __future__ import annotations
 
+import warnings
+
 import control
 import numpy as np
 
 from .. import _validation as checks
-from ..exceptions import AssumptionError, InvalidOptionError
+from ..exceptions import AssumptionError, InvalidOptionError, LmiRobustWarning
 from ..ncf import ncf_gamma_closed_form, ncf_plant
 from ..results import CrossCheck, LoopShapingResult, SynthesisResult, TwoDofResult
 from ..robust_stabilization import margin_on_plant
@@ -51,9 +53,10 @@ def ncfsyn(G, W1=None, W2=None, method: str = "lmi", factor: float = 1.1, *, che
     Parameters
     ----------
     G : system
-        Square discrete plant.
+        Discrete plant, ``p × m`` (square or not: the NCF robust-stabilization problem does not
+        need a square plant; the reference gain does).
     W1, W2 : system, constant or None
-        Pre- and post-compensators (minimum phase, no pole outside the unit
+        Pre- (``m × m``) and post-compensators (``p × p``) (minimum phase, no pole outside the unit
         circle - integrators are allowed, e.g. the PI form of the thesis's (4.46);
         continuous ones are discretised by the bilinear map).  ``None`` is the identity.
     method : {"lmi", "riccati"}
@@ -70,17 +73,14 @@ def ncfsyn(G, W1=None, W2=None, method: str = "lmi", factor: float = 1.1, *, che
     LoopShapingResult
         ``controller = W1 K∞ W2`` (positive feedback ``u = K y``), ``gamma``,
         ``gamma_opt``, ``margin = 1/γ``, ``achieved_margin``, ``shaped_plant``,
-        ``kinf``, ``reference_gain``, ``verification``.
+        ``kinf``, ``reference_gain``, ``verification``.  ``reference_gain`` is ``None`` for a
+        non-square plant and, with a warning, when the closed-loop gain at ``z = 1`` is singular.
     """
     from ..synthesis import hinf_syn
 
     Gs = checks.discrete_system(G, "G")
-    if Gs.ninputs != Gs.noutputs:
-        raise AssumptionError(f"the loop-shaping procedure needs a square plant, got {Gs.noutputs}x{Gs.ninputs}: "
-                              "square it up with W1/W2 of the right shapes first")
     factor = suboptimality_factor(factor, "3.73–3.81", allow_optimal=True)
-    p = Gs.noutputs
-    W1d, W2d = _weight(W1, p, Gs.dt, "W1"), _weight(W2, p, Gs.dt, "W2")
+    W1d, W2d = _weight(W1, Gs.ninputs, Gs.dt, "W1"), _weight(W2, Gs.noutputs, Gs.dt, "W2")
     shaped = control.ss(W2d * Gs * W1d)
     gamma_opt, closed_form = ncf_gamma_closed_form(shaped)
     gamma = factor * gamma_opt
@@ -96,13 +96,31 @@ def ncfsyn(G, W1=None, W2=None, method: str = "lmi", factor: float = 1.1, *, che
     # (I − GK)⁻¹ G W1: the reference enters between K∞ and W1. Built as the loop of G·W1 with K∞·W2, so that
     # an integrator in W1 stays inside the loop (a series realisation would have an uncancelled pole at z = 1).
     loop = feedback_loop(control.ss(Gs * W1d), control.ss(kinf * W2d), sign=1)
-    reference_gain = np.linalg.inv(np.atleast_2d(loop.GS(1.0)).real) if loop.stable else None
+    reference_gain = _reference_gain(loop, Gs) if loop.stable else None
     return LoopShapingResult(K, res.closed_loop, gamma, method, res.certificates, res.solver, res.verification,
                              "hinf", gamma_opt, (), 1.0 / gamma, margin_on_plant(plant, kinf), shaped, kinf,
                              reference_gain)
 
 
 ncfsyn.closed_form_method = "riccati"
+
+
+def _reference_gain(loop, G):
+    """``((I − GK)⁻¹GW1)(1)⁻¹`` (3.84–3.85), or ``None`` with a warning when it does not exist.
+
+    It exists for a square plant whose closed-loop gain at ``z = 1`` is invertible; a
+    non-square plant, or one with ``G(1)`` singular (a transmission zero at ``z = 1``),
+    cannot track every constant reference, and the controller is returned without it.
+    """
+    if G.ninputs != G.noutputs:
+        return None
+    dc = np.atleast_2d(loop.GS(1.0)).real
+    if np.linalg.matrix_rank(dc) < dc.shape[0]:
+        warnings.warn("the closed-loop gain at z = 1 is singular (G has a transmission zero at z = 1): no static "
+                      "reference gain (3.84–3.85) exists and reference_gain is None; the controller is unaffected",
+                      LmiRobustWarning, stacklevel=3)
+        return None
+    return np.linalg.inv(dc)
 
 
 def suboptimality_factor(factor, optimal_equations: str, *, allow_optimal: bool = False) -> float:

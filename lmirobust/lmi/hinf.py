@@ -139,6 +139,15 @@ def _closed_loop_data(gp, Xcl, gamma):
     return sym(Psi), Gamma, Lam
 
 
+def _sqrt_pair(Xcl):
+    """``(X^{1/2}, X^{-1/2})`` of the closed-loop certificate, or ``SolverError`` when it is not positive definite."""
+    w, V = np.linalg.eigh(Xcl)
+    if not np.min(w) > 0:
+        raise SolverError(f"the closed-loop certificate X_cl from R, S is not positive definite (min eigenvalue "
+                          f"{np.min(w):.3g}): R, S are outside the LMIs' interior")
+    return (V * np.sqrt(w)) @ V.T, (V / np.sqrt(w)) @ V.T
+
+
 def _closed_loop_affine(gp, Xcl, gamma):
     """``F0, F1, F2`` with ``Pl·[[A_cl, B_cl], [C_cl, D_cl]]·Pr = F0 + F1 Θ F2`` (module docstring, step 3)."""
     n, nw, nz, nu, ny = gp.nx, gp.nw, gp.nz, gp.nu, gp.ny
@@ -146,8 +155,7 @@ def _closed_loop_affine(gp, Xcl, gamma):
     M0 = np.block([[gp.A, Z((n, n)), gp.B1], [Z((n, 2 * n + nw))], [gp.C1, Z((nz, n)), gp.D11]])
     M1 = np.block([[Z((n, n)), gp.B2], [np.eye(n), Z((n, nu))], [Z((nz, n)), gp.D12]])
     M2 = np.block([[Z((n, n)), np.eye(n), Z((n, nw))], [gp.C2, Z((ny, n)), gp.D21]])
-    w, V = np.linalg.eigh(Xcl)
-    Xh, Xih = (V * np.sqrt(w)) @ V.T, (V / np.sqrt(w)) @ V.T
+    Xh, Xih = _sqrt_pair(Xcl)
     left = sla.block_diag(Xh, np.eye(nz) / np.sqrt(gamma))
     right = sla.block_diag(Xih, np.eye(nw) / np.sqrt(gamma))
     return left @ M0 @ right, left @ M1, M2 @ right
@@ -227,8 +235,7 @@ def reconstruct_controllers(gp, R, S, gamma, solver=None, *, fallback: bool = Tr
         return
     Psi, Gamma, Lam = _closed_loop_data(gp, Xcl, gamma)
     # Congruence W = diag(X^{1/2}, X^{-1/2}, I, I) turns the ±X blocks into ∓I (same LMI, entries of unit size).
-    w, V = np.linalg.eigh(Xcl)
-    Xh, Xih = (V * np.sqrt(w)) @ V.T, (V / np.sqrt(w)) @ V.T
+    Xh, Xih = _sqrt_pair(Xcl)
     W = sla.block_diag(Xh, Xih, np.eye(Psi.shape[0] - 4 * n))
     Theta, worst = _controller_sdp(sym(W.T @ Psi @ W), W.T @ Gamma, Lam @ W, solver)
     yield (*_split(Theta, n), Xcl, worst)
