@@ -100,6 +100,10 @@ def complex_matrix(value, name: str) -> np.ndarray:
     return array
 
 
+#: Largest matrix entry accepted: Gramians, Riccati solutions and the H∞ pencil form products of two entries.
+MAX_ENTRY = 1e150
+
+
 def _from_matrices(parts, name: str) -> control.StateSpace:
     """Build a StateSpace from an ``(A, B, C, D[, dt])`` tuple, checking the shapes."""
     if len(parts) not in (4, 5):
@@ -112,6 +116,12 @@ def _from_matrices(parts, name: str) -> control.StateSpace:
     B = real_matrix(parts[1], f"{name}.B", shape=(n, m)) if n else np.zeros((0, m))
     C = real_matrix(parts[2], f"{name}.C", shape=(p, n)) if n else np.zeros((p, 0))
     dt = parts[4] if len(parts) == 5 else None
+    if p == 0 or m == 0:
+        raise DimensionError(f"{name} is empty ({p} outputs, {m} inputs): a system needs at least one input and "
+                             "one output")
+    if dt is not None and not isinstance(dt, bool):
+        if not isinstance(dt, numbers.Real) or not (np.isfinite(dt) and dt >= 0):
+            raise TimebaseError(f"{name} has an invalid sample time dt={dt!r}; use dt > 0 or dt=True")
     return control.StateSpace(A, B, C, D, dt)
 
 
@@ -136,6 +146,10 @@ def as_statespace(sys, name: str = "sys") -> control.StateSpace:
     for label, mat in (("A", ss.A), ("B", ss.B), ("C", ss.C), ("D", ss.D)):
         if np.size(mat):
             real_matrix(mat, f"{name}.{label}")
+            if np.max(np.abs(mat)) > MAX_ENTRY:
+                raise AssumptionError(f"{name}.{label} has entries up to {np.max(np.abs(mat)):.3g}, beyond "
+                                      f"{MAX_ENTRY:.0e}: their squares overflow in double precision; rescale the "
+                                      "inputs, outputs or states (e.g. B → B/k, C → C·k)")
     if ss.ninputs == 0 or ss.noutputs == 0:
         raise DimensionError(
             f"{name} is empty ({ss.noutputs} outputs, {ss.ninputs} inputs): "

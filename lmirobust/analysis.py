@@ -51,6 +51,7 @@ def hinf_norm(sys, method: str = "pencil", tol: float = 1e-9, *, solver: str | N
     1.0
     """
     V.choice(method, "method", ("pencil", "lmi"))
+    tol = V.tolerance(tol, "tol")
     if method == "lmi":
         return hinf_norm_lmi(sys, solver=solver)
     return hinf_norm_pencil(sys, tol=tol)

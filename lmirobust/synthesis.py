@@ -84,7 +84,19 @@ def _check_options(method, check, gamma):
     checks.choice(method, "method", _METHODS)
     if check not in (True, False, "full"):
         raise InvalidOptionError(f"check={check!r} is not one of True, False, 'full'")
-    return None if gamma is None else checks.positive_float(gamma, "gamma")
+    if gamma is None:
+        return None
+    gamma = checks.positive_float(gamma, "gamma")
+    if gamma > checks.MAX_ENTRY:
+        raise InvalidOptionError(f"gamma={gamma:.3g} is beyond {checks.MAX_ENTRY:.0e}: γ² overflows in double "
+                                 "precision; give a level of the size of the problem's norms (or gamma=None for the "
+                                 "optimum)")
+    return gamma
+
+
+def _check_iteration(rtol, max_iter):
+    """The γ-iteration's ``rtol`` (``0 < rtol < 1``) and ``max_iter`` (≥ 1), or a typed error naming them."""
+    return checks.tolerance(rtol, "rtol", upper=1.0), checks.count(max_iter, "max_iter")
 
 
 # --- H∞ output feedback ----------------------------------------------------------------------------------
@@ -285,6 +297,7 @@ def hinf_syn(P, nmeas: int, ncon: int, method: str = "lmi", gamma: float | None 
     """
     gp = GeneralizedPlant(P, nmeas, ncon)
     gamma = _check_options(method, check, gamma)
+    rtol, max_iter = _check_iteration(rtol, max_iter)
     check_hinf_plant(gp)
     scaled, unscale = _preconditioned(gp)
     run = {"riccati": lambda: _in_original(_hinf_riccati(scaled, gamma, rtol, max_iter, progress, gp.gamma_scale()),
@@ -457,6 +470,7 @@ def hinf_state_feedback(P, ncon: int, method: str = "lmi", gamma: float | None =
     """
     ss, A, B1, B2, C1, D11, D12 = _sf_blocks(P, ncon)
     gamma = _check_options(method, check, gamma)
+    rtol, max_iter = _check_iteration(rtol, max_iter)
     check_stabilizable(A, B2)
     check_rank(D12, "column", "D12", "some control direction is free of cost: add a control weight to z")
     check_unit_circle_rank(A, B2, C1, D12, "column", "[A − zI, B2; C1, D12]",

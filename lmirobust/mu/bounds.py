@@ -8,6 +8,7 @@ import warnings
 
 import numpy as np
 
+from .. import _validation as checks
 from .._validation import choice, complex_matrix
 from ..exceptions import VerificationWarning
 from ..lmi.mu import MuLmi, factors_from_x
@@ -115,6 +116,8 @@ def mu_lower_bound(M, blocks, *, n_random: int = 4, seed: int = 0, max_iter: int
     >>> round(mu_lower_bound(M, [[1, 1], [1, 1]]).value, 6)   # equals the upper bound here
     2.0
     """
+    n_random, max_iter = checks.count(n_random, "n_random", minimum=0), checks.count(max_iter, "max_iter")
+    seed = checks.seed(seed, "seed")
     M = complex_matrix(M, "M")
     structure = as_structure(blocks)
     structure.check_matrix(M)
