@@ -145,3 +145,62 @@ def test_reduction_error_is_invariant(case, method):
     a, b = lr.balred(G, n // 2, method), lr.balred(transformed(G, T, Ti, k), n // 2, method)
     assert b.error == pytest.approx(a.error, rel=1e-6, abs=1e-9 * a.hsv[0])
     assert b.error <= b.error_bound * (1 + 1e-8) + 1e-12 * a.hsv[0]
+
+
+# --- μ bounds under commuting scalings (issue 12 item 4) ---------------------------------------------
+
+def commuting_pair(rng, structure, log10_spread):
+    """``(D_L, D_R)`` in the commutant: scalars on full blocks, full ill-conditioned matrices on scalar blocks."""
+    import scipy.linalg as sla
+
+    left, right = [], []
+    for b in structure.blocks:
+        if b.scalar:
+            U, _ = np.linalg.qr(rng.standard_normal((b.rows, b.rows)) + 1j * rng.standard_normal((b.rows, b.rows)))
+            V, _ = np.linalg.qr(rng.standard_normal((b.rows, b.rows)) + 1j * rng.standard_normal((b.rows, b.rows)))
+            D = U @ np.diag(10.0 ** rng.uniform(-log10_spread, log10_spread, b.rows)) @ V
+            left.append(D)
+            right.append(D)
+        else:
+            d = 10.0 ** rng.uniform(-log10_spread, log10_spread)
+            left.append(d * np.eye(b.cols))
+            right.append(d * np.eye(b.rows))
+    return sla.block_diag(*left), sla.block_diag(*right)
+
+
+def test_mu_upper_bound_with_a_repeated_scalar_block_under_a_commuting_scaling():
+    # issue 12 item 4: upper(M) = 31.02 with upper(M₀) = lower(M) = 5.34 for M = D M₀ D⁻¹
+    from lmirobust.mu.blocks import as_structure
+
+    blocks = [[2, 2], [1, 2], [2, 2], [3, 0]]
+    structure = as_structure(blocks)
+    rng = np.random.default_rng(2)
+    M0 = rng.standard_normal((9, 8)) + 1j * rng.standard_normal((9, 8))
+    DL, DR = commuting_pair(rng, structure, 3)
+    M = DL @ M0 @ np.linalg.inv(DR)
+    ref = lr.mu_upper_bound(M0, blocks)
+    res = lr.mu_upper_bound(M, blocks)        # both routes, cross-checked (a disagreement would warn)
+    assert res.crosscheck.agree
+    assert res.value == pytest.approx(ref.value, rel=1e-6)
+    assert lr.mu_lower_bound(M, blocks).value <= res.value * (1 + 1e-9)
+
+
+mu_structures = st.sampled_from([[[2, 2], [1, 2], [2, 2], [3, 0]], [[2, 0], [1, 1], [2, 2]], [[3, 0], [2, 0]],
+                                 [[1, 1], [2, 0], [1, 2]]])
+
+
+@settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.integers(0, 2**32 - 1), mu_structures, st.floats(0.5, 3.0))
+def test_mu_bounds_are_invariant_under_commuting_scalings(seed, blocks, spread):
+    from lmirobust.mu.blocks import as_structure
+
+    structure = as_structure(blocks)
+    rng = np.random.default_rng(seed)
+    shape = (structure.m_rows, structure.m_cols)
+    M0 = rng.standard_normal(shape) + 1j * rng.standard_normal(shape)
+    DL, DR = commuting_pair(rng, structure, spread)
+    M = DL @ M0 @ np.linalg.inv(DR)
+    a, b = lr.mu_upper_bound(M0, blocks), lr.mu_upper_bound(M, blocks)
+    assert a.crosscheck.agree and b.crosscheck.agree
+    assert b.value == pytest.approx(a.value, rel=1e-5)
+    assert lr.mu_lower_bound(M, blocks).value <= b.value * (1 + 1e-9)

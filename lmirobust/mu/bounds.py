@@ -153,10 +153,15 @@ def _route(M, structure: BlockStructure, method: str, start) -> MuResult:
         D_left, D_right = structure.normalized(D_left, D_right)
         return MuResult(value=float(value), D=D_left, D_right=D_right, scaled_norm=float(value), bound="upper",
                         method="fast", blocks=structure.as_array(), certificate={"params": params, **info})
-    # Precondition: Osborne's scaling and unit norm, so that the SDP sees entries of similar size
-    # (M = [[0, 100], [0.01, 0]] fails in clarabel unscaled). The LMI optimum is unchanged: the
-    # commutant is a group, so D·D0 ranges over it as D does.
-    D0_left, D0_right = structure.scalings(structure.factors(osborne_start(M, structure)))
+    # Precondition with a commuting scaling D0 and unit norm, so that the SDP sees entries of similar size
+    # (M = [[0, 100], [0.01, 0]] fails in clarabel unscaled). The LMI optimum is unchanged: the commutant is
+    # a group, so D·D0 ranges over it as D does. With repeated-scalar blocks D0 must be a full commuting
+    # scaling, not a diagonal (Osborne) one: M = D M₀ D⁻¹ with an ill-conditioned D in the commutant made the
+    # SDP stop at 27× the infimum (measured); D0 is then the fast route's multi-pass scaling.
+    if structure.all_full:
+        D0_left, D0_right = structure.scalings(structure.factors(osborne_start(M, structure)))
+    else:
+        _, D0_left, D0_right, _, _ = fast_upper_bound(M, structure, start)
     M0 = D0_left @ np.linalg.solve(D0_right.T, M.T).T
     scale = float(np.linalg.norm(M0, 2))
     value, X, info = _compiled(structure).solve(M0 / scale, 1.0)

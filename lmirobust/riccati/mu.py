@@ -105,15 +105,72 @@ def _scaled_sigma_diagonal(M, structure: BlockStructure, params, scalings: bool)
 
 
 def fast_upper_bound(M: np.ndarray, structure: BlockStructure, start: np.ndarray | None = None,
-                     *, max_iter: int = 200) -> tuple[float, np.ndarray, np.ndarray, np.ndarray, dict]:
-    """Minimise σ̄(D_L M D_R⁻¹) by BFGS from ``start`` (or the Osborne scaling).
+                     *, max_iter: int = 200, max_passes: int = 8) -> tuple[float, np.ndarray, np.ndarray, np.ndarray, dict]:
+    """Minimise σ̄(D_L M D_R⁻¹) by BFGS from ``start`` (or the Osborne scaling), restarted on the scaled matrix.
+
+    BFGS in the Cholesky parameters of a repeated-scalar block's full scaling stalls far
+    from the optimum when ``M = D M₀ D⁻¹`` with an ill-conditioned commuting ``D`` (27× the
+    infimum, measured): the parameterisation is badly scaled there.  Because the commutant is
+    a group, ``μ`` and the infimum are the same for ``M₁ = D_L M D_R⁻¹`` as for ``M``; so after
+    each BFGS pass the matrix is replaced by ``M₁`` and BFGS restarts from the Osborne scaling
+    of ``M₁`` — the remaining optimal scaling is then near the identity, where the
+    parameterisation is well conditioned.  The passes stop when one improves the bound by
+    less than 1e-9 (relative) or after ``max_passes``; the scalings returned are the products.
 
     Returns
     -------
     value, D_left, D_right, params, info
         ``value`` = σ̄(D_L M D_R⁻¹) recomputed at the returned scaling (a valid bound
-        whatever the optimiser did); ``info`` has ``iterations`` and ``converged``.
+        whatever the optimiser did); ``params`` parameterise the product scaling (a warm
+        start for a nearby matrix: products of the upper-triangular ``Lᴴ`` stay upper
+        triangular); ``info`` has ``iterations``, ``passes`` and ``converged``.
     """
+    value, D_left, D_right, params, info = _bfgs_pass(M, structure, start, max_iter)
+    iterations, passes = info["iterations"], 1
+    if structure.all_full:   # convex in log d, diagonal scalings: one pass reaches the infimum
+        max_passes = 1
+    while passes < max_passes and value > 0:
+        M1 = D_left @ np.linalg.solve(D_right.T, M.T).T
+        v1, dl, dr, p1, info1 = _bfgs_pass(M1, structure, None, max_iter)
+        passes += 1
+        iterations += info1["iterations"]
+        if not v1 < value * (1 - 1e-9):
+            break
+        value, D_left, D_right, params, info = v1, dl @ D_left, dr @ D_right, p1, info1
+    value = float(np.linalg.norm(D_left @ np.linalg.solve(D_right.T, M.T).T, 2))
+    if passes > 1:
+        params = params_from_scaling(structure, D_right)
+    return value, D_left, D_right, params, {"iterations": iterations, "passes": passes,
+                                            "converged": info["converged"]}
+
+
+def params_from_scaling(structure: BlockStructure, D_right: np.ndarray) -> np.ndarray:
+    """The parameters of :meth:`BlockStructure.factors` whose ``D_R`` is ``D_right`` (block upper triangular).
+
+    Each block of ``D_right`` is ``Lᴴ`` with ``L`` lower triangular; a common phase of a
+    diagonal entry is removed (it cancels in ``D_L M D_R⁻¹``).
+    """
+    params, k = np.zeros(structure.n_params), 0
+    for b, cs in zip(structure.blocks, structure.col_slices):
+        L = D_right[cs, cs].conj().T
+        if not b.scalar:
+            params[k] = np.log(abs(L[0, 0]))
+            k += 1
+            continue
+        phase = np.diag(L) / np.abs(np.diag(L))
+        L = L / phase[None, :]                      # L·diag(phase)⁻¹: D = Lᴴ gains a unitary left factor
+        r = b.rows
+        params[k:k + r] = np.log(np.abs(np.diag(L)))
+        low = np.tril_indices(r, -1)
+        n_low = len(low[0])
+        params[k + r:k + r + n_low] = L[low].real
+        params[k + r + n_low:k + r + 2 * n_low] = L[low].imag
+        k += b.n_params
+    return params
+
+
+def _bfgs_pass(M, structure: BlockStructure, start, max_iter: int):
+    """One BFGS minimisation of log σ̄² from ``start`` (or the Osborne scaling of ``M``)."""
     x0 = osborne_start(M, structure) if start is None else np.asarray(start, dtype=float)
     if structure.n_params == 1 or not np.any(M):
         sigma, _, (D_left, D_right) = scaled_sigma(M, structure, x0)
