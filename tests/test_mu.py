@@ -195,7 +195,7 @@ def test_bad_sweep_inputs(rng):
         lr.mu_sweep(G, [[1, 1], [1, 1]], [0.0, 2 * np.pi / G.dt])
     unstable = control.ss(np.array([[1.2]]), np.ones((1, 2)), np.ones((2, 1)), np.zeros((2, 2)), 0.1)
     with pytest.raises(lr.AssumptionError, match="stable"):
-        lr.mu_sweep(unstable, [[1, 1], [1, 1]])
+        lr.robust_stability(unstable, [[1, 1], [1, 1]])
     with pytest.raises(lr.TimebaseError):
         lr.mu_sweep(control.ss(-1.0 * np.eye(2), np.eye(2), np.eye(2), 0), [[1, 1], [1, 1]])
     with pytest.raises(lr.DimensionError):
@@ -222,3 +222,27 @@ def test_disagreeing_routes_warn_and_return_the_smaller(monkeypatch, rng):
         warnings.simplefilter("error")
         monkeypatch.undo()
         assert lr.mu_upper_bound(M, [[1, 1], [2, 2]]).crosscheck.agree
+
+
+def test_sweep_of_a_system_with_poles_on_the_circle_and_of_frequency_data(rng):
+    # issue 12 item 11: μ of the response is defined away from the poles; the sweep warns, robust_stability refuses
+    G = random_stable(rng, 3, 2, 2)
+    integrator = control.ss([[1.0]], [[1.0, 0.5]], [[1.0], [0.2]], np.zeros((2, 2)), G.dt)
+    marginal = control.ss(control.parallel(G, integrator))
+    blocks = [[1, 1], [1, 1]]
+    with pytest.warns(lr.LmiRobustWarning, match="stable M"):
+        sweep = lr.mu_sweep(marginal, blocks, lower=False, check=False)
+    assert 0.0 not in sweep.omega and np.all(np.isfinite(sweep.upper))
+    with pytest.raises(lr.AssumptionError, match="stable"):
+        lr.robust_stability(marginal, blocks)
+    with pytest.raises(lr.AssumptionError, match="pole on the unit circle"), pytest.warns(lr.LmiRobustWarning):
+        lr.mu_sweep(marginal, blocks, [0.0, 1.0])
+    # the same bounds from frequency-response data, as an array with its ω and as a control FRD
+    omega = sweep.omega[:40]
+    M = np.array([control.evalfr(marginal, np.exp(1j * w * G.dt)) for w in omega])
+    from_array = lr.mu_sweep((M, omega), blocks, lower=False, check=False)
+    from_frd = lr.mu_sweep(control.frd(np.moveaxis(M, 0, -1), omega), blocks, lower=False, check=False)
+    assert np.allclose(from_array.upper, sweep.upper[:40], rtol=1e-8)
+    assert np.allclose(from_frd.upper, sweep.upper[:40], rtol=1e-8)
+    with pytest.raises(lr.AssumptionError, match="frequency-response data"):
+        lr.robust_stability((M, omega), blocks)

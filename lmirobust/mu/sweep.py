@@ -12,11 +12,14 @@ chunk) and each chunk is submitted with ``executor.submit``; any
 
 from __future__ import annotations
 
+import warnings
+
+import control
 import numpy as np
 
 from .._frequency import frequency_response, not_stable
 from .._validation import choice, discrete_system, sample_time
-from ..exceptions import AssumptionError, DimensionError, InvalidOptionError
+from ..exceptions import AssumptionError, DimensionError, InvalidOptionError, LmiRobustWarning
 from ..results import MuSweep, RobustAnalysis
 from .blocks import as_structure
 from .bounds import lower_from_scaling, mu_upper_bound
@@ -25,13 +28,18 @@ __all__ = ["mu_sweep", "frequency_grid", "robust_stability", "robust_performance
 
 
 def frequency_grid(sys, n: int = 200) -> np.ndarray:
-    """A log grid from 10⁻⁴·π/T to π/T (rad/s), with the pole angles of ``sys`` added."""
+    """A log grid from 10⁻⁴·π/T to π/T (rad/s), with the pole angles of ``sys`` added (those on the circle removed)."""
     sys = discrete_system(sys, "sys")
     dt = sample_time(sys)
     nyquist = np.pi / dt
-    poles = np.abs(np.angle(np.linalg.eigvals(sys.A))) / dt if sys.nstates else np.zeros(0)
+    lam = np.linalg.eigvals(sys.A) if sys.nstates else np.zeros(0)
+    poles = np.abs(np.angle(lam)) / dt
     grid = np.concatenate([[0.0], np.logspace(-4, 0, n) * nyquist, poles[poles > 0]])
-    return np.unique(np.clip(grid, 0.0, nyquist))
+    grid = np.unique(np.clip(grid, 0.0, nyquist))
+    on_circle = np.abs(np.angle(lam[np.abs(np.abs(lam) - 1) < 1e-9])) / dt
+    if on_circle.size:   # the response is infinite there
+        grid = grid[np.min(np.abs(grid[:, None] - on_circle[None, :]), axis=1) * dt >= 1e-9]
+    return grid
 
 
 def mu_sweep(sys, blocks, omega=None, *, method: str = "fast", lower: bool = True, check: bool = True,
@@ -40,12 +48,19 @@ def mu_sweep(sys, blocks, omega=None, *, method: str = "fast", lower: bool = Tru
 
     Parameters
     ----------
-    sys : discrete system, (Σc outputs) × (Σr inputs)
-        Must be stable (μ of an unstable M says nothing about robust stability).
+    sys : discrete system, FrequencyResponseData or (responses, omega)
+        (Σc outputs) × (Σr inputs).  A system is evaluated on the grid; it may have poles
+        on or outside the unit circle (μ of its frequency response is defined wherever the
+        response is finite), with a warning: the robust-stability reading of μ needs a
+        stable M (:func:`robust_stability` refuses such an M).  Frequency-response data, as
+        MATLAB's ``mussv`` takes them, are a ``control.FrequencyResponseData`` or a pair of an
+        array of ``M(e^{jω_kT})`` (shape ``(N, rows, cols)``) and the ``N`` frequencies; the
+        frequencies are only carried along (``omega`` must then be ``None``).
     blocks : array_like
         Block structure, ``mussv`` convention (see :func:`mu_upper_bound`).
     omega : array_like, optional
-        Frequencies in rad/s within [0, π/T]; default :func:`frequency_grid`.
+        Frequencies in rad/s within [0, π/T]; default :func:`frequency_grid` (without the
+        angles of poles on the unit circle, where the response is infinite).
     method : {"fast", "lmi"}
         Route of the upper bound at every frequency.
     lower : bool
@@ -64,31 +79,22 @@ def mu_sweep(sys, blocks, omega=None, *, method: str = "fast", lower: bool = Tru
     Raises
     ------
     TimebaseError, DimensionError, AssumptionError, InvalidOptionError
-        Continuous-time or wrongly shaped ``sys``, an unstable ``sys``, frequencies
-        outside [0, π/T].
+        Continuous-time or wrongly shaped ``sys``, a frequency at a pole on the unit circle,
+        frequencies outside [0, π/T].
     """
-    sys = discrete_system(sys, "sys")
+    responses, omega = _responses(sys, omega)
     structure = as_structure(blocks)
-    if (sys.noutputs, sys.ninputs) != (structure.m_rows, structure.m_cols):
-        raise DimensionError(f"sys is {sys.noutputs}x{sys.ninputs} but the block structure "
+    if responses.shape[1:] != (structure.m_rows, structure.m_cols):
+        raise DimensionError(f"sys is {responses.shape[1]}x{responses.shape[2]} but the block structure "
                              f"{structure.as_array().tolist()} needs {structure.m_rows}x{structure.m_cols} "
                              "(outputs = sum of block columns, inputs = sum of block rows)")
     choice(method, "method", ("fast", "lmi"))
-    if sys.nstates and not_stable(sys.A):
-        radius = float(np.max(np.abs(np.linalg.eigvals(sys.A))))
-        raise AssumptionError(f"sys has a pole at |z| = {radius:.6g} >= 1: μ analysis needs a stable M "
-                              "(close the nominal loop with a stabilising controller first)")
-    omega = _checked_grid(sys, omega)
-    dt = sample_time(sys)
-    thetas = omega * dt
     blocks_array = structure.as_array()
-    A, B, C, D = (np.asarray(m, dtype=float) for m in (sys.A, sys.B, sys.C, sys.D))
     if executor is None:
-        rows = _sweep_chunk(A, B, C, D, thetas, blocks_array, method, lower, progress)
+        rows = _sweep_chunk(responses, blocks_array, method, lower, progress)
     else:
-        chunks = [c for c in np.array_split(thetas, max(1, getattr(executor, "_max_workers", 2))) if len(c)]
-        futures = [executor.submit(_sweep_chunk, A, B, C, D, c, blocks_array, method, lower, False)
-                   for c in chunks]
+        chunks = [c for c in np.array_split(responses, max(1, getattr(executor, "_max_workers", 2))) if len(c)]
+        futures = [executor.submit(_sweep_chunk, c, blocks_array, method, lower, False) for c in chunks]
         rows = [row for f in futures for row in f.result()]
     upper = np.array([r[0] for r in rows])
     low = np.array([r[1] for r in rows])
@@ -96,23 +102,62 @@ def mu_sweep(sys, blocks, omega=None, *, method: str = "fast", lower: bool = Tru
     peak_check = None
     if check:
         other = "lmi" if method == "fast" else "fast"
-        peak_check = mu_upper_bound(frequency_response(A, B, C, D, thetas[k]), structure, method=other, check=True)
+        peak_check = mu_upper_bound(responses[k], structure, method=other, check=True)
     return MuSweep(omega=omega, upper=upper, lower=low, D=[r[2] for r in rows], D_right=[r[3] for r in rows],
                    blocks=blocks_array, method=method, peak_upper=float(upper[k]), peak_frequency=float(omega[k]),
                    peak_lower=float(np.nanmax(low)) if lower else float("nan"), peak_check=peak_check)
 
 
-def _sweep_chunk(A, B, C, D, thetas, blocks_array, method, lower, progress):
-    """Bounds at each θ of one contiguous chunk, warm-starting the fast route along it."""
+def _responses(sys, omega):
+    """``(M(e^{jω_kT}) stacked, ω)`` from a system and a grid, or from frequency-response data."""
+    if isinstance(sys, control.FrequencyResponseData) or (isinstance(sys, tuple) and len(sys) == 2):
+        if omega is not None:
+            raise InvalidOptionError("frequency-response data carry their own frequencies: leave omega=None")
+        if isinstance(sys, control.FrequencyResponseData):
+            data, freqs = np.moveaxis(np.asarray(sys.frdata), -1, 0), np.asarray(sys.omega, dtype=float)
+        else:
+            data, freqs = np.asarray(sys[0], dtype=complex), np.atleast_1d(np.asarray(sys[1], dtype=float))
+        if data.ndim != 3 or data.shape[0] != freqs.size or freqs.ndim != 1 or freqs.size == 0:
+            raise DimensionError(f"frequency-response data must be an (N, rows, cols) array with N frequencies; "
+                                 f"got shapes {data.shape} and {freqs.shape}")
+        if not (np.all(np.isfinite(data)) and np.all(np.isfinite(freqs))):
+            raise AssumptionError("the frequency-response data have NaN or Inf entries")
+        return data, freqs
+    sys = discrete_system(sys, "sys")
+    marginal = sys.nstates and not_stable(sys.A)
+    if marginal:
+        radius = float(np.max(np.abs(np.linalg.eigvals(sys.A))))
+        warnings.warn(f"sys has a pole at |z| = {radius:.6g} >= 1: μ is computed on the frequency response, but "
+                      "it bounds robust stability only for a stable M (robust_stability refuses this M)",
+                      LmiRobustWarning, stacklevel=3)
+    omega = _checked_grid(sys, omega)
+    A, B, C, D = (np.asarray(m, dtype=float) for m in (sys.A, sys.B, sys.C, sys.D))
+    thetas = omega * sample_time(sys)
+    if marginal:
+        _refuse_poles_on_grid(A, thetas, omega)
+    return np.array([frequency_response(A, B, C, D, t) for t in thetas]), omega
+
+
+def _refuse_poles_on_grid(A, thetas, omega):
+    """``AssumptionError`` for a frequency within 1e-9 rad of a pole on the unit circle (M is infinite there)."""
+    lam = np.linalg.eigvals(A)
+    on_circle = np.abs(np.angle(lam[np.abs(np.abs(lam) - 1) < 1e-9]))
+    for t, w in zip(thetas, omega):
+        if on_circle.size and np.min(np.abs(on_circle - t)) < 1e-9:
+            raise AssumptionError(f"ω = {w:.6g} rad/s is at a pole on the unit circle, where the frequency response "
+                                  "is infinite: leave it out of omega")
+
+
+def _sweep_chunk(responses, blocks_array, method, lower, progress):
+    """Bounds at each frequency of one contiguous chunk, warm-starting the fast route along it."""
     structure = as_structure(blocks_array)
     rows, start = [], None
-    iterator = thetas
+    iterator = responses
     if progress:
         from tqdm.auto import tqdm
 
-        iterator = tqdm(thetas, desc="μ sweep", unit="freq")
-    for theta in iterator:
-        M = frequency_response(A, B, C, D, theta)
+        iterator = tqdm(responses, desc="μ sweep", unit="freq")
+    for M in iterator:
         up = mu_upper_bound(M, structure, method=method, check=False, start=start)
         if up.method == "fast":
             start = up.certificate["params"]
@@ -149,7 +194,7 @@ def robust_stability(M, blocks, omega=None, **kwargs) -> RobustAnalysis:
     whose ``stability_margin`` = 1/peak upper bound (guaranteed; 1/peak lower bound is
     the largest size that is certainly not tolerated).
     """
-    sweep = mu_sweep(M, blocks, omega, **kwargs)
+    sweep = mu_sweep(_stable_system(M, "M"), blocks, omega, **kwargs)
     return RobustAnalysis(robust_stability=sweep, robust_performance=None, nominal_performance=None,
                           stability_margin=_inverse(sweep.peak_upper), performance_level=None)
 
@@ -175,7 +220,7 @@ def robust_performance(N, blocks, nperf_in: int, nperf_out: int, omega=None, **k
         the augmented problem: the performance ‖F_u(N, Δ)‖∞ < β holds for every ‖Δ‖∞ ≤ 1/β when
         β > that peak (main loop theorem).
     """
-    N = discrete_system(N, "N")
+    N = _stable_system(N, "N")
     structure = as_structure(blocks)
     if N.ninputs != structure.m_cols + nperf_in or N.noutputs != structure.m_rows + nperf_out:
         raise DimensionError(f"N is {N.noutputs}x{N.ninputs}, but the uncertainty needs {structure.m_rows}x"
@@ -190,6 +235,19 @@ def robust_performance(N, blocks, nperf_in: int, nperf_out: int, omega=None, **k
     nominal = np.array([np.linalg.norm(frequency_response(A, B, C, D, w * dt), 2) for w in rs.omega])
     return RobustAnalysis(robust_stability=rs, robust_performance=rp, nominal_performance=nominal,
                           stability_margin=_inverse(rs.peak_upper), performance_level=rp.peak_upper)
+
+
+def _stable_system(sys, name):
+    """A stable discrete system, or ``AssumptionError``: μ reads as robust stability only for a stable map."""
+    if isinstance(sys, control.FrequencyResponseData) or (isinstance(sys, tuple) and len(sys) == 2):
+        raise AssumptionError(f"{name} is frequency-response data: robust stability needs the system itself, "
+                              "whose stability can be checked; use mu_sweep on the data for the bounds alone")
+    sys = discrete_system(sys, name)
+    if sys.nstates and not_stable(sys.A):
+        radius = float(np.max(np.abs(np.linalg.eigvals(sys.A))))
+        raise AssumptionError(f"{name} has a pole at |z| = {radius:.6g} >= 1: μ analysis needs a stable M "
+                              "(close the nominal loop with a stabilising controller first)")
+    return sys
 
 
 def _inverse(value: float) -> float:
