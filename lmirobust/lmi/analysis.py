@@ -45,9 +45,10 @@ from __future__ import annotations
 import cvxpy as cp
 import numpy as np
 import scipy.linalg as sla
+import scipy.optimize
 
 from .. import _validation as V
-from .._frequency import balanced_matrices, max_sigma_over, not_stable, peak_candidates
+from .._frequency import balanced_matrices, max_sigma_over, not_stable, peak_candidates, sigma_max
 from .._balance import balanced_realization
 from ..exceptions import SolverError
 from ..results import NormResult
@@ -150,9 +151,43 @@ def hinf_norm_lmi(sys, *, solver: str | None = None, margin: float = 0.0) -> Nor
         level, P, info = _minimise_brl(A, B, C, D, solver, margin)
     # Multiplying the LMI for G/s by s shows that s·P certifies ‖G_r‖ < s·level.
     value = (level + tail) * scale
+    lower, theta = frequency_lower_bound(*balanced_matrices(ss.A, ss.B, ss.C, ss.D)[:4])
+    if lower < value * (1 - HINF_BRACKET):
+        rho = float(np.max(np.abs(np.linalg.eigvals(A))))
+        raise SolverError(f"the bounded-real LMI certifies γ = {value:.10g}, but σ̄ reaches only {lower:.10g} "
+                          f"(θ = {theta:.6g}): not within {HINF_BRACKET:.0e}; the SDP did not reach its optimum "
+                          f"(spectral radius {rho:.10g}); use hinf_norm(method='pencil')")
     certificate = {"P": P * scale, "realization": (A, B, C * scale, D * scale),
-                   "truncation_bound": tail * scale, "gamma": value}
+                   "truncation_bound": tail * scale, "gamma": value, "lower": lower, "theta": theta}
     return NormResult(value, None, "lmi", certificate, "hinf", ss, info)
+
+
+#: The LMI's certified γ is returned only when σ̄ reaches it to within this (relative).
+HINF_BRACKET = 2e-6
+
+
+def frequency_lower_bound(A, B, C, D, points: int = 512) -> tuple[float, float]:
+    """``(max σ̄(G(e^{jθ})), θ)`` over a grid, the pole angles, 0 and π, refined locally: a lower bound of ``‖G‖∞``.
+
+    The largest few candidates are refined by bounded Brent searches (``scipy.optimize``)
+    within one grid spacing, or within ``20·(1 − |λ|)`` of a lightly damped pole's angle.
+    Independent of the LMI: it is the bound's other side.
+    """
+    lam = np.linalg.eigvals(A) if A.size else np.zeros(0)
+    grid = np.linspace(0.0, np.pi, points)
+    widths = [np.pi / points] * points
+    for z in lam:
+        grid = np.append(grid, abs(np.angle(z)))
+        widths.append(min(np.pi / points, max(20.0 * (1.0 - abs(z)), 1e-12)))
+    values = np.array([sigma_max(A, B, C, D, t) for t in grid])
+    best, best_theta = float(np.max(values)), float(grid[int(np.argmax(values))])
+    for k in np.argsort(values)[::-1][:6]:
+        lo, hi = max(grid[k] - widths[k], 0.0), min(grid[k] + widths[k], np.pi)
+        found = scipy.optimize.minimize_scalar(lambda t: -sigma_max(A, B, C, D, t), bounds=(lo, hi),
+                                               method="bounded", options={"xatol": 1e-15 + 1e-12 * widths[k]})
+        if -found.fun > best:
+            best, best_theta = float(-found.fun), float(found.x)
+    return best, best_theta
 
 
 def _minimise_brl(A, B, C, D, solver, margin):
@@ -184,12 +219,15 @@ def h2_norm_lmi(sys, *, solver: str | None = None, margin: float = 0.0) -> NormR
     NormResult
         ``value = sqrt(trace(C P_c Cᵀ + DDᵀ))`` plus the bound ``sqrt(min(m, p))·2Σσ_tail``
         of the removed states; ``inf`` if not stable.
-        ``certificate = {"P", "realization", "truncation_bound"}`` with ``P = P_c``.
+        ``certificate = {"P", "realization", "truncation_bound", "lower", "upper"}`` with
+        ``P = P_c``: ``lower ≤ ‖G‖₂ ≤ upper = value`` (``lower`` a partial sum of the impulse response).
 
     Raises
     ------
     SolverError
-        The solver failed, or its ``P`` needs a correction ``ε·X`` of more than 1e-6 of the value.
+        The solver failed, or the certified value is not within :data:`H2_BRACKET` of the lower bound
+        ``sqrt(Σ_{k<N} ‖CA^kB‖² + ‖D‖²)`` (``N ≤ 2^``:data:`IMPULSE_DOUBLINGS`): near the circle the
+        LMI is conditioned like ``1/(1 − ρ²)`` and the solver's accuracy is not enough.
     """
     ss = V.discrete_system(sys)
     prepared = _prepare(ss)
@@ -210,13 +248,80 @@ def h2_norm_lmi(sys, *, solver: str | None = None, margin: float = 0.0) -> NormR
     info = solve(cp.Problem(cp.Minimize(cp.trace(W)), [posdef(gramian, margin), posdef(output, margin)]),
                  solver=solver, margin=margin, what="discrete H2 LMI")
     Pc = _gramian_bound(A, B, sym_np(P.value))
-    squared = float(np.trace(C @ Pc @ C.T) + np.sum(D * D))
-    if squared > (1 + 2e-6) * max(float(np.trace(W.value)), 0.0) + 1e-300:
-        raise SolverError("the H2 LMI solution does not bound the Gramian (P − APAᵀ − BBᵀ far from ⪰ 0): the "
-                          "solver did not converge; use h2_norm(method='gramian')")
-    value = (float(np.sqrt(squared)) + tail_h2) * scale
-    certificate = {"P": Pc, "realization": (A, B, C * scale, D * scale), "truncation_bound": tail_h2 * scale}
+    upper = float(np.sqrt(np.trace(C @ Pc @ C.T) + np.sum(D * D)))
+    lower = _impulse_lower_bound(A, B, C, D, upper)
+    for _ in range(H2_REFINEMENTS):
+        if lower >= upper * (1 - H2_BRACKET):
+            break
+        Pc = _refined_gramian_bound(A, B, C, Pc, solver)
+        upper = min(upper, float(np.sqrt(np.trace(C @ Pc @ C.T) + np.sum(D * D))))
+        lower = _impulse_lower_bound(A, B, C, D, upper)
+    if lower < upper * (1 - H2_BRACKET):
+        rho = float(np.max(np.abs(np.linalg.eigvals(A))))
+        raise SolverError(f"the H2 LMI's certified bound {upper * scale:.10g} is not within {H2_BRACKET:.0e} of the "
+                          f"impulse-response lower bound {lower * scale:.10g} after {H2_REFINEMENTS} refinements: "
+                          f"with poles at |z| = {rho:.10g} the Gramian-bound LMI is conditioned like "
+                          f"1/(1 − ρ²) = {1 / (1 - rho**2):.3g}; use h2_norm(method='gramian')")
+    value = (upper + tail_h2) * scale
+    certificate = {"P": Pc, "realization": (A, B, C * scale, D * scale), "truncation_bound": tail_h2 * scale,
+                   "lower": max(lower - tail_h2, 0.0) * scale, "upper": value}
     return NormResult(value, None, "lmi", certificate, "h2", ss, info)
+
+
+#: The H2 LMI value is returned only when it is within this (relative) of a proven lower bound.
+H2_BRACKET = 1e-6
+
+#: Refinement SDPs for the correction of the Gramian bound (:func:`_refined_gramian_bound`).
+H2_REFINEMENTS = 4
+
+
+def _refined_gramian_bound(A, B, C, Pc, solver) -> np.ndarray:
+    """A better certified Gramian bound from ``Pc`` (with ``R = Pc − A Pc Aᵀ − BBᵀ ⪰ 0``) by one correction SDP.
+
+    Iterative refinement: with ``P = Pc + s·Δ`` and ``s = ‖R‖``, the H2 LMI becomes
+    ``min trace(CΔCᵀ)`` subject to ``Δ − AΔAᵀ + R/s ⪰ 0`` — data of unit size again, whose
+    optimum ``Δ = (W_c − Pc)/s`` is small.  The solver's relative accuracy ``tol·κ``
+    (``κ ~ 1/(1 − ρ²)``) now applies to the *correction*, so each step divides the error of
+    the bound by about ``1/(tol·κ)``: near the circle one SDP of the Gramian-bound LMI
+    leaves 1e-4 (margin 1e-4, measured), the refinement brings it to the 1e-6 bracket.
+    The result is shifted to bound the Gramian exactly (:func:`_gramian_bound`).
+    """
+    R = sym_np(Pc - A @ Pc @ A.T - B @ B.T)
+    s = float(np.linalg.norm(R, 2))
+    if s == 0.0:
+        return Pc
+    n = A.shape[0]
+    Delta = cp.Variable((n, n), symmetric=True)
+    constraint = Delta - A @ Delta @ A.T + R / s
+    solve(cp.Problem(cp.Minimize(cp.trace(C @ Delta @ C.T)), [(constraint + constraint.T) / 2 >> 0]),
+          solver=solver, margin=0.0, what="H2 LMI refinement")
+    return _gramian_bound(A, B, Pc + s * sym_np(Delta.value))
+
+
+#: The impulse response is summed over at most 2**IMPULSE_DOUBLINGS steps for the H2 lower bound.
+IMPULSE_DOUBLINGS = 40
+
+
+def _impulse_lower_bound(A, B, C, D, upper: float) -> float:
+    """``sqrt(Σ_{k<N} ‖C A^k B‖_F² + ‖D‖_F²)``, ``N = 2^j``: a lower bound of ``‖G‖₂`` (a partial sum of its definition).
+
+    The partial sums double: with ``Q_N = Σ_{k<N} A^kᵀCᵀCA^k``, ``Q_{2N} = Q_N + A^Nᵀ Q_N A^N`` and
+    ``A^{2N} = A^N·A^N`` (every term a sum of positive semidefinite matrices: nothing cancels).  It
+    stops when within :data:`H2_BRACKET` of ``upper`` or after 2**:data:`IMPULSE_DOUBLINGS` steps; the
+    result is reduced by 1e-12 relative for the rounding of the sums.  (The same doubling solves the
+    Stein equation in the limit — squared Smith — but here only a finite, certified sum is used.)
+    """
+    Q, P = C.T @ C, A.copy()
+    target = (upper * (1 - H2_BRACKET)) ** 2
+    total = float(np.sum(D * D))
+    for _ in range(IMPULSE_DOUBLINGS):
+        total = float(np.trace(B.T @ Q @ B)) + float(np.sum(D * D))
+        if total >= target or not np.any(P):
+            break
+        Q = Q + P.T @ Q @ P
+        Q = (Q + Q.T) / 2
+        P = P @ P
+    return float(np.sqrt(max(total, 0.0))) * (1 - 1e-12)
 
 
 def _input_normal(A, B, C):
