@@ -193,6 +193,10 @@ def _hinf_riccati(gp, gamma, rtol, max_iter, progress, scale):
                            history=it.history)
 
 
+#: The LMI route's controller is rebuilt within this (relative) of the SDP optimum, or the result says why not.
+LMI_BACKOFF_PROMISE = 1e-4
+
+
 def _hinf_lmi(gp, gamma, solver):
     design = _without_d22(gp)
     tried = []
@@ -203,7 +207,15 @@ def _hinf_lmi(gp, gamma, solver):
             achieved = hinf_norm_pencil(closed).value if spectral_radius(closed.A) < 1 else np.inf
             tried.append((sol.gamma, achieved))
             if achieved <= sol.gamma * (1 + 1e-8):
-                return SynthesisResult(K, closed, sol.gamma, "lmi", sol.certificates, sol.solver,
+                certificates = dict(sol.certificates)
+                if gamma is None:
+                    certificates["backoff"] = sol.gamma / sol.gamma_lmi - 1.0 if sol.gamma_lmi > 0 else 0.0
+                    if certificates["backoff"] > LMI_BACKOFF_PROMISE:
+                        certificates["backoff_reason"] = (
+                            f"no controller rebuilt within {LMI_BACKOFF_PROMISE:.0e} of the SDP optimum verified on "
+                            f"its closed loop (levels and closed-loop norms tried: {tried[:-1]}); this one is "
+                            f"{certificates['backoff']:.1e} above it")
+                return SynthesisResult(K, closed, sol.gamma, "lmi", certificates, sol.solver,
                                        gamma_opt=sol.gamma_lmi if gamma is None else None)
     except InfeasibleError as exc:
         if gamma is None:
@@ -274,8 +286,10 @@ def hinf_syn(P, nmeas: int, ncon: int, method: str = "lmi", gamma: float | None 
     SynthesisResult
         ``controller`` (``u = K y``), ``closed_loop`` (``w → z``), ``gamma`` (the
         verified bound), ``gamma_opt`` (the route's optimum estimate),
-        ``certificates`` (``X``, ``Z``, ``Y`` or ``R``, ``S``, ``X_cl``),
-        ``history`` (γ-iteration), ``verification``.
+        ``certificates`` (``X``, ``Z``, ``Y`` or ``R``, ``S``, ``X_cl``; for the optimal LMI
+        design also ``backoff`` = ``gamma/gamma_opt − 1``, at most 1e-4 unless
+        ``backoff_reason`` says why no controller that close verified),
+        ``history`` (γ-iteration), ``verification``.  ``rtol`` must lie in (0, 1).
 
     Raises
     ------

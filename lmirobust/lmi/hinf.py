@@ -258,7 +258,7 @@ def _closed_loop_certificate(R, S):
 
 
 def hinf_output_feedback(gp, gamma: float | None = None, *, solver: str | None = None, margin: float = 1e-9,
-                         backoffs=(1e-5, 1e-4, 1e-3)):
+                         backoffs=(1e-5, 3e-5, 6e-5, 1e-3)):
     """Candidate full-order H∞ controllers from the projection LMIs (module docstring), best first.
 
     Parameters
@@ -273,7 +273,9 @@ def hinf_output_feedback(gp, gamma: float | None = None, *, solver: str | None =
     margin : float
         Strictness margin of the minimisation's LMIs.
     backoffs : sequence of float
-        Relative back-offs ``δ`` above the optimum for the reconstruction.
+        Relative back-offs ``δ`` above the optimum for the reconstruction: three within 1e-4
+        (the accuracy the synthesis promises), then 1e-3 as a last resort, which the caller
+        reports in the result.
 
     Yields
     ------
