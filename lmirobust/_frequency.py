@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 
 __all__ = ["MARGINAL_TOL", "not_stable", "system_balance", "balanced_matrices", "frequency_response", "sigma_max",
-           "peak_candidates", "max_sigma_over"]
+           "peak_candidates", "max_sigma_over", "sigma_max_batch"]
 
 
 #: A pole with ``|λ| ≥ 1 − MARGINAL_TOL`` counts as on the unit circle (rounding puts the poles of a
@@ -27,8 +27,9 @@ def system_balance(A, B, C, max_sweeps: int = 60) -> np.ndarray:
     """Diagonal state scaling ``t`` (powers of 2) that balances the whole realization.
 
     The rows and columns of the system matrix ``[[A, B], [C, 0]]`` that belong to the
-    states are balanced (2-norms, diagonal of ``A`` excluded) by a Gauss–Seidel sweep
-    of the Osborne/Parlett–Reinsch iteration, as SLICOT ``TB01ID`` does; inputs and
+    states are balanced (2-norms, diagonal of ``A`` excluded) by sweeps
+    of the Osborne/Parlett–Reinsch iteration (in its vectorised Jacobi form: all states at
+    once, damped), as SLICOT ``TB01ID`` does in Gauss–Seidel form; inputs and
     outputs are not scaled, so the transfer function — and every norm of it — is
     unchanged.  Balancing ``A`` alone (``scipy.linalg.matrix_balance``) leaves
     ``B = [[1e6], [0]], C = [[0, 1e-6]]`` as it is, and the symplectic pencil of such a
@@ -37,24 +38,22 @@ def system_balance(A, B, C, max_sweeps: int = 60) -> np.ndarray:
     matrices only and would scale the inputs and outputs too.
     """
     A, B, C = (np.abs(np.asarray(M, dtype=float)) for M in (A, B, C))
-    n = A.shape[0]
-    off = A.copy()
-    np.fill_diagonal(off, 0.0)
-    e = np.zeros(n)
+    off2 = A * A
+    np.fill_diagonal(off2, 0.0)
+    b2, c2 = np.sum(B * B, axis=1), np.sum(C * C, axis=0)
+    e = np.zeros(A.shape[0])
     for _ in range(max_sweeps):
-        changed = False
-        for i in range(n):
-            t = np.exp2(e)
-            col = np.hypot(np.linalg.norm(off[:, i] * (t[i] / t)), np.linalg.norm(C[:, i]) * t[i])
-            row = np.hypot(np.linalg.norm(off[i, :] * (t / t[i])), np.linalg.norm(B[i, :]) / t[i])
-            if col == 0.0 or row == 0.0:
-                continue
-            k = np.round(0.5 * np.log2(row / col))
-            if k != 0.0:
-                e[i] += k
-                changed = True
-        if not changed:
+        t2 = np.exp2(2 * e)
+        # squared 2-norms of state i's column (A and C) and row (A and B) after the scaling t
+        col = t2 * (off2.T @ (1.0 / t2) + c2)
+        row = (off2 @ t2 + b2) / t2
+        with np.errstate(divide="ignore", invalid="ignore"):
+            k = np.where((col > 0) & (row > 0), np.round(0.25 * np.log2(row / col)), 0.0)
+        if not np.any(k):
             break
+        # a half step for all states at once (Jacobi form of the Osborne iteration): full steps can
+        # oscillate between two coupled states
+        e += np.where(np.abs(k) >= 2, np.trunc(k / 2), k)
     return np.exp2(e)
 
 
@@ -93,9 +92,25 @@ def peak_candidates(A) -> np.ndarray:
 
 
 def max_sigma_over(A, B, C, D, thetas) -> tuple[float, float]:
-    """``(max σ̄, argmax θ)`` of ``G(e^{jθ})`` over ``thetas`` (``(-inf, 0.0)`` for no θ)."""
-    if len(thetas) == 0:
+    """``(max σ̄, argmax θ)`` of ``G(e^{jθ})`` over ``thetas`` (``(-inf, 0.0)`` for no θ).
+
+    One batched solve and one batched SVD for all ``thetas``: the per-frequency calls
+    cost more in numpy's overhead than in arithmetic for the sizes met here.
+    """
+    thetas = np.asarray(thetas, dtype=float)
+    if thetas.size == 0:
         return -np.inf, 0.0
-    values = [sigma_max(A, B, C, D, t) for t in thetas]
+    values = sigma_max_batch(A, B, C, D, thetas)
     k = int(np.argmax(values))
     return float(values[k]), float(thetas[k])
+
+
+def sigma_max_batch(A, B, C, D, thetas) -> np.ndarray:
+    """``σ̄(G(e^{jθ}))`` for every θ of ``thetas`` (batched :func:`sigma_max`)."""
+    thetas = np.asarray(thetas, dtype=float)
+    n = A.shape[0]
+    if n == 0:
+        return np.full(thetas.shape, float(np.linalg.norm(D, 2)) if np.size(D) else 0.0)
+    z = np.exp(1j * thetas)
+    X = np.linalg.solve(z[:, None, None] * np.eye(n) - A[None, :, :], np.broadcast_to(B, (thetas.size,) + B.shape))
+    return np.linalg.svd(C @ X + D, compute_uv=False)[:, 0]

@@ -140,7 +140,8 @@ def hinf_norm_pencil(sys, tol: float = 1e-9, max_iter: int = 60) -> NormResult:
     """H∞ norm of a discrete system by the symplectic-pencil iteration.
 
     The pencil is built on a *balanced* realization: the states are first scaled by
-    :func:`lmirobust._frequency.system_balance` and then Gramian-balanced by the square-root
+    :func:`lmirobust._frequency.system_balance` and then, when the coordinates are still
+    ill-conditioned (:func:`_needs_gramian_balancing`), Gramian-balanced by the square-root
     method with Hammarling factors (:func:`lmirobust._balance.balanced_realization`), so the
     value does not depend on the state coordinates the system was given in (tested under
     similarities of condition number 1e8 and ``B → kB, C → C/k``).  States with Hankel value
@@ -193,13 +194,35 @@ def hinf_bracket(A, B, C, D, *, tol: float = 1e-9, max_iter: int = 60):
     tail = 0.0
     if not (np.any(B) and np.any(C)):   # G = D: no state is both reachable and observable
         pencil = (np.zeros((0, 0)), np.zeros((0, B.shape[1])), np.zeros((C.shape[0], 0)), D)
-    else:
+    elif _needs_gramian_balancing(*exact):
         *pencil, _, tail = balanced_realization(*exact, rtol=1e-13)
+    else:
+        pencil = exact
     if pencil[0].shape[0] == 0:
         value = float(np.linalg.norm(D, 2))
         return value, 0.0, value + tail, 0, tail
     value, theta, upper, iterations = _peak(exact, pencil, tol, max_iter)
     return value, theta, upper + tail, iterations, tail
+
+
+#: Gramian balancing is used when ‖A‖ or ‖B‖‖C‖/σ̄(G − D) exceeds this (ill-conditioned state coordinates).
+CONDITION_LIMIT = 1e3
+
+
+def _needs_gramian_balancing(A, B, C, D) -> bool:
+    """Whether the (power-of-2 scaled) realization is ill-conditioned enough to need Gramian balancing.
+
+    In balanced coordinates ``‖A‖ ≤ 1`` and ``‖B‖‖C‖`` is of the size of the Hankel values,
+    which ``σ̄(G − D)`` at the pole angles, 0 and π bounds from below up to a modest factor.  A
+    realization far from that — a similarity of condition κ makes both grow like κ — gets the
+    Gramian balancing (two Hammarling sweeps, which dominate the cost of a small system:
+    2× the whole norm at n = 32, measured); the certified acceptance test of :func:`_peak`
+    guards the rest either way.
+    """
+    if np.linalg.norm(A, 2) > CONDITION_LIMIT:
+        return True
+    dynamic = max_sigma_over(A, B, C, np.zeros_like(D), peak_candidates(A))[0]
+    return np.linalg.norm(B, 2) * np.linalg.norm(C, 2) > CONDITION_LIMIT * max(dynamic, np.finfo(float).tiny)
 
 
 def _peak(exact, pencil, tol: float, max_iter: int):
