@@ -97,11 +97,25 @@ def run(family, seeds, stats):
         G = control.ss(A, B, C, D, 1)
         A0, B0, C0, D0 = (np.atleast_2d(np.asarray(M, dtype=float)) for M in original)
         n, m, p = A.shape[0], B.shape[1], C.shape[0]
+        if np.max(np.abs(np.linalg.eigvals(A0))) >= 1 - 1e-10:
+            for name, call in (("hinf pencil", lambda: lr.hinf_norm(G)), ("hinf lmi", lambda: lr.hinf_norm(G, method="lmi")),
+                               ("h2 lmi", lambda: lr.h2_norm(G, method="lmi"))):
+                stats[(family, name)]["unstable: inf" if call().value == np.inf else "unstable: wrong"] += 1
+            continue
         ref = float(ab13dd("D", "I", "N", "D", n, m, p, A0, np.eye(n), B0, C0, D0, 1e-12)[0])
         grid = _grid_peak(A0, B0, C0, D0)
         if ref < grid * (1 - 1e-9):        # SLICOT under-reports: σ̄ on the grid is higher (measured)
             stats[(family, "SLICOT ab13dd")]["below grid"] += 1
         ref = max(ref, grid)
+        # a pencil value is attained (σ̄ at its frequency), so it is a lower bound as good as the grid
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            try:
+                pencil = lr.hinf_norm(G)
+                if sigma_max(A0, B0, C0, D0, pencil.frequency) >= pencil.value * (1 - 1e-9):
+                    ref = max(ref, pencil.value)
+            except Exception:  # noqa: BLE001 - counted below
+                pass
         h2ref = lr.h2_norm(control.ss(A0, B0, C0, D0, 1)).value
         for name, call, check in (
             ("hinf pencil", lambda: lr.hinf_norm(G), lambda r: _pencil_ok(r, G, ref, grid)),
@@ -129,7 +143,7 @@ LMI_ACCURACY = 2e-6
 
 def _pencil_ok(res, G, ref, grid):
     attained = sigma_max(G.A, G.B, G.C, G.D, res.frequency) >= res.certificate["lower"] * (1 - 1e-9)
-    return attained and res.certificate["upper"] >= grid * (1 - 1e-12) and abs(res.value - ref) <= 1e-6 * ref
+    return attained and res.certificate["upper"] >= grid * (1 - 1e-12) and res.value >= ref * (1 - 1e-6)
 
 
 def main(argv=None):

@@ -179,7 +179,7 @@ def hinf_norm_pencil(sys, tol: float = 1e-9, max_iter: int = 60) -> NormResult:
     if not_stable(A):
         return NormResult(np.inf, None, "pencil", {"reason": "unstable"}, "hinf", ss)
     value, theta, upper, iterations, tail = hinf_bracket(A, B, C, D, tol=tol, max_iter=max_iter)
-    certificate = {"lower": max(value - tail, 0.0), "upper": upper, "iterations": iterations, "theta": theta,
+    certificate = {"lower": value, "upper": upper, "iterations": iterations, "theta": theta,
                    "truncation_bound": tail}
     return NormResult(value, theta / dt, "pencil", certificate, "hinf", ss)
 
@@ -187,8 +187,9 @@ def hinf_norm_pencil(sys, tol: float = 1e-9, max_iter: int = 60) -> NormResult:
 def hinf_bracket(A, B, C, D, *, tol: float = 1e-9, max_iter: int = 60):
     """``(value, θ, upper, iterations, tail)`` for a stable ``(A, B, C, D)``.
 
-    ``value = σ̄(G(e^{jθ}))`` is attained, and ``value − tail ≤ ‖G‖∞ ≤ upper``
-    (``tail`` bounds the states the pencil's balancing removed).
+    ``value = σ̄(G(e^{jθ}))`` is attained (evaluated on the given realization), so
+    ``value ≤ ‖G‖∞ ≤ upper``; ``upper`` includes ``tail``, the bound ``2·Σσ`` of the states
+    the pencil's balancing removed.
     """
     exact = balanced_matrices(A, B, C, D)[:4]
     tail = 0.0
