@@ -204,3 +204,38 @@ def test_mu_bounds_are_invariant_under_commuting_scalings(seed, blocks, spread):
     assert a.crosscheck.agree and b.crosscheck.agree
     assert b.value == pytest.approx(a.value, rel=1e-5)
     assert lr.mu_lower_bound(M, blocks).value <= b.value * (1 + 1e-9)
+
+
+@settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.integers(0, 2**32 - 1), st.integers(1, 5), st.floats(0, 26.5), st.sampled_from([1.0, 1e-6, 1e3, 1e6]))
+def test_ncf_gamma_opt_is_invariant(seed, n, log2_cond, k):
+    # γ_o of (3.55) by the closed form and by the LMI route, in badly scaled coordinates (item 3)
+    rng = np.random.default_rng(seed)
+    G = random_stable(rng, n, 1, 2, radius=(0.3, 1.5))
+    T, Ti = scaled_similarity(rng, n, log2_cond)
+    G2 = transformed(G, T, Ti, k)
+    ref = lr.ncf_gamma_opt(G, method="riccati").value
+    assert lr.ncf_gamma_opt(G2, method="riccati").value == pytest.approx(ref, rel=1e-7)
+    try:
+        value = lr.ncf_gamma_opt(G2, method="lmi").value
+    except lr.SolverError:
+        return              # refused, not wrong
+    assert value == pytest.approx(ref, rel=1e-4)
+
+
+@settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(cases)
+def test_lmi_norms_are_certified_or_refused(case):
+    # the LMI routes return a value within their stated accuracy of the closed form, or raise SolverError
+    seed, n, m, p, margin, log2_cond, k = case
+    rng = np.random.default_rng(seed)
+    G = near_circle(rng, n, m, p, margin)
+    T, Ti = scaled_similarity(rng, n, log2_cond)
+    G2 = transformed(G, T, Ti, k)
+    for route, ref, accuracy in ((lambda: lr.hinf_norm(G2, method="lmi"), slycot_hinf(G)[0], 2e-6),
+                                 (lambda: lr.h2_norm(G2, method="lmi"), lr.h2_norm(G).value, 1e-6)):
+        try:
+            value = route().value
+        except lr.SolverError:
+            continue
+        assert value == pytest.approx(ref, rel=accuracy + 1e-9)
