@@ -45,8 +45,10 @@ def _similar(rng, sys, log2_cond=26.5, k=None):
     Q, _ = np.linalg.qr(rng.standard_normal((n, n)))
     e = np.round(rng.uniform(0, log2_cond, n))
     T, Ti = Q * np.exp2(e)[None, :], np.exp2(-e)[:, None] * Q.T
-    k = 10.0 ** rng.integers(1, 7) * rng.choice([1, -1]) if k is None else k
-    k = abs(k) if rng.integers(2) else 1 / abs(k)
+    if k is None:
+        k = 10.0 ** rng.integers(1, 7)
+        rng.choice([1, -1])                      # kept so that the seeds reproduce the recorded table
+        k = k if rng.integers(2) else 1 / k
     return Ti @ A @ T, k * (Ti @ B), (C @ T) / k, D
 
 
@@ -69,9 +71,10 @@ def _transformed(rng):
 
 
 def _nonminimal(rng):
+    """Upper-triangular ``A`` with the last two rows of ``B`` zero: two uncontrollable states."""
     A, B, C, D = _stable(rng, 5, 2, 2)
     B[3:] = 0
-    return A * np.triu(np.ones((5, 5))) * 0 + np.diag(np.diag(A)) + np.triu(A, 1), B, C, D
+    return np.triu(A), B, C, D
 
 
 def _graded(rng):
