@@ -121,7 +121,7 @@ def _order(hsv, order, tol):
 
 
 def _reduce_stable(ss, order, method, tol):
-    """``(reduced, hsv, bound, error)``; the error ``‖G − G_r‖∞`` by the pencil, in balanced coordinates."""
+    """``(reduced, hsv, bound, error)``; the error ``‖G − G_r‖∞`` by the pencil (:func:`_error`)."""
     checks.choice(method, "method", ("spa", "truncate"))
     n = ss.nstates
     if n == 0:
@@ -139,18 +139,20 @@ def _reduce_stable(ss, order, method, tol):
     else:
         Ar, Br, Cr, Dr = A[:keep, :keep], B[:keep], C[:, :keep], D
     reduced = control.StateSpace(Ar, Br, Cr, Dr, ss.dt)
-    return reduced, hsv, bound, _error((A, B, C, D), (Ar, Br, Cr, Dr))
+    given = tuple(np.asarray(M, dtype=float) for M in (ss.A, ss.B, ss.C, ss.D))
+    return reduced, hsv, bound, _error(given, (Ar, Br, Cr, Dr))
 
 
 def _error(full, reduced) -> float:
-    """``‖G − G_r‖∞`` for balanced ``full`` and its reduction (both as ``(A, B, C, D)``).
+    """``‖G − G_r‖∞`` for the system as given (up to a power-of-2 state scaling) and its reduction.
 
-    The error system ``diag(A, A_r), [B; B_r], [C, −C_r], D − D_r`` is formed in the
-    balanced coordinates and then Gramian-balanced again inside
-    :func:`lmirobust.riccati.norms.hinf_bracket`: its kept states nearly cancel against
-    their copies in ``G_r``, and a pencil built on such a realization misses the peak
-    (4× low on a 5-state SISO reduction to 1 state, measured) unless the cancelling
-    directions are balanced away.
+    The error system ``diag(A, A_r), [B; B_r], [C, −C_r], D − D_r`` is Gramian-balanced
+    inside :func:`lmirobust.riccati.norms.hinf_bracket`: its kept states nearly cancel
+    against their copies in ``G_r``, and a pencil built on such a realization misses the
+    peak (4× low on a 5-state SISO reduction to 1 state, measured) unless the cancelling
+    directions are balanced away.  ``G`` enters as given, not in its balanced form, so the
+    error includes the rounding of the balancing itself (1e-10·‖G‖ with a pole at
+    ``1 − 1e-4``, measured) — the error a user of ``G_r`` in place of ``G`` sees.
     """
     (A, B, C, D), (Ar, Br, Cr, Dr) = full, reduced
     if A.shape[0] == 0:
