@@ -18,7 +18,7 @@ import numpy as np
 from .analysis import h2_norm, hinf_norm
 from .casestudies import ifac1993_nominal
 from .systems import c2d
-from .verify import relative_gap, verify
+from .verify import SYNTHESIS_TOL, relative_gap, verify
 
 __all__ = ["demo_plants", "DemoRow", "run_demo", "run_loop_shaping_rows", "run_mu_rows", "run_imc_rows", "dk_rows", "format_table"]
 
@@ -173,13 +173,16 @@ def run_mu_rows() -> list[DemoRow]:
 def run_loop_shaping_rows() -> list[DemoRow]:
     """Loop shaping on the IFAC 1993 plant: the optimal controller (3.81) and the 2-DOF design, both routes."""
     from .design import lsdp_2dof, ncfsyn
+    from .robust_stabilization import ncf_gamma_opt
 
     G = ifac1993_nominal(0.1)
     rows = []
-    res, t = _timed(ncfsyn, G, None, None, method="riccati", factor=1)
-    cross = res.verification.crosscheck
+    # each route timed on its own: the closed-form design, then the LMI minimisation that checks its γ_o
+    res, t_cf = _timed(ncfsyn, G, None, None, method="riccati", factor=1, check=False)
+    lmi, t_lmi = _timed(ncf_gamma_opt, res.shaped_plant, method="lmi")
+    gap = relative_gap(lmi.value, res.gamma_opt)
     rows.append(DemoRow(f"ncfsyn optimal (3.81), order {res.kinf.nstates}/{G.nstates}", "optimal γ",
-                        cross.gamma_closed_form, cross.gamma_lmi, cross.rel_gap, res.verification.passed, t, t))
+                        res.gamma_opt, lmi.value, gap, res.verification.passed and gap <= SYNTHESIS_TOL, t_cf, t_lmi))
     W1 = control.tf([1.0, 1.0], [1.0, 1e-3])
     Mo = control.tf([1.0], [0.5, 1.0])
     b, tb = _timed(lsdp_2dof, G, W1, Mo, 1.0, method="riccati", check=False)
@@ -193,6 +196,8 @@ def run_loop_shaping_rows() -> list[DemoRow]:
 def run_imc_rows() -> list[DemoRow]:
     """IMC model matching (thesis 5.54–5.57) and NCF-IMC (5.64–5.67): closed form against LMI."""
     from .design import imc_ncfsyn, imc_syn, performance_weight
+    from .design.imc_ncf import ncf_imc_plant
+    from .synthesis import hinf_syn
 
     dt = 0.1
     G = control.ss(c2d(control.tf([1.0], [1.0, 1.0]), dt, method="zoh") * c2d(control.tf([2.0], [1.0, 2.0]), dt,
@@ -204,10 +209,12 @@ def run_imc_rows() -> list[DemoRow]:
     rows.append(DemoRow("IMC 2-block, 2nd-order lag, Wo A=1e-4", "optimal γ", b.gamma_opt, a.gamma_opt,
                         relative_gap(a.gamma_opt, b.gamma_opt), a.verification.passed and b.verification.passed,
                         tb, ta))
-    res, t = _timed(imc_ncfsyn, G, None, None, method="riccati", factor=1.1)
-    cross = res.verification.crosscheck
-    rows.append(DemoRow("NCF-IMC γo (3.55) vs IMC-plant LMI", "optimal γ", cross.gamma_closed_form, cross.gamma_lmi,
-                        cross.rel_gap, res.verification.passed, t, t))
+    res, t_cf = _timed(imc_ncfsyn, G, None, None, method="riccati", factor=1.1, check=False)
+    P = ncf_imc_plant(res.extras["shaped_plant"])[0]
+    lmi, t_lmi = _timed(hinf_syn, P, G.noutputs, G.ninputs, method="lmi", check=False)
+    gap = relative_gap(lmi.gamma_opt, res.gamma_opt)
+    rows.append(DemoRow("NCF-IMC γo (3.55) vs IMC-plant LMI", "optimal γ", res.gamma_opt, lmi.gamma_opt, gap,
+                        res.verification.passed and gap <= SYNTHESIS_TOL, t_cf, t_lmi))
     return rows
 
 
