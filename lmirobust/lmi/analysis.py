@@ -42,17 +42,19 @@ its γ raises ``SolverError`` instead of being returned.
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import cvxpy as cp
 import numpy as np
 import scipy.linalg as sla
 import scipy.optimize
 
 from .. import _validation as V
-from .._frequency import balanced_matrices, max_sigma_over, not_stable, peak_candidates, sigma_max
+from .._frequency import balanced_matrices, max_sigma_over, not_stable, peak_candidates, sigma_max, sigma_max_batch
 from .._balance import balanced_realization
 from ..exceptions import SolverError
 from ..results import NormResult
-from ._core import negdef, posdef, solve
+from ._core import ParametricProblem, negdef, posdef, solve
 
 __all__ = ["hinf_norm_lmi", "h2_norm_lmi", "lyapunov_stability_lmi", "brl_matrix"]
 
@@ -68,15 +70,28 @@ def brl_matrix(A, B, C, D, P, gamma):
     ])
 
 
-def _prepare(ss, rtol: float = 1e-12):
-    """``(Ab, Bb, Cb, Db, s, tail)``: balanced realization of ``G/s`` (module docstring), or ``None`` if unstable."""
+class _Prepared(NamedTuple):
+    """The normalised problem of :func:`_prepare`."""
+
+    A: np.ndarray
+    B: np.ndarray
+    C: np.ndarray
+    D: np.ndarray
+    scale: float            # s: the LMIs are posed for G/s
+    tail: float             # 2·Σσ of the removed states (of G/s)
+    hsv: np.ndarray         # Hankel values of the kept states: both Gramians of (A, B, C) are diag(hsv)
+    exact: tuple            # the system as given, states scaled by powers of 2 only (for σ̄)
+
+
+def _prepare(ss, rtol: float = 1e-12) -> _Prepared | None:
+    """The balanced realization of ``G/s`` (module docstring), or ``None`` if unstable."""
     A, B, C, D, _ = balanced_matrices(ss.A, ss.B, ss.C, ss.D)
     if not_stable(A):
         return None
     scale, _ = max_sigma_over(A, B, C, D, peak_candidates(A))
     scale = scale if scale > 0 else 1.0
-    Ab, Bb, Cb, Db, _, tail = balanced_realization(A, B, C / scale, D / scale, rtol)
-    return Ab, Bb, Cb, Db, scale, tail
+    Ab, Bb, Cb, Db, hsv, tail = balanced_realization(A, B, C / scale, D / scale, rtol)
+    return _Prepared(Ab, Bb, Cb, Db, scale, tail, hsv[:Ab.shape[0]], (A, B, C, D))
 
 
 def _certified_level(A, B, C, D, P, gamma) -> float:
@@ -135,7 +150,7 @@ def hinf_norm_lmi(sys, *, solver: str | None = None, margin: float = 0.0) -> Nor
     if prepared is None:
         return NormResult(np.inf, None, "lmi", {"reason": "not stable: no bounded-real certificate exists"},
                           "hinf", ss)
-    A, B, C, D, scale, tail = prepared
+    A, B, C, D, scale, tail = prepared[:6]
     n = A.shape[0]
     if n == 0:
         value = (float(np.linalg.norm(D, 2)) + tail) * scale
@@ -151,7 +166,7 @@ def hinf_norm_lmi(sys, *, solver: str | None = None, margin: float = 0.0) -> Nor
         level, P, info = _minimise_brl(A, B, C, D, solver, margin)
     # Multiplying the LMI for G/s by s shows that s·P certifies ‖G_r‖ < s·level.
     value = (level + tail) * scale
-    lower, theta = frequency_lower_bound(*balanced_matrices(ss.A, ss.B, ss.C, ss.D)[:4])
+    lower, theta = frequency_lower_bound(*prepared.exact)
     if lower < value * (1 - HINF_BRACKET):
         rho = float(np.max(np.abs(np.linalg.eigvals(A))))
         raise SolverError(f"the bounded-real LMI certifies γ = {value:.10g}, but σ̄ reaches only {lower:.10g} "
@@ -174,12 +189,10 @@ def frequency_lower_bound(A, B, C, D, points: int = 512) -> tuple[float, float]:
     Independent of the LMI: it is the bound's other side.
     """
     lam = np.linalg.eigvals(A) if A.size else np.zeros(0)
-    grid = np.linspace(0.0, np.pi, points)
-    widths = [np.pi / points] * points
-    for z in lam:
-        grid = np.append(grid, abs(np.angle(z)))
-        widths.append(min(np.pi / points, max(20.0 * (1.0 - abs(z)), 1e-12)))
-    values = np.array([sigma_max(A, B, C, D, t) for t in grid])
+    spacing = np.pi / points
+    grid = np.concatenate([np.linspace(0.0, np.pi, points), np.abs(np.angle(lam))])
+    widths = np.concatenate([np.full(points, spacing), np.clip(20.0 * (1.0 - np.abs(lam)), 1e-12, spacing)])
+    values = sigma_max_batch(A, B, C, D, grid)
     best, best_theta = float(np.max(values)), float(grid[int(np.argmax(values))])
     for k in np.argsort(values)[::-1][:6]:
         lo, hi = max(grid[k] - widths[k], 0.0), min(grid[k] + widths[k], np.pi)
@@ -233,14 +246,14 @@ def h2_norm_lmi(sys, *, solver: str | None = None, margin: float = 0.0) -> NormR
     prepared = _prepare(ss)
     if prepared is None:
         return NormResult(np.inf, None, "lmi", {"reason": "not stable: no Gramian bound exists"}, "h2", ss)
-    A, B, C, D, scale, tail = prepared
+    A, B, C, D, scale, tail = prepared[:6]
     n, m, p = A.shape[0], B.shape[1], C.shape[0]
     tail_h2 = np.sqrt(min(m, p)) * tail
     if n == 0:
         value = (float(np.linalg.norm(D, "fro")) + tail_h2) * scale
         return NormResult(value, None, "lmi", {"P": np.zeros((0, 0)), "realization": (A, B, C * scale, D * scale),
                                                "truncation_bound": tail_h2 * scale}, "h2", ss)
-    A, B, C = _input_normal(A, B, C)
+    A, B, C = _input_normal(A, B, C, prepared.hsv)
     P = cp.Variable((n, n), symmetric=True)
     W = cp.Variable((p, p), symmetric=True)
     gramian = cp.bmat([[P, A @ P, B], [P @ A.T, P, np.zeros((n, m))], [B.T, np.zeros((m, n)), np.eye(m)]])
@@ -250,16 +263,19 @@ def h2_norm_lmi(sys, *, solver: str | None = None, margin: float = 0.0) -> NormR
     Pc = _gramian_bound(A, B, sym_np(P.value))
     upper = float(np.sqrt(np.trace(C @ Pc @ C.T) + np.sum(D * D)))
     lower = _impulse_lower_bound(A, B, C, D, upper)
+    refinement = None
     for _ in range(H2_REFINEMENTS):
         if lower >= upper * (1 - H2_BRACKET):
             break
-        Pc = _refined_gramian_bound(A, B, C, Pc, solver)
+        refinement = refinement or _Refinement(A, C, solver)
+        Pc = refinement.bound(A, B, Pc)
         upper = min(upper, float(np.sqrt(np.trace(C @ Pc @ C.T) + np.sum(D * D))))
         lower = _impulse_lower_bound(A, B, C, D, upper)
     if lower < upper * (1 - H2_BRACKET):
         rho = float(np.max(np.abs(np.linalg.eigvals(A))))
-        raise SolverError(f"the H2 LMI's certified bound {upper * scale:.10g} is not within {H2_BRACKET:.0e} of the "
-                          f"impulse-response lower bound {lower * scale:.10g} after {H2_REFINEMENTS} refinements: "
+        raise SolverError(f"the H2 LMI solution does not bound the Gramian to within {H2_BRACKET:.0e}: its certified "
+                          f"bound {upper * scale:.10g} stays above the impulse-response lower bound "
+                          f"{lower * scale:.10g} after {H2_REFINEMENTS} refinements: "
                           f"with poles at |z| = {rho:.10g} the Gramian-bound LMI is conditioned like "
                           f"1/(1 − ρ²) = {1 / (1 - rho**2):.3g}; use h2_norm(method='gramian')")
     value = (upper + tail_h2) * scale
@@ -271,31 +287,39 @@ def h2_norm_lmi(sys, *, solver: str | None = None, margin: float = 0.0) -> NormR
 #: The H2 LMI value is returned only when it is within this (relative) of a proven lower bound.
 H2_BRACKET = 1e-6
 
-#: Refinement SDPs for the correction of the Gramian bound (:func:`_refined_gramian_bound`).
+#: Refinement SDPs for the correction of the Gramian bound (:class:`_Refinement`).
 H2_REFINEMENTS = 4
 
 
-def _refined_gramian_bound(A, B, C, Pc, solver) -> np.ndarray:
-    """A better certified Gramian bound from ``Pc`` (with ``R = Pc − A Pc Aᵀ − BBᵀ ⪰ 0``) by one correction SDP.
+class _Refinement:
+    """The correction SDP of the Gramian bound, compiled once and re-solved for each residual.
 
-    Iterative refinement: with ``P = Pc + s·Δ`` and ``s = ‖R‖``, the H2 LMI becomes
-    ``min trace(CΔCᵀ)`` subject to ``Δ − AΔAᵀ + R/s ⪰ 0`` — data of unit size again, whose
-    optimum ``Δ = (W_c − Pc)/s`` is small.  The solver's relative accuracy ``tol·κ``
-    (``κ ~ 1/(1 − ρ²)``) now applies to the *correction*, so each step divides the error of
-    the bound by about ``1/(tol·κ)``: near the circle one SDP of the Gramian-bound LMI
-    leaves 1e-4 (margin 1e-4, measured), the refinement brings it to the 1e-6 bracket.
-    The result is shifted to bound the Gramian exactly (:func:`_gramian_bound`).
+    Iterative refinement: with ``P = Pc + s·Δ`` for a certified ``Pc`` (``R = Pc − A Pc Aᵀ − BBᵀ
+    ⪰ 0``) and ``s = ‖R‖``, the H2 LMI becomes ``min trace(CΔCᵀ)`` subject to
+    ``Δ − AΔAᵀ + R/s ⪰ 0`` — data of unit size again, whose optimum ``Δ = (W_c − Pc)/s`` is
+    small.  The solver's relative accuracy ``tol·κ`` (``κ ~ 1/(1 − ρ²)``) now applies to the
+    *correction*, so each step divides the error of the bound by about ``1/(tol·κ)``: near
+    the circle one SDP of the Gramian-bound LMI leaves 1e-4 (margin 1e-4, measured), the
+    refinement brings it to the 1e-6 bracket.  ``R/s`` is a cvxpy Parameter (DPP).
     """
-    R = sym_np(Pc - A @ Pc @ A.T - B @ B.T)
-    s = float(np.linalg.norm(R, 2))
-    if s == 0.0:
-        return Pc
-    n = A.shape[0]
-    Delta = cp.Variable((n, n), symmetric=True)
-    constraint = Delta - A @ Delta @ A.T + R / s
-    solve(cp.Problem(cp.Minimize(cp.trace(C @ Delta @ C.T)), [(constraint + constraint.T) / 2 >> 0]),
-          solver=solver, margin=0.0, what="H2 LMI refinement")
-    return _gramian_bound(A, B, Pc + s * sym_np(Delta.value))
+
+    def __init__(self, A, C, solver):
+        n = A.shape[0]
+        self.delta = cp.Variable((n, n), symmetric=True)
+        self.residual = cp.Parameter((n, n), symmetric=True)
+        constraint = self.delta - A @ self.delta @ A.T + self.residual
+        problem = cp.Problem(cp.Minimize(cp.trace(C @ self.delta @ C.T)), [(constraint + constraint.T) / 2 >> 0])
+        self.problem = ParametricProblem(problem, {"residual": self.residual}, solver=solver, margin=0.0,
+                                         what="H2 LMI refinement")
+
+    def bound(self, A, B, Pc) -> np.ndarray:
+        """The refined certified bound (shifted to bound the Gramian exactly, :func:`_gramian_bound`)."""
+        R = sym_np(Pc - A @ Pc @ A.T - B @ B.T)
+        s = float(np.linalg.norm(R, 2))
+        if s == 0.0:
+            return Pc
+        self.problem.solve(residual=R / s, warm_start=False)
+        return _gramian_bound(A, B, Pc + s * sym_np(self.delta.value))
 
 
 #: The impulse response is summed over at most 2**IMPULSE_DOUBLINGS steps for the H2 lower bound.
@@ -313,7 +337,6 @@ def _impulse_lower_bound(A, B, C, D, upper: float) -> float:
     """
     Q, P = C.T @ C, A.copy()
     target = (upper * (1 - H2_BRACKET)) ** 2
-    total = float(np.sum(D * D))
     for _ in range(IMPULSE_DOUBLINGS):
         total = float(np.trace(B.T @ Q @ B)) + float(np.sum(D * D))
         if total >= target or not np.any(P):
@@ -324,10 +347,9 @@ def _impulse_lower_bound(A, B, C, D, upper: float) -> float:
     return float(np.sqrt(max(total, 0.0))) * (1 - 1e-12)
 
 
-def _input_normal(A, B, C):
-    """Input-normal form of a balanced realization (controllability Gramian ``I``)."""
-    wc = np.diag(sla.solve_discrete_lyapunov(A, B @ B.T)).copy()
-    h = np.sqrt(np.clip(wc, np.finfo(float).tiny, None))
+def _input_normal(A, B, C, hsv):
+    """Input-normal form of a balanced realization with Hankel values ``hsv`` (controllability Gramian ``I``)."""
+    h = np.sqrt(np.clip(hsv, np.finfo(float).tiny, None))
     return A * (1.0 / h)[:, None] * h[None, :], B / h[:, None], C * h[None, :]
 
 
