@@ -208,8 +208,8 @@ def test_disagreeing_routes_warn_and_return_the_smaller(monkeypatch, rng):
     M = _random_m(rng, [[1, 1], [2, 2]])
     real_route = bounds._route
 
-    def worse_fast(M, structure, method, start):
-        result = real_route(M, structure, method, start)
+    def worse_fast(M, structure, method, start, **kwargs):
+        result = real_route(M, structure, method, start, **kwargs)
         if method == "fast":
             return bounds._with(result, value=result.value * 1.01)
         return result

@@ -72,11 +72,10 @@ def mu_upper_bound(M, blocks, *, method: str = "lmi", check: bool = True, start=
     exact = _exact_upper(M, structure)
     if exact is not None:
         return exact
-    first = _route(M, structure, method, start)
     if not check:
-        return first
-    second = _route(M, structure, "fast" if method == "lmi" else "lmi", start)
-    lmi, fast = (first, second) if method == "lmi" else (second, first)
+        return _route(M, structure, method, start)
+    fast = _route(M, structure, "fast", start)
+    lmi = _route(M, structure, "lmi", start, fast=fast)     # preconditioned with the fast route's scaling
     gap = relative_gap(lmi.value, fast.value)
     cross = CrossCheck(lmi=lmi, closed_form=fast, gamma_lmi=lmi.value, gamma_closed_form=fast.value,
                        rel_gap=gap, agree=gap <= MU_TOL, tol=MU_TOL)
@@ -147,7 +146,8 @@ def lower_from_scaling(M, structure: BlockStructure, D_left, D_right, *, n_rando
                     residual=residual, blocks=structure.as_array(), certificate=info)
 
 
-def _route(M, structure: BlockStructure, method: str, start) -> MuResult:
+def _route(M, structure: BlockStructure, method: str, start, fast: MuResult | None = None) -> MuResult:
+    """The bound by one route; the LMI route takes the fast route's result as preconditioner when given."""
     if method == "fast":
         value, D_left, D_right, params, info = fast_upper_bound(M, structure, start)
         D_left, D_right = structure.normalized(D_left, D_right)
@@ -160,6 +160,8 @@ def _route(M, structure: BlockStructure, method: str, start) -> MuResult:
     # SDP stop at 27× the infimum (measured); D0 is then the fast route's multi-pass scaling.
     if structure.all_full:
         D0_left, D0_right = structure.scalings(structure.factors(osborne_start(M, structure)))
+    elif fast is not None:
+        D0_left, D0_right = fast.D, fast.D_right
     else:
         _, D0_left, D0_right, _, _ = fast_upper_bound(M, structure, start)
     M0 = D0_left @ np.linalg.solve(D0_right.T, M.T).T
