@@ -36,10 +36,7 @@ def frequency_grid(sys, n: int = 200) -> np.ndarray:
     poles = np.abs(np.angle(lam)) / dt
     grid = np.concatenate([[0.0], np.logspace(-4, 0, n) * nyquist, poles[poles > 0]])
     grid = np.unique(np.clip(grid, 0.0, nyquist))
-    on_circle = np.abs(np.angle(lam[np.abs(np.abs(lam) - 1) < 1e-9])) / dt
-    if on_circle.size:   # the response is infinite there
-        grid = grid[np.min(np.abs(grid[:, None] - on_circle[None, :]), axis=1) * dt >= 1e-9]
-    return grid
+    return grid[~_at_circle_poles(sys.A, grid * dt)]      # the response is infinite there
 
 
 def mu_sweep(sys, blocks, omega=None, *, method: str = "fast", lower: bool = True, check: bool = True,
@@ -138,14 +135,22 @@ def _responses(sys, omega):
     return np.array([frequency_response(A, B, C, D, t) for t in thetas]), omega
 
 
+def _at_circle_poles(A, thetas) -> np.ndarray:
+    """Which ``thetas`` (rad/sample) lie within 1e-9 of the angle of a pole on the unit circle."""
+    lam = np.linalg.eigvals(A) if np.size(A) else np.zeros(0)
+    angles = np.abs(np.angle(lam[np.abs(np.abs(lam) - 1) < 1e-9]))
+    thetas = np.asarray(thetas, dtype=float)
+    if angles.size == 0:
+        return np.zeros(thetas.shape, dtype=bool)
+    return np.min(np.abs(thetas[:, None] - angles[None, :]), axis=1) < 1e-9
+
+
 def _refuse_poles_on_grid(A, thetas, omega):
-    """``AssumptionError`` for a frequency within 1e-9 rad of a pole on the unit circle (M is infinite there)."""
-    lam = np.linalg.eigvals(A)
-    on_circle = np.abs(np.angle(lam[np.abs(np.abs(lam) - 1) < 1e-9]))
-    for t, w in zip(thetas, omega):
-        if on_circle.size and np.min(np.abs(on_circle - t)) < 1e-9:
-            raise AssumptionError(f"ω = {w:.6g} rad/s is at a pole on the unit circle, where the frequency response "
-                                  "is infinite: leave it out of omega")
+    """``AssumptionError`` for a frequency at a pole on the unit circle (M is infinite there)."""
+    hits = _at_circle_poles(A, thetas)
+    if np.any(hits):
+        raise AssumptionError(f"ω = {omega[np.argmax(hits)]:.6g} rad/s is at a pole on the unit circle, where the "
+                              "frequency response is infinite: leave it out of omega")
 
 
 def _sweep_chunk(responses, blocks_array, method, lower, progress):
