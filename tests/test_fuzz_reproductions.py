@@ -22,19 +22,21 @@ def test_ncf_gamma_opt_lmi_on_a_badly_scaled_plant():
     assert lmi.certificate["closed_form"] == closed.value
 
 
-def test_h2_norm_lmi_near_the_circle_is_an_upper_bound():
+@pytest.mark.parametrize("margin", [1e-6, 1e-4])
+def test_h2_norm_lmi_near_the_circle_is_a_certified_bracket(margin):
     # item 5: the LMI value was the solver's trace W, 2 % high with poles at |z| = 1 − 1e-6; it is now the bound
-    # the solver's P proves, so it is never below the Gramian's value and either accurate or refused
-    th, r = 0.7, 1 - 1e-4
-    A = r * np.array([[np.cos(th), -np.sin(th)], [np.sin(th), np.cos(th)]])
+    # the solver's (refined) P proves, returned only within 1e-6 of a proved lower bound
+    th = 0.7
+    A = (1 - margin) * np.array([[np.cos(th), -np.sin(th)], [np.sin(th), np.cos(th)]])
     G = control.ss(A, [[1.0], [0.3]], [[0.2, 1.0]], [[0]], 1)
     exact = lr.h2_norm(G).value
-    try:
-        value = lr.h2_norm(G, method="lmi").value
-    except lr.SolverError as err:
-        assert "does not bound the Gramian" in str(err)
-    else:
-        assert exact * (1 - 1e-12) <= value <= exact * (1 + 1e-5)
+    res = lr.h2_norm(G, method="lmi")
+    cert = res.certificate
+    # the Gramian reference is itself good to about eps/(1 − ρ²) ≈ 1e-10 here
+    assert cert["upper"] == res.value
+    assert cert["lower"] <= exact * (1 + 1e-9) and exact <= cert["upper"] * (1 + 1e-9)
+    assert cert["upper"] <= cert["lower"] * (1 + 1e-6)
+    assert lr.verify(res).passed
 
 
 @pytest.mark.parametrize("method", ["riccati", "lmi"])

@@ -79,14 +79,23 @@ cases = st.tuples(st.integers(0, 2**32 - 1), st.integers(2, 8), st.integers(1, 2
                   st.sampled_from([1e-1, 1e-3, 1e-6]), st.floats(0, 26.5), st.sampled_from([1.0, 1e-6, 1e3, 1e6]))
 
 
+def systems_of(case, *, extra_states=0, min_margin=0.0):
+    """``(rng, G, G₂, move)`` for a drawn ``case``: ``G₂ = move(G)`` in other coordinates, ``move`` reusable."""
+    seed, n, m, p, margin, log2_cond, k = case
+    rng = np.random.default_rng(seed)
+    G = near_circle(rng, n + extra_states, m, p, max(margin, min_margin))
+    T, Ti = scaled_similarity(rng, n + extra_states, log2_cond)
+
+    def move(H):
+        return transformed(H, T, Ti, k)
+
+    return rng, G, move(G), move
+
+
 @settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(cases)
 def test_hinf_norm_is_invariant_and_certified(case):
-    seed, n, m, p, margin, log2_cond, k = case
-    rng = np.random.default_rng(seed)
-    G = near_circle(rng, n, m, p, margin)
-    T, Ti = scaled_similarity(rng, n, log2_cond)
-    G2 = transformed(G, T, Ti, k)
+    _, G, G2, _ = systems_of(case)
     ref, _ = slycot_hinf(G)
     res = lr.hinf_norm(G2)
     assert res.value == pytest.approx(ref, rel=1e-7)
@@ -100,17 +109,13 @@ def test_hinf_norm_is_invariant_and_certified(case):
 @settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(cases)
 def test_h2_norm_and_hankel_values_are_invariant(case):
-    seed, n, m, p, margin, log2_cond, k = case
-    rng = np.random.default_rng(seed)
-    G = near_circle(rng, n, m, p, max(margin, 1e-3))
-    T, Ti = scaled_similarity(rng, n, log2_cond)
-    G2 = transformed(G, T, Ti, k)
+    rng, G, G2, move = systems_of(case, min_margin=1e-3)
     assert lr.h2_norm(G2).value == pytest.approx(lr.h2_norm(G).value, rel=1e-8)
     hsv, hsv2 = lr.hankel_singular_values(G), lr.hankel_singular_values(G2)
     assert np.allclose(hsv2, hsv, rtol=1e-6, atol=1e-9 * hsv[0])
     # Hankel values graded over 10 decades: each to 1e-12·σ₁ (|Δσᵢ| ≤ ‖G − G₂‖∞ ≈ 1e-16)
-    H = graded_system(rng, n)
-    H2 = transformed(H, T, Ti, k)
+    H = graded_system(rng, G.nstates)
+    H2 = move(H)
     hsv, hsv2 = lr.hankel_singular_values(H), lr.hankel_singular_values(H2)
     assert np.allclose(hsv2, hsv, rtol=1e-4, atol=1e-12 * hsv[0])
 
@@ -138,11 +143,9 @@ def test_balred_error_of_a_graded_system():
 @settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(cases, st.sampled_from(["spa", "truncate"]))
 def test_reduction_error_is_invariant(case, method):
-    seed, n, m, p, margin, log2_cond, k = case
-    rng = np.random.default_rng(seed)
-    G = near_circle(rng, n + 2, m, p, max(margin, 1e-3))
-    T, Ti = scaled_similarity(rng, n + 2, log2_cond)
-    a, b = lr.balred(G, n // 2, method), lr.balred(transformed(G, T, Ti, k), n // 2, method)
+    _, G, G2, _ = systems_of(case, extra_states=2, min_margin=1e-3)
+    order = (G.nstates - 2) // 2
+    a, b = lr.balred(G, order, method), lr.balred(G2, order, method)
     assert b.error == pytest.approx(a.error, rel=1e-6, abs=1e-9 * a.hsv[0])
     assert b.error <= b.error_bound * (1 + 1e-8) + 1e-12 * a.hsv[0]
 
@@ -227,11 +230,7 @@ def test_ncf_gamma_opt_is_invariant(seed, n, log2_cond, k):
 @given(cases)
 def test_lmi_norms_are_certified_or_refused(case):
     # the LMI routes return a value within their stated accuracy of the closed form, or raise SolverError
-    seed, n, m, p, margin, log2_cond, k = case
-    rng = np.random.default_rng(seed)
-    G = near_circle(rng, n, m, p, margin)
-    T, Ti = scaled_similarity(rng, n, log2_cond)
-    G2 = transformed(G, T, Ti, k)
+    _, G, G2, _ = systems_of(case)
     for route, ref, accuracy in ((lambda: lr.hinf_norm(G2, method="lmi"), slycot_hinf(G)[0], 2e-6),
                                  (lambda: lr.h2_norm(G2, method="lmi"), lr.h2_norm(G).value, 1e-6)):
         try:
