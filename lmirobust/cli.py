@@ -13,16 +13,9 @@ __all__ = ["main"]
 def _demo(args) -> int:
     from .demo import demo_plants, format_table, run_demo
 
-    import warnings
-
-    from .exceptions import InaccurateSolutionWarning
-
     start = time.perf_counter()
     plants = demo_plants()
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always", InaccurateSolutionWarning)
-        rows = run_demo(plants)
-    inaccurate = sum(issubclass(w.category, InaccurateSolutionWarning) for w in caught)
+    rows = run_demo(plants)
     print("lmirobust demo: each quantity by the closed-form route and by the LMI route "
           "(SLICOT: ab13dd for H-inf norms, ab13md for μ; for μ the closed-form column is the fast "
           "Osborne + BFGS route)\n")
@@ -37,9 +30,6 @@ def _demo(args) -> int:
     print("\n".join(dk_rows()))
     failed = [r for r in rows if not r.verified]
     print(f"\n{len(rows)} rows, {len(failed)} failed verification, {time.perf_counter() - start:.1f} s")
-    if inaccurate:
-        print(f"({inaccurate} intermediate SDP solves were flagged inaccurate by the solver; every row above was "
-              "verified independently)")
     if args.plots:
         _plots(plants, Path(args.plots))
     return 1 if failed else 0

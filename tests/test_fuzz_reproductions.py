@@ -3,7 +3,6 @@
 Items 1 and 2 (H∞ norm and reduction error under bad scaling) are in ``test_invariance.py``.
 """
 
-import warnings
 
 import control
 import numpy as np
@@ -57,9 +56,7 @@ def test_ncfsyn_on_non_square_plants(shape, factor):
     rng = np.random.default_rng(p + 10 * m)
     A = np.diag([0.5, 1.2])
     G = control.ss(A, rng.standard_normal((2, m)), rng.standard_normal((p, 2)), np.zeros((p, m)), 1)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", lr.InaccurateSolutionWarning)
-        res = lr.ncfsyn(G, factor=factor)
+    res = lr.ncfsyn(G, factor=factor)
     gamma_o = lr.ncf_gamma_opt(G, method="riccati").value
     assert res.gamma_opt == pytest.approx(gamma_o, rel=1e-9) and res.reference_gain is None
     assert res.verification.passed

@@ -1,6 +1,5 @@
 """Internal model control: K↔Q, loop maps, type, detuning, robust stability, synthesis, delays."""
 
-import warnings
 
 import control
 import numpy as np
@@ -145,9 +144,7 @@ def test_imc_problems_routes_agree(rng, problem):
     for A in (1e-2, 1e-4):
         G = random_stable(rng, 3, 2, 2, feedthrough=False, radius=(0.3, 0.8))
         Wo = lr.performance_weight(2.0, 1.0, A, G.dt)
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", lr.InaccurateSolutionWarning)
-            res = imc_syn(G, Wo, None, problem, method="riccati")
+        res = imc_syn(G, Wo, None, problem, method="riccati")
         assert res.verification.passed and res.verification.crosscheck.agree
         assert lr.spectral_radius(res.controller.A) < 1
         # the returned Q achieves γ in the original criterion, recomputed from the loop maps
@@ -269,14 +266,12 @@ def test_ncf_imc_matches_closed_form_and_feedback_design(rng):
 
     for n, m, p in ((3, 2, 2), (2, 1, 1), (4, 1, 2)):
         G = random_stable(rng, n, m, p, radius=(0.3, 0.9))
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", lr.InaccurateSolutionWarning)
-            res = imc_ncfsyn(G, method="riccati", factor=1.2)
+        res = imc_ncfsyn(G, method="riccati", factor=1.2)
         assert res.verification.crosscheck.agree                       # LMI optimum = γo (3.55)
         assert res.gamma_opt == pytest.approx(lr.ncf_gamma_opt(G, method="riccati").value, rel=1e-9)
         # the IMC controller's feedback form robustly stabilises with margin ≥ 1/γ
         assert res.extras["margin"] >= 1 / res.gamma * (1 - 1e-9)
-        assert lr.ncf_margin(G, res.feedback) == pytest.approx(res.extras["margin"], rel=1e-9)
+        assert lr.ncf_margin(G, res.feedback, sign=+1) == pytest.approx(res.extras["margin"], rel=1e-9)
         assert lr.spectral_radius(res.controller.A) < 1
 
 
@@ -363,9 +358,7 @@ def test_imc_2dof_equals_lsdp_2dof_and_tracks_with_unit_gain(rng):
     from lmirobust.design.imc_2dof import imc_2dof
 
     G, W1, Mo = _two_dof_case(rng, n=2, size=1)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", lr.InaccurateSolutionWarning)
-        res = imc_2dof(G, W1, Mo, 1.0, method="riccati")           # LMI route as the check
+    res = imc_2dof(G, W1, Mo, 1.0, method="riccati")           # LMI route as the check
     assert res.verification.passed and res.verification.crosscheck.agree
     assert res.gamma_opt == pytest.approx(lr.lsdp_2dof(G, W1, Mo, 1.0, method="riccati").gamma_opt, rel=1e-5)
     # nominal: exact unit steady-state gain (Type-1 prefilter); with model error the residual is set by

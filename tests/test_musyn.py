@@ -79,7 +79,8 @@ def test_dk_by_lmi_on_a_small_problem():
     H = static(np.array([[0, 0, 1.0], [0, 1.0, 0], [0, -1.0, 0]])) + static(np.array([[0], [1.0], [-1.0]])) * G * \
         static(np.array([[1.0, 0, 1.0]]))
     P = control.append(wi, wp, static(np.eye(1))) * H
-    result = lr.musyn(P, 1, 1, [[1, 1], [1, 1]], order=1, method="lmi", max_iter=2)
+    with pytest.warns(lr.LmiRobustWarning, match="max_iter=2 reached"):
+        result = lr.musyn(P, 1, 1, [[1, 1], [1, 1]], order=1, method="lmi", max_iter=2)
     assert result.method == "lmi"
     assert result.history[-1]["mu_peak"] <= result.history[0]["mu_peak"] * (1 + 1e-3)
     assert result.mu_peak <= result.gamma * (1 + 1e-6)

@@ -2,7 +2,6 @@
 
 import pathlib
 import re
-import warnings
 
 import lmirobust as lr
 
@@ -13,8 +12,6 @@ def test_readme_python_blocks_run():
     blocks = re.findall(r"```python\n(.*?)```", README.read_text(encoding="utf-8"), flags=re.S)
     assert len(blocks) >= 2
     namespace = {}
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", lr.InaccurateSolutionWarning)
-        for code in blocks:
-            exec(compile(code, str(README), "exec"), namespace)
+    for code in blocks:
+        exec(compile(code, str(README), "exec"), namespace)
     assert namespace["res"].verification.passed

@@ -239,8 +239,7 @@ def test_riccati_route_on_disturbance_feedforward_plants():
     """Plants whose measurement carries no plant state (IMC model matching, near-integrating weight):
     the two-Riccati iteration used to stop far above the optimum (measured up to 10³×); the
     disturbance-feedforward fallback gives the LMI optimum."""
-    import warnings
-
+    
     from lmirobust.design.imc_syn import imc_plant
 
     rng = np.random.default_rng(7)
@@ -249,9 +248,7 @@ def test_riccati_route_on_disturbance_feedforward_plants():
         G = random_stable(rng, 3, 2, 2, feedthrough=False)
         Wo = lr.performance_weight(2.0, 1.0, 1e-4, 0.1)
         P, nmeas, ncon = imc_plant(G, Wo, None, "mixed")
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", lr.InaccurateSolutionWarning)
-            res = lr.hinf_syn(P, nmeas, ncon, method="riccati", check="full")
+        res = lr.hinf_syn(P, nmeas, ncon, method="riccati", check="full")
         assert res.verification.crosscheck.agree, res.verification.crosscheck.summary()
         routes.append(res.certificates.get("route"))
     assert "disturbance feedforward" in routes      # the fallback was needed (and it is exact)

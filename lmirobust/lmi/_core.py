@@ -4,10 +4,18 @@ Every LMI problem in ``lmirobust.lmi`` is a ``cvxpy.Problem`` solved through
 :func:`solve`, which
 
 * uses clarabel by default (any installed cvxpy solver can be named instead),
-* maps cvxpy's status to :class:`InfeasibleError`, :class:`SolverError` or an
-  :class:`InaccurateSolutionWarning`, so a failed solve is never silent,
-* returns a :class:`SolverInfo` with the strictness margin that the strict
-  LMIs were written with (``M ≺ −margin·I`` stands for ``M ≺ 0``).
+* maps cvxpy's status to :class:`InfeasibleError` or :class:`SolverError`, so a
+  failed solve is never silent,
+* returns a :class:`SolverInfo` with the solver's status (``optimal`` or
+  ``optimal_inaccurate``) and the strictness margin that the strict LMIs were
+  written with (``M ≺ −margin·I`` stands for ``M ≺ 0``).
+
+An ``optimal_inaccurate`` solve does not warn here: no LMI result is returned
+from a raw solver value.  Every caller either recomputes the quantity from the
+certificate (norms, μ bounds) or verifies the closed loop independently
+(synthesis), and the status stays in the result's ``solver`` field.  A warning
+is kept for what is returned uncertain (:class:`VerificationWarning` with
+``strict=False``).
 
 :class:`ParametricProblem` builds a problem once around ``cvxpy.Parameter``
 objects and re-solves it for new parameter values (frequency sweeps, γ
@@ -22,7 +30,7 @@ import warnings
 import cvxpy as cp
 import numpy as np
 
-from ..exceptions import InaccurateSolutionWarning, InfeasibleError, SolverError
+from ..exceptions import InfeasibleError, SolverError
 from ..results import SolverInfo
 
 __all__ = ["DEFAULT_SOLVER", "DEFAULT_MARGIN", "solver_options", "solve", "negdef", "posdef", "sym",
@@ -95,10 +103,10 @@ def solve(problem: cp.Problem, *, solver: str | None = None, margin: float = DEF
     SolverError
         The solver crashed, reported unboundedness, or returned no status.
 
-    Warns
+    Notes
     -----
-    InaccurateSolutionWarning
-        cvxpy reports ``optimal_inaccurate``.
+    ``optimal_inaccurate`` is accepted and recorded in ``SolverInfo.status``
+    without a warning (see the module notes).
     """
     name = (solver or DEFAULT_SOLVER).upper()
     start = time.perf_counter()
@@ -117,9 +125,6 @@ def solve(problem: cp.Problem, *, solver: str | None = None, margin: float = DEF
         raise SolverError(f"the {what} is unbounded ({name} status: {status}): the problem is ill-posed")
     if status not in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE):
         raise SolverError(f"{name} returned status {status!r} on the {what}")
-    if status == cp.OPTIMAL_INACCURATE:
-        warnings.warn(f"{name} reports an inaccurate solution of the {what}; the result is checked "
-                      "independently before it is returned", InaccurateSolutionWarning, stacklevel=3)
     stats = problem.solver_stats
     return SolverInfo(solver=name, status=status, objective=float(problem.value), margin=float(margin),
                       solve_time=elapsed, iterations=getattr(stats, "num_iters", None))

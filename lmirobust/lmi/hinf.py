@@ -68,14 +68,13 @@ State feedback
 
 from __future__ import annotations
 
-import warnings
 from dataclasses import dataclass, field
 
 import cvxpy as cp
 import numpy as np
 import scipy.linalg as sla
 
-from ..exceptions import InaccurateSolutionWarning, InfeasibleError, SolverError
+from ..exceptions import InfeasibleError, SolverError
 from ._core import negdef, solve, sym
 
 __all__ = ["HinfLmiSolution", "hinf_output_feedback", "hinf_state_feedback_lmi", "reconstruct_controllers"]
@@ -314,16 +313,15 @@ def hinf_output_feedback(gp, gamma: float | None = None, *, solver: str | None =
     infeasible = None
     for level in levels:
         for plant, bound, raw in tries:
-            with warnings.catch_warnings():   # candidates are judged on their closed loop by the caller
-                warnings.simplefilter("ignore", InaccurateSolutionWarning)
-                try:
-                    for R, S, fallback in _certificate_pairs(plant, level, bound, raw, solver, margin):
-                        for Ak, Bk, Ck, Dk, Xcl, worst in _rebuilt(plant, R, S, level, solver, fallback):
-                            if worst < 1e-5:
-                                yield HinfLmiSolution(level, gamma_lmi, Ak, Bk, Ck, Dk,
-                                                      {"R": R, "S": S, "X_cl": Xcl, "lmi_violation": worst}, info)
-                except InfeasibleError as exc:
-                    infeasible = exc
+            try:   # candidates are judged on their closed loop by the caller
+                for R, S, fallback, pair_info in _certificate_pairs(plant, level, bound, raw, solver, margin):
+                    for Ak, Bk, Ck, Dk, Xcl, worst in _rebuilt(plant, R, S, level, solver, fallback):
+                        if worst < 1e-5:
+                            yield HinfLmiSolution(level, gamma_lmi, Ak, Bk, Ck, Dk,
+                                                  {"R": R, "S": S, "X_cl": Xcl, "lmi_violation": worst},
+                                                  info if info is not None else pair_info)
+            except InfeasibleError as exc:
+                infeasible = exc
     if gamma is not None and infeasible is not None:
         raise infeasible
 
@@ -345,7 +343,7 @@ def _minimisations(gp, solver, margin):
 
 
 def _certificate_pairs(plant, level, bound, raw, solver, margin):
-    """``(R, S)`` pairs to rebuild a controller from at ``level``, cheapest first.
+    """``(R, S, fallback, SolverInfo or None)`` to rebuild a controller from at ``level``, cheapest first.
 
     The minimiser's own pair first (``raw = (γ, R, S)``, offered only at levels above
     its γ, and without the Θ-SDP fallback: it is the cheap attempt): there it is
@@ -357,14 +355,15 @@ def _certificate_pairs(plant, level, bound, raw, solver, margin):
     ``InfeasibleError`` propagates.
     """
     if raw is not None and raw[0] < level:
-        yield raw[1], raw[2], False
+        yield raw[1], raw[2], False, None
     try:
-        R, S, t_star = _centred_solution(plant, level, solver, margin, bound)
+        R, S, t_star, info = _centred_solution(plant, level, solver, margin, bound)
     except SolverError:
         return
-    yield R, S, True
+    yield R, S, True, info
     try:
-        yield (*_small_solution(plant, level, solver, margin, t_star), True)
+        R, S, info = _small_solution(plant, level, solver, margin, t_star)
+        yield R, S, True, info
     except (SolverError, InfeasibleError):
         return
 
@@ -443,7 +442,7 @@ def _lmi_balanced(gp, R, S):
 
 
 def _small_solution(gp, gamma, solver, margin, t_star):
-    """``R, S`` of least trace with half the best margin ``t_star``: a better-conditioned ``X_cl``.
+    """``(R, S, SolverInfo)`` of least trace with half the best margin ``t_star``: a better-conditioned ``X_cl``.
 
     Maximising the margin alone lets ``R`` and ``S`` grow along directions that do
     not limit it (measured: ``I − RS`` with singular values from 1e-3 to 3e10);
@@ -453,13 +452,13 @@ def _small_solution(gp, gamma, solver, margin, t_star):
     n = gp.nx
     t = 0.5 * t_star
     constraints = [sym(b) << -t * np.eye(b.shape[0]) for b in blocks] + [sym(coupling) >> t * np.eye(2 * n)]
-    solve(cp.Problem(cp.Minimize(cp.trace(R) + cp.trace(S)), constraints), solver=solver, margin=margin,
-          gamma=gamma, what=f"least-trace H∞ synthesis LMI at γ = {gamma:.10g}")
-    return sym(R.value), sym(S.value)
+    info = solve(cp.Problem(cp.Minimize(cp.trace(R) + cp.trace(S)), constraints), solver=solver, margin=margin,
+                 gamma=gamma, what=f"least-trace H∞ synthesis LMI at γ = {gamma:.10g}")
+    return sym(R.value), sym(S.value), info
 
 
 def _centred_solution(gp, gamma, solver, margin, bound):
-    """``R, S`` at fixed γ with the largest margin ``t`` and ``R, S ⪯ bound·I``, or ``InfeasibleError``.
+    """``(R, S, t, SolverInfo)`` at fixed γ: the largest margin ``t`` with ``R, S ⪯ bound·I``, or ``InfeasibleError``.
 
     The bound keeps ``X_cl`` well conditioned: without it the margin is bought
     with ``‖R‖ → ∞`` and ``I − RS`` spreads over nine decades.
@@ -469,12 +468,12 @@ def _centred_solution(gp, gamma, solver, margin, bound):
     n = gp.nx
     constraints = [sym(b) << -t * np.eye(b.shape[0]) for b in blocks]
     constraints += [sym(coupling) >> t * np.eye(2 * n), R << bound * np.eye(n), S << bound * np.eye(n), t <= 1.0]
-    solve(cp.Problem(cp.Maximize(t), constraints), solver=solver, margin=margin, gamma=gamma,
-          what=f"H∞ synthesis LMI at γ = {gamma:.10g}")
+    info = solve(cp.Problem(cp.Maximize(t), constraints), solver=solver, margin=margin, gamma=gamma,
+                 what=f"H∞ synthesis LMI at γ = {gamma:.10g}")
     if t.value is None or t.value <= 0:
         raise InfeasibleError(f"the H∞ synthesis LMIs are infeasible at γ = {gamma:.10g} (best margin {t.value})",
                               gamma=gamma, status="infeasible")
-    return sym(R.value), sym(S.value), float(t.value)
+    return sym(R.value), sym(S.value), float(t.value), info
 
 
 def hinf_state_feedback_lmi(A, B1, B2, C1, D11, D12, gamma: float | None = None, *, solver: str | None = None,

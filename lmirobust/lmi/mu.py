@@ -26,13 +26,12 @@ every iteration and every frequency of a sweep. Clarabel has no warm start, so
 
 from __future__ import annotations
 
-import warnings
 
 import cvxpy as cp
 import numpy as np
 import scipy.linalg
 
-from ..exceptions import InaccurateSolutionWarning, IterationLimitError
+from ..exceptions import IterationLimitError
 from ..mu.blocks import BlockStructure
 from ._core import ParametricProblem
 
@@ -80,10 +79,8 @@ class MuLmi:
         t, B = float(t0), np.eye(self.structure.m_cols, dtype=complex)
         best, inaccurate = None, 0
         for k in range(1, max_iter + 1):
-            with warnings.catch_warnings(record=True) as caught:
-                warnings.simplefilter("always", InaccurateSolutionWarning)
-                info = self.problem.solve(M=M, t=t, B=B)
-            inaccurate += sum(issubclass(w.category, InaccurateSolutionWarning) for w in caught)
+            info = self.problem.solve(M=M, t=t, B=B)
+            inaccurate += info.status != "optimal"
             X = _regularised(self.x_blocks())
             beta = scaled_norm_from_x(M, self.structure, X)
             if best is None or beta < best[0]:

@@ -97,6 +97,8 @@ def _refine(A, B, Q, R, S, X, residual_tol, steps: int = 4):
         try:
             with warnings.catch_warnings():   # an ill-conditioned step is simply not taken (residual test below)
                 warnings.simplefilter("ignore", sla.LinAlgWarning)
+                # scipy's bilinear route (n > 10) perturbs eigenvalue pairs λᵢλⱼ ≈ 1 and says so
+                warnings.filterwarnings("ignore", message="Input \"a\" has an eigenvalue pair", category=RuntimeWarning)
                 Xn = sym(sla.solve_discrete_lyapunov(Ac.T, sym(Q + F.T @ R @ F + S @ F + F.T @ S.T)))
         except (np.linalg.LinAlgError, ValueError):
             break
