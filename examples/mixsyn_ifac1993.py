@@ -14,7 +14,7 @@ def main():
     G = ifac1993_nominal(dt=T)
     W1 = lr.performance_weight(M=2.0, wb=1.0, A=1e-4, dt=T)
     for method in ("riccati", "lmi"):
-        res = lr.mixsyn(G, W1, 0.1, method=method)
+        res = lr.mixsyn(G, W1, W2=0.1, method=method)
         loop = lr.feedback_loop(G, res.controller, sign=-1)
         print(res.summary())
         print(f"  closed loop stable: {loop.stable}, steady-state gain r -> y: {control.dcgain(loop.T):.6f}\n")

@@ -14,7 +14,7 @@ from lmirobust.casestudies import ifac1993_nominal
 def main():
     T = 0.1
     G = ifac1993_nominal(dt=T)
-    K = lr.mixsyn(G, lr.performance_weight(2.0, 1.0, 1e-4, T), 0.1, method="riccati").controller
+    K = lr.mixsyn(G, lr.performance_weight(2.0, 1.0, 1e-4, T), W2=0.1, method="riccati").controller
     A = sla.block_diag(K.A, np.diag([0.3, -0.2, 0.55]))
     B = np.vstack([K.B, 1e-9 * np.ones((3, 1))])
     C = np.hstack([K.C, 1e-9 * np.ones((1, 3))])

@@ -270,17 +270,20 @@ def reduction_rows() -> list[str]:
     from .reduction import balred
 
     G = ifac1993_nominal(0.1)
-    K = mixsyn(G, performance_weight(2.0, 1.0, 1e-4, 0.1), 0.1, method="riccati", check=False).controller
+    K = mixsyn(G, performance_weight(2.0, 1.0, 1e-4, 0.1), W2=0.1, method="riccati", check=False).controller
     A = sla.block_diag(K.A, np.diag([0.3, -0.2, 0.55]), [[0.7]])
     B = np.vstack([K.B, 1e-9 * np.ones((3, 1)), [[0.0]]])
     C = np.hstack([K.C, 1e-9 * np.ones((1, 3)), [[1.0]]])
     Kbig = control.ss(A, B, C, K.D, 0.1)
-    lines = [f"{'system':40s} {'method':9s} {'order':>5s} {'bound 2Σσ_tail':>15s} {'H-inf error':>12s} "
-             f"{'|ΔDC gain|':>11s} {'t [ms]':>7s}"]
+    lines = [f"{'system':28s} {'method':9s} {'order':>5s} {'bound 2Σσ_tail':>14s} {'+ floor':>10s} "
+             f"{'H-inf error':>11s} {'|ΔDC gain|':>10s} {'t [ms]':>7s}"]
     for method in ("spa", "truncate"):
         for order in (3, 4):
             res, t = _timed(balred, Kbig, order, method=method)
             ddc = float(np.max(np.abs(control.dcgain(res.reduced) - control.dcgain(Kbig))))
-            lines.append(f"{'mixsyn controller + 4 padding modes':40s} {method:9s} {order:5d} {res.error_bound:15.3e} "
-                         f"{res.error:12.3e} {ddc:11.1e} {1e3 * t:7.1f}")
+            floor = "-" if res.error_floor is None else f"{res.error_floor:.3e}"
+            lines.append(f"{'mixsyn K + 4 padding modes':28s} {method:9s} {order:5d} {res.error_bound:14.3e} "
+                         f"{floor:>10s} {res.error:11.3e} {ddc:10.1e} {1e3 * t:7.1f}")
+    lines.append("(floor: the measured error of the balancing itself, shown when only rounding-level Hankel values "
+                 "were\n removed; error ≤ bound + floor)")
     return lines

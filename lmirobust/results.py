@@ -140,6 +140,13 @@ class CrossCheck(_ReprMixin):
         ``rel_gap <= tol``.
     tol : float
         The tolerance used.
+    quantity : str
+        What was compared: ``"optimal γ"`` (syntheses: each route's optimum estimate),
+        ``"H∞ norm"``, ``"μ upper bound"``, ... or ``"feasibility at the given γ"``
+        when a level was prescribed (then there is no optimum to compare: both
+        routes must deliver a controller at that level, and ``rel_gap`` is 0).
+    closed_form_route : str
+        Name of the second route in messages (``"Riccati"``, ``"pencil"``, ``"fast"``, ...).
     """
 
     lmi: Any
@@ -149,6 +156,8 @@ class CrossCheck(_ReprMixin):
     rel_gap: float
     agree: bool
     tol: float
+    quantity: str = "optimal γ"
+    closed_form_route: str = "closed form"
 
     @property
     def riccati(self):
@@ -156,11 +165,12 @@ class CrossCheck(_ReprMixin):
         return self.closed_form
 
     def summary(self) -> str:
+        if self.quantity.startswith("feasibility"):
+            return (f"cross-check: no optimum to compare at a prescribed level; both routes (LMI and "
+                    f"{self.closed_form_route}) delivered a controller at γ = {self.gamma_lmi:.10g}")
         verdict = "agree" if self.agree else "DISAGREE"
-        return (
-            f"LMI γ = {self.gamma_lmi:.10g}, closed form γ = {self.gamma_closed_form:.10g}, "
-            f"relative gap {self.rel_gap:.2e} (tol {self.tol:.0e}): {verdict}"
-        )
+        return (f"cross-check of the {self.quantity}: LMI {self.gamma_lmi:.10g}, {self.closed_form_route} "
+                f"{self.gamma_closed_form:.10g}, relative gap {self.rel_gap:.2e} (tol {self.tol:.0e}): {verdict}")
 
 
 @dataclass(frozen=True, repr=False)
@@ -252,8 +262,9 @@ class SynthesisResult(_ReprMixin):
 
     def summary(self) -> str:
         k = self.controller
-        lines = [f"{type(self).__name__}: γ = {self.gamma:.10g} (method: {self.method}), controller "
-                 f"{k.noutputs}x{k.ninputs} with {k.nstates} states"]
+        optimum = "" if self.gamma_opt is None else f"; optimum estimate γ_opt = {self.gamma_opt:.10g}"
+        lines = [f"{type(self).__name__}: γ = {self.gamma:.10g}, the level the returned controller is certified "
+                 f"for (method: {self.method}{optimum}), controller {k.noutputs}x{k.ninputs} with {k.nstates} states"]
         if self.verification is not None:
             lines.append(self.verification.summary())
         return "\n".join(lines)
@@ -311,15 +322,20 @@ class ReductionResult(_ReprMixin):
     hsv : ndarray
         Hankel singular values of the system that was reduced (descending).
     error_bound : float
-        The a-priori H∞ bound ``2·Σ σ_{r+1..n}``.
+        The a-priori H∞ bound ``2·Σ σ_{r+1..n}`` (thesis 6.37, exact arithmetic).
     error : float
-        The H∞ error actually achieved, by the pencil routine.  When the bound
-        is at rounding level (only non-minimal states removed) the error is the
-        rounding of the computation, about 1e-11·‖G‖∞ for poles near z = 1.
+        The H∞ error ``‖G − G_r‖∞`` actually achieved, by the pencil routine, for
+        ``G`` as given: it includes the rounding of the balancing.
     method : str
         ``"spa"``, ``"truncate"`` or ``"ncf-spa"``/``"ncf-truncate"``.
     factors : object or None
         For coprime-factor reduction: the full and reduced factors.
+    error_floor : float or None
+        The numerical floor of the bound: ``‖G − G_min‖∞`` for the balanced
+        realization ``G_min`` of the numerically minimal states, measured when
+        ``error`` exceeds ``error_bound`` (when only rounding-level Hankel values
+        were removed; about 1e-11·‖G‖∞ with poles near ``z = 1``), ``None`` when
+        the a-priori bound alone covers the error.
     """
 
     reduced: Any
@@ -328,10 +344,17 @@ class ReductionResult(_ReprMixin):
     error: float
     method: str = "spa"
     factors: Any = None
+    error_floor: float | None = None
+
+    @property
+    def bound(self) -> float:
+        """The bound that holds in floating point: ``error_bound + error_floor`` (triangle inequality)."""
+        return self.error_bound + (self.error_floor or 0.0)
 
     def summary(self) -> str:
+        floor = "" if self.error_floor is None else f" + numerical floor {self.error_floor:.3e}"
         return (f"{self.method} reduction to {self.reduced.nstates} states: H∞ error {self.error:.3e} "
-                f"(a-priori bound {self.error_bound:.3e})")
+                f"(a-priori bound {self.error_bound:.3e}{floor})")
 
 
 @dataclass(frozen=True, repr=False)
