@@ -5,11 +5,13 @@ See :mod:`lmirobust.ncf` for the factorizations and the derivations.
 
 from __future__ import annotations
 
+import warnings
+
 import control
 import numpy as np
 
 from . import _validation as checks
-from .exceptions import SolverError
+from .exceptions import DimensionError, InvalidOptionError, LmiRobustWarning, SolverError
 from .ncf import ncf_gamma_closed_form, ncf_plant
 from .results import NormResult
 from .riccati.norms import hinf_norm_pencil
@@ -84,12 +86,69 @@ def _ncf_gamma_lmi(ss, solver):
 ncf_gamma_opt.closed_form_method = "riccati"
 
 
-def ncf_margin(G, K) -> float:
-    """Stability margin ``b(G, K) = 1/‖[K; I](I − GK)⁻¹M⁻¹‖∞`` of the positive-feedback loop ``u = K y``.
+def ncf_margin(G, K, sign: int = -1) -> float:
+    """Normalized-coprime-factor stability margin ``b(G, K)`` of the feedback loop ``u = sign·K y``.
 
-    Returns 0 when ``K`` does not stabilize ``G`` (the margin is then zero by definition).
+    ``b(G, K) = 1/‖[K_+; I](I − G K_+)⁻¹M⁻¹‖∞`` with ``K_+ = sign·K`` the controller of the
+    equivalent positive-feedback loop and ``G = M⁻¹N`` the normalized left coprime factors
+    (thesis 3.45–3.47).  ``b`` does not depend on which way the loop is written once the sign is
+    folded into ``K``; MATLAB's ``ncfmargin(P, C, sign)`` has the same argument and default.
+
+    Parameters
+    ----------
+    G : system
+        Discrete plant, ``p × m``.
+    K : system
+        Controller, ``m × p``, same sample time.
+    sign : {-1, +1}
+        ``-1`` (default, as MATLAB): negative feedback ``u = −K y``, the loop of
+        :func:`lmirobust.mixsyn`'s controller; ``+1``: positive feedback ``u = K y``, the
+        thesis's loop-shaping and IMC convention (:func:`lmirobust.ncfsyn`, ``lsdp_2dof``).
+
+    Returns
+    -------
+    float
+        ``b(G, K)`` in ``[0, 1]``; ``0.0`` when the loop is unstable (the margin is then zero
+        by definition).
+
+    Warns
+    -----
+    LmiRobustWarning
+        The loop is unstable with the given ``sign`` but stable with the other one (the usual
+        slip between the two conventions); the warning gives the margin with the other sign.
+
+    Raises
+    ------
+    DimensionError, TimebaseError, InputTypeError
+        ``K`` is not ``m × p``, has another sample time, or is not a system.
+
+    Examples
+    --------
+    >>> import control, lmirobust as lr
+    >>> G = control.tf([1.0], [1.0, -0.5], 1.0)
+    >>> round(lr.ncf_margin(G, control.tf([0.3], [1], 1.0)), 4)        # u = −0.3 y
+    0.6376
+    >>> round(lr.ncf_margin(G, control.tf([-0.3], [1], 1.0), sign=+1), 4)
+    0.6376
     """
-    return margin_on_plant(ncf_plant(G), K)
+    ss = checks.discrete_system(G, "G")
+    if isinstance(sign, bool) or sign not in (-1, 1):
+        raise InvalidOptionError(f"sign={sign!r} must be -1 (negative feedback u = −K y) or +1 (positive, u = K y)")
+    Kss = checks.discrete_system(K, "K")
+    if Kss.ninputs != ss.noutputs or Kss.noutputs != ss.ninputs:
+        raise DimensionError(f"K is {Kss.noutputs}x{Kss.ninputs} but G is {ss.noutputs}x{ss.ninputs}: K must be "
+                             f"{ss.ninputs}x{ss.noutputs} (it maps G's outputs to its inputs)")
+    checks.same_timebase(("G", ss), ("K", Kss))
+    plant = ncf_plant(ss)
+    margin = margin_on_plant(plant, sign * Kss)
+    if margin == 0.0:
+        other = margin_on_plant(plant, -sign * Kss)
+        if other > 0.0:
+            names = {-1: "negative feedback u = −K y", 1: "positive feedback u = K y"}
+            warnings.warn(f"K does not stabilize G with sign={sign:+d} ({names[sign]}), so b(G, K) = 0; with "
+                          f"sign={-sign:+d} ({names[-sign]}) the loop is stable and b = {other:.6g}. Controllers "
+                          "of ncfsyn, lsdp_2dof and the IMC designs are for sign=+1", LmiRobustWarning, stacklevel=2)
+    return margin
 
 
 def margin_on_plant(plant, K) -> float:

@@ -233,13 +233,21 @@ def _hinf_lmi(gp, gamma, solver):
 
 
 def _route_crosscheck(primary, other, tol, atol=0.0) -> CrossCheck:
-    """Compare the routes' optimum estimates; ``atol`` covers problems whose optimal γ is 0."""
+    """Compare the routes' optimum estimates; ``atol`` covers problems whose optimal γ is 0.
+
+    At a prescribed γ neither route estimates an optimum: the check is that both deliver a
+    controller at that level (the other route raises ``InfeasibleError`` otherwise), and the
+    report says so instead of comparing γ with itself.
+    """
     lmi, cf = (primary, other) if primary.method == "lmi" else (other, primary)
+    if lmi.gamma_opt is None and cf.gamma_opt is None:
+        return CrossCheck(lmi=lmi, closed_form=cf, gamma_lmi=lmi.gamma, gamma_closed_form=cf.gamma, rel_gap=0.0,
+                          agree=True, tol=tol, quantity="feasibility at the given γ", closed_form_route="Riccati")
     ga = lmi.gamma_opt if lmi.gamma_opt is not None else lmi.gamma
     gb = cf.gamma_opt if cf.gamma_opt is not None else cf.gamma
     gap = relative_gap(ga, gb)
     return CrossCheck(lmi=lmi, closed_form=cf, gamma_lmi=ga, gamma_closed_form=gb, rel_gap=gap,
-                      agree=gap <= tol or abs(ga - gb) <= atol, tol=tol)
+                      agree=gap <= tol or abs(ga - gb) <= atol, tol=tol, closed_form_route="Riccati")
 
 
 def _finish(primary, run_other, method, check, tol, strict, verify_tol=None, atol=0.0):

@@ -82,6 +82,10 @@ def _other_route(result: NormResult) -> NormResult:
     return h2_norm_gramian(result.system) if result.method == "lmi" else h2_norm_lmi(result.system)
 
 
+_NORM_NAMES = {"hinf": "H∞ norm", "h2": "H2 norm", "ncf": "optimal γ_o (3.55)"}
+_ROUTE_NAMES = {"riccati": "Riccati", "pencil": "pencil", "gramian": "Gramian", "fast": "fast"}
+
+
 def _verify_norm(result: NormResult, tol: float) -> VerificationReport:
     sys = result.system
     rho = spectral_radius(sys.A)
@@ -90,7 +94,7 @@ def _verify_norm(result: NormResult, tol: float) -> VerificationReport:
     min_eig, residual, messages = _norm_certificate(result)
     lmi, cf = (result, other) if result.method == "lmi" else (other, result)
     check = CrossCheck(lmi=lmi, closed_form=cf, gamma_lmi=lmi.value, gamma_closed_form=cf.value, rel_gap=gap,
-                       agree=gap <= tol, tol=tol)
+                       agree=gap <= tol, tol=tol, quantity=_NORM_NAMES.get(result.norm, result.norm), closed_form_route=cf.method)
     ok_cert = (min_eig is None or min_eig > -1e-9) and (residual is None or residual < 1e-6)
     failures = []
     if gap > tol:
@@ -218,5 +222,11 @@ def crosscheck(fn, *args, rtol: float | None = None, **kwargs) -> CrossCheck:
     if rtol is None:
         rtol = NORM_TOL if isinstance(a, NormResult) else SYNTHESIS_TOL
     gap = relative_gap(ga, gb)
+    if isinstance(a, NormResult):
+        return CrossCheck(lmi=a, closed_form=b, gamma_lmi=ga, gamma_closed_form=gb, rel_gap=gap, agree=gap <= rtol,
+                          tol=rtol, quantity=_NORM_NAMES.get(a.norm, a.norm), closed_form_route=closed_form)
+    quantity = "optimal γ"
+    if getattr(a, "gamma_opt", None) is None and getattr(b, "gamma_opt", None) is None:
+        quantity = "feasibility at the given γ"
     return CrossCheck(lmi=a, closed_form=b, gamma_lmi=ga, gamma_closed_form=gb, rel_gap=gap, agree=gap <= rtol,
-                      tol=rtol)
+                      tol=rtol, quantity=quantity, closed_form_route=_ROUTE_NAMES.get(closed_form, closed_form))

@@ -1,5 +1,7 @@
 """Normalized coprime factors and the optimal NCF margin (thesis 3.28–3.35, 3.55), by both routes."""
 
+import warnings
+
 import control
 import numpy as np
 import pytest
@@ -32,7 +34,7 @@ def test_gamma_opt_closed_form_equals_lmi(index):
     cert = cc.closed_form.certificate
     assert cert["gamma_from_hankel"] == pytest.approx(cc.gamma_closed_form, rel=1e-10)   # (3.55) two ways
     K = cc.lmi.certificate["controller"]
-    assert lr.ncf_margin(G, K) == pytest.approx(1 / cc.gamma_closed_form, rel=1e-4)
+    assert lr.ncf_margin(G, K, sign=+1) == pytest.approx(1 / cc.gamma_closed_form, rel=1e-4)
 
 
 @pytest.mark.parametrize("index", [0, 1, 3, 7, 12])
@@ -48,10 +50,42 @@ def test_factors_are_normalized_and_coprime(index):
         assert np.allclose(np.atleast_2d(f.N_right(z)) @ np.linalg.inv(np.atleast_2d(f.M_right(z))), Gz, atol=1e-8)
 
 
-def test_margin_is_zero_for_a_destabilising_controller():
+def _margin_on_grid(G, K_plus, n=20001):
+    """SISO ``b(G, K) = min_θ |1 − G K_+| / sqrt((1 + |G|²)(1 + |K_+|²))`` on a fine grid (Vinnicombe 2001)."""
+    z = np.exp(1j * np.linspace(0, np.pi, n))
+    g, k = G(z).ravel(), K_plus(z).ravel()
+    return float(np.min(np.abs(1 - g * k) / np.sqrt((1 + abs(g) ** 2) * (1 + abs(k) ** 2))))
+
+
+def test_margin_sign_convention_as_matlab():
+    # MATLAB's ncfmargin(P, C, sign): sign = −1 (default) is negative feedback u = −K y
     G = control.ss(control.tf([1], [1, -0.5], 0.1))
-    assert lr.ncf_margin(G, control.ss([], [], [], [[5.0]], 0.1)) == 0.0       # positive feedback, pole at 5.5
-    assert 0 < lr.ncf_margin(G, control.ss([], [], [], [[-0.3]], 0.1)) < 1
+    K = control.tf([0.3, 0.1], [1, -0.2], 0.1)
+    negative = lr.ncf_margin(G, K)
+    assert negative == pytest.approx(_margin_on_grid(G, -K), rel=1e-6)
+    assert lr.ncf_margin(G, -K, sign=+1) == pytest.approx(negative, rel=1e-12)
+    assert lr.ncf_margin(K, G) == pytest.approx(negative, rel=1e-8)       # b(G, K) = b(K, G)
+    with pytest.raises(lr.InvalidOptionError, match="sign"):
+        lr.ncf_margin(G, K, sign=0)
+
+
+def test_margin_is_zero_for_a_destabilising_controller():
+    G = control.ss(control.tf([1], [1, -0.5], 0.1))          # closed-loop pole 0.5 + k for u = k y
+    static = lambda k: control.ss([], [], [], [[k]], 0.1)   # noqa: E731
+    with pytest.warns(lr.LmiRobustWarning, match=r"with sign=\+1 .*the loop is stable"):
+        assert lr.ncf_margin(G, static(-1.0)) == 0.0         # u = y: pole 1.5; with sign=+1 pole −0.5
+    assert lr.ncf_margin(G, static(-1.0), sign=+1) == pytest.approx(_margin_on_grid(G, static(-1.0)), rel=1e-6)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")                       # unstable both ways: 0 and no warning
+        assert lr.ncf_margin(G, static(3.0)) == 0.0 and lr.ncf_margin(G, static(3.0), sign=+1) == 0.0
+
+
+def test_margin_messages_name_g_and_k():
+    G = control.ss(control.tf([1], [1, -0.5], 0.1))
+    with pytest.raises(lr.DimensionError, match="K is 1x2 but G is 1x1"):
+        lr.ncf_margin(G, control.ss([[0.1]], [[1, 1]], [[1]], [[0, 0]], 0.1))
+    with pytest.raises(lr.TimebaseError, match="G"):
+        lr.ncf_margin(G, control.tf(1, 1, 0.2))
 
 
 def test_bad_inputs():
@@ -161,5 +195,5 @@ def test_optimal_controller_achieves_gamma_o_with_order_n_minus_r(rng):
         res = lr.ncfsyn(G, factor=1, method="riccati")
         assert res.kinf.nstates == G.nstates - r
         assert res.certificates["modes_removed"] == r
-        assert lr.ncf_margin(G, res.kinf) == pytest.approx(1 / res.gamma_opt, rel=1e-8)
+        assert lr.ncf_margin(G, res.kinf, sign=+1) == pytest.approx(1 / res.gamma_opt, rel=1e-8)
         assert res.verification.passed and res.verification.crosscheck.agree

@@ -112,7 +112,8 @@ def imc_2dof(Gm, W1, Mo, rho: float = 1.0, method: str = "lmi", gamma: float | N
         ga, gb = (r.gamma_opt if r.gamma_opt is not None else r.gamma for r in (lmi, cf))
         gap = relative_gap(ga, gb)
         crosscheck = CrossCheck(lmi=lmi, closed_form=cf, gamma_lmi=ga, gamma_closed_form=gb, rel_gap=gap,
-                                agree=gap <= SYNTHESIS_TOL, tol=SYNTHESIS_TOL)
+                                agree=gap <= SYNTHESIS_TOL, tol=SYNTHESIS_TOL,
+                                quantity="optimal γ", closed_form_route="Riccati")
     primary = enforce(primary, verify(primary, crosscheck=crosscheck), strict)
     Qboth = primary.controller
     Q1 = rho * control.StateSpace(Qboth.A, Qboth.B[:, :p], Qboth.C, Qboth.D[:, :p], Gs.dt)
@@ -127,7 +128,7 @@ def imc_2dof(Gm, W1, Mo, rho: float = 1.0, method: str = "lmi", gamma: float | N
     K2 = feedback_from_imc(Q2m, G, 1)
     return ImcResult(**fields, feedback=K2, problem="2dof", sign=1, prefilter=Q1m,
                      extras={"q1_shaped": Q1, "q2_shaped": Q2, "scaling": S, "shaped_plant": Gs, "rho": rho,
-                             "tracking_type": tracking_type, "model_margin": ncf_margin(G, K2)})
+                             "tracking_type": tracking_type, "model_margin": ncf_margin(G, K2, sign=+1)})
 
 
 def _riccati(gp: GeneralizedPlant, Gs, rho, gamma) -> SynthesisResult:

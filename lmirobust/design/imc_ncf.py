@@ -127,7 +127,7 @@ def imc_ncfsyn(Gm, W1=None, W2=None, method: str = "lmi", factor: float = 1.1, *
     primary = enforce(primary, verify(primary, crosscheck=crosscheck), strict)
     Q = primary.controller
     K_inf = feedback_from_imc(Q, Gs, 1)
-    margin = ncf_margin(Gs, K_inf)
+    margin = ncf_margin(Gs, K_inf, sign=+1)
     fields = {f.name: getattr(primary, f.name) for f in dataclasses.fields(primary)}
     fields["gamma_opt"] = gamma_o
     fields["controller"] = W1s * Q * W2s
@@ -151,7 +151,8 @@ def _optimum_crosscheck(P, p, m, gamma_o) -> CrossCheck:
     g_lmi = lmi.gamma_opt if lmi.gamma_opt is not None else lmi.gamma
     gap = relative_gap(g_lmi, gamma_o)
     return CrossCheck(lmi=lmi, closed_form=gamma_o, gamma_lmi=g_lmi, gamma_closed_form=gamma_o, rel_gap=gap,
-                      agree=gap <= SYNTHESIS_TOL, tol=SYNTHESIS_TOL)
+                      agree=gap <= SYNTHESIS_TOL, tol=SYNTHESIS_TOL,
+                      quantity="optimal γ_o", closed_form_route="closed form (3.55)")
 
 
 def _riccati(P, Gs, factors, M_inv, gamma) -> SynthesisResult:

@@ -26,7 +26,7 @@ from .. import _validation as checks
 from ..exceptions import AssumptionError, InvalidOptionError, LmiRobustWarning
 from ..ncf import ncf_gamma_closed_form, ncf_plant
 from ..results import CrossCheck, LoopShapingResult, SynthesisResult, TwoDofResult
-from ..robust_stabilization import margin_on_plant
+from ..robust_stabilization import margin_on_plant, ncf_gamma_opt
 from ..systems import discretize_weight, feedback_loop, lft
 from ..verify import SYNTHESIS_TOL, enforce, relative_gap, verify
 
@@ -89,8 +89,10 @@ def ncfsyn(G, W1=None, W2=None, method: str = "lmi", factor: float = 1.1, *, che
         res = optimal_ncf_result(shaped, plant, check, strict, solver)
         gamma = res.gamma
     else:
-        res = hinf_syn(plant, plant.ny, plant.nu, method=method, gamma=gamma, check=check, strict=strict,
+        res = hinf_syn(plant, plant.ny, plant.nu, method=method, gamma=gamma, check=False, strict=strict,
                        solver=solver)
+        if (check is True and method == "lmi") or check == "full":
+            res = enforce(res, verify(res, crosscheck=_gamma_o_crosscheck(shaped, gamma_opt, solver)), strict)
     kinf = res.controller
     K = control.ss(W1d * kinf * W2d)
     # (I − GK)⁻¹ G W1: the reference enters between K∞ and W1. Built as the loop of G·W1 with K∞·W2, so that
@@ -134,6 +136,19 @@ def suboptimality_factor(factor, optimal_equations: str, *, allow_optimal: bool 
     return factor
 
 
+def _gamma_o_crosscheck(shaped, gamma_o, solver) -> CrossCheck:
+    """γ_o by the 4-block LMI (:func:`lmirobust.ncf_gamma_opt`, ``method="lmi"``) against the closed form (3.55).
+
+    At a prescribed ``γ = factor·γ_o`` both synthesis routes would only confirm that a controller
+    exists at that level; what the result states that a second route can recompute is ``γ_o``.
+    """
+    lmi = ncf_gamma_opt(shaped, method="lmi", solver=solver)
+    gap = relative_gap(lmi.value, gamma_o)
+    return CrossCheck(lmi=lmi, closed_form=gamma_o, gamma_lmi=lmi.value, gamma_closed_form=gamma_o, rel_gap=gap,
+                      agree=gap <= SYNTHESIS_TOL, tol=SYNTHESIS_TOL, quantity="optimal γ_o",
+                      closed_form_route="closed form (3.55)")
+
+
 def optimal_ncf_result(shaped, plant, check, strict, solver=None) -> SynthesisResult:
     """The reduced-order optimal NCF controller K∞ of ``shaped`` (3.73–3.81), verified.
 
@@ -155,7 +170,8 @@ def optimal_ncf_result(shaped, plant, check, strict, solver=None) -> SynthesisRe
         g_lmi = lmi.gamma_opt if lmi.gamma_opt is not None else lmi.gamma
         gap = relative_gap(g_lmi, gamma_o)
         crosscheck = CrossCheck(lmi=lmi, closed_form=result, gamma_lmi=g_lmi, gamma_closed_form=gamma_o,
-                                rel_gap=gap, agree=gap <= SYNTHESIS_TOL, tol=SYNTHESIS_TOL)
+                                rel_gap=gap, agree=gap <= SYNTHESIS_TOL, tol=SYNTHESIS_TOL,
+                                quantity="optimal γ_o", closed_form_route="closed form (3.55)")
     return enforce(result, verify(result, crosscheck=crosscheck), strict)
 
 

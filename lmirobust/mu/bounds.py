@@ -78,7 +78,8 @@ def mu_upper_bound(M, blocks, *, method: str = "lmi", check: bool = True, start=
     lmi = _route(M, structure, "lmi", start, fast=fast)     # preconditioned with the fast route's scaling
     gap = relative_gap(lmi.value, fast.value)
     cross = CrossCheck(lmi=lmi, closed_form=fast, gamma_lmi=lmi.value, gamma_closed_form=fast.value,
-                       rel_gap=gap, agree=gap <= MU_TOL, tol=MU_TOL)
+                       rel_gap=gap, agree=gap <= MU_TOL, tol=MU_TOL, quantity="μ upper bound",
+                       closed_form_route="fast (Osborne + BFGS)")
     if not cross.agree:
         warnings.warn(f"μ upper bound: LMI {lmi.value:.8g} and fast route {fast.value:.8g} differ by "
                       f"{gap:.1e} (tol {MU_TOL:.0e}); both are valid bounds and the smaller is returned",
