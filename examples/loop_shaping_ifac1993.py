@@ -13,7 +13,7 @@ def main():
     T = 0.1
     s = control.tf("s")
     G = ifac1993_nominal(dt=T)
-    W1 = lr.c2d(3.33 + 1 / s, T)                    # PI form of the thesis's (4.46), a = 1
+    W1 = lr.c2d(3.33 + 1 / s, T, method="bilinear")                    # PI form of the thesis's (4.46), a = 1
     for method in ("riccati", "lmi"):
         one = lr.ncfsyn(G, W1, method=method, factor=1.1)
         print(f"[{method}] 1-DOF: γ_o = {one.gamma_opt:.6f}, γ = {one.gamma:.6f}, "

@@ -30,8 +30,8 @@ __all__ = [
 ]
 
 _C2D_HINT = (
-    "discretise it first, e.g. lmirobust.c2d(sys, dt, method='bilinear') "
-    "(or method='zoh' for a plant driven through a zero-order hold)"
+    "discretise it first: lmirobust.c2d(sys, dt) for a plant driven through a zero-order hold (the "
+    "default, as MATLAB), or method='bilinear' for a weight or filter designed in s"
 )
 
 
@@ -125,6 +125,19 @@ def _from_matrices(parts, name: str) -> control.StateSpace:
     return control.StateSpace(A, B, C, D, dt)
 
 
+def _check_proper(tf, name: str) -> None:
+    """A transfer function with a numerator of higher degree than its denominator has no realization."""
+    for i in range(tf.noutputs):
+        for j in range(tf.ninputs):
+            num, den = np.trim_zeros(np.atleast_1d(tf.num[i][j]), "f"), np.trim_zeros(np.atleast_1d(tf.den[i][j]), "f")
+            if num.size > den.size:
+                raise AssumptionError(
+                    f"{name} is improper (entry ({i}, {j}) has numerator degree {num.size - 1} > denominator degree "
+                    f"{den.size - 1}): it has no state-space realization. Make it proper with poles beyond the "
+                    "bandwidth of interest, e.g. (s + 1) → (s + 1)/(0.01·s + 1) for a weight that rises at high "
+                    "frequency (a discrete one: divide by a power of z)")
+
+
 def as_statespace(sys, name: str = "sys") -> control.StateSpace:
     """Return ``sys`` as a checked ``control.StateSpace`` (any timebase).
 
@@ -135,6 +148,7 @@ def as_statespace(sys, name: str = "sys") -> control.StateSpace:
     if isinstance(sys, tuple):
         ss = _from_matrices(sys, name)
     elif isinstance(sys, control.TransferFunction):
+        _check_proper(sys, name)
         ss = control.ss(sys)
     elif isinstance(sys, control.StateSpace):
         ss = sys

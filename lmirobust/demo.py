@@ -53,7 +53,7 @@ def demo_plants() -> dict:
     return {
         "IFAC 1993 nominal (4.1), ZOH T=0.1": ifac1993_nominal(0.1),
         "MIMO 2x2, 3 states (MATLAB ref.)": _matlab_mimo_example(),
-        "Skogestad W1, A=1e-4, Tustin T=0.1": c2d((s / 2 + 1) / (s + 1e-4), 0.1),
+        "Skogestad W1, A=1e-4, Tustin T=0.1": c2d((s / 2 + 1) / (s + 1e-4), 0.1, method="bilinear"),
         "random MIMO 2x3, 8 states, D!=0": _random_mimo(),
     }
 

@@ -30,7 +30,7 @@ from .riccati.imc import df_output_feedback, is_disturbance_feedforward
 from .riccati.hinf import (NUMERICAL, Rejection, central_controller, gamma_iteration, loop_shift, parrott_lower_bound,
                             state_feedback)
 from .riccati.norms import h2_norm_gramian, hinf_norm_below, hinf_norm_pencil
-from .systems import GeneralizedPlant, lft, spectral_radius
+from .systems import GeneralizedPlant, generalized_plant, lft, spectral_radius
 from .verify import SYNTHESIS_TOL, enforce, relative_gap, verify
 
 __all__ = ["hinf_syn", "h2_syn", "hinf_state_feedback", "h2_state_feedback", "lqg"]
@@ -257,8 +257,8 @@ def _finish(primary, run_other, method, check, tol, strict, verify_tol=None, ato
     return enforce(primary, verify(primary, tol=verify_tol, crosscheck=crosscheck), strict)
 
 
-def hinf_syn(P, nmeas: int, ncon: int, method: str = "lmi", gamma: float | None = None, *, check=True,
-             strict: bool = True, rtol: float = 1e-6, max_iter: int = 200, progress: bool = False,
+def hinf_syn(P, nmeas: int | None = None, ncon: int | None = None, method: str = "lmi", gamma: float | None = None, *, check=True,
+             strict: bool = True, rtol: float = 1e-6, max_iter: int = 200, progress: bool | None = None,
              solver: str | None = None) -> SynthesisResult:
     """Discrete-time H∞ output-feedback synthesis (thesis §2.4.4, eqs. 2.74–2.91).
 
@@ -266,8 +266,10 @@ def hinf_syn(P, nmeas: int, ncon: int, method: str = "lmi", gamma: float | None 
     ----------
     P : system or GeneralizedPlant
         Discrete generalized plant ``[w; u] → [z; y]``.
-    nmeas, ncon : int
-        Number of measurements (last outputs) and controls (last inputs).
+    nmeas, ncon : int, optional
+        Number of measurements (last outputs) and controls (last inputs); taken from ``P``
+        when it is a :class:`~lmirobust.GeneralizedPlant` (given and different, they re-split
+        it, with a warning).
     method : {"lmi", "riccati"}
         ``"lmi"``: projection LMIs (Gahinet & Apkarian) minimised by clarabel,
         controller rebuilt from the LMI solution (Parrott completion); ``"riccati"``:
@@ -284,8 +286,10 @@ def hinf_syn(P, nmeas: int, ncon: int, method: str = "lmi", gamma: float | None 
         Relative tolerance of the Riccati γ-iteration.
     max_iter : int
         Bound on the levels the γ-iteration tries.
-    progress : bool
-        tqdm progress bar for the γ-iteration.
+    progress : bool or None
+        tqdm progress bar for the Riccati γ-iteration; ``None`` (default) shows it only
+        when run interactively (a terminal or a notebook); its total is the number of
+        levels still needed once a bracket is found.
     solver : str, optional
         cvxpy solver for the LMI route (default clarabel).
 
@@ -317,7 +321,7 @@ def hinf_syn(P, nmeas: int, ncon: int, method: str = "lmi", gamma: float | None 
     >>> bool(res.verification.passed)
     True
     """
-    gp = GeneralizedPlant(P, nmeas, ncon)
+    gp = generalized_plant(P, nmeas, ncon, "hinf_syn")
     gamma = _check_options(method, check, gamma)
     rtol, max_iter = _check_iteration(rtol, max_iter)
     check_hinf_plant(gp)
@@ -352,7 +356,7 @@ def _h2_lmi(gp, solver):
     return SynthesisResult(K, lft(gp, K), cost, "lmi", certificates, info, norm="h2", gamma_opt=cost)
 
 
-def h2_syn(P, nmeas: int, ncon: int, method: str = "lmi", *, check=True, strict: bool = True,
+def h2_syn(P, nmeas: int | None = None, ncon: int | None = None, method: str = "lmi", *, check=True, strict: bool = True,
            solver: str | None = None) -> SynthesisResult:
     """Discrete-time H2-optimal output feedback (thesis §2.3, 2.19–2.34).
 
@@ -371,7 +375,7 @@ def h2_syn(P, nmeas: int, ncon: int, method: str = "lmi", *, check=True, strict:
         With ``norm="h2"``; certificates ``X``, ``Y`` (Riccati) or ``X``, ``Y``,
         ``W`` (LMI).
     """
-    gp = GeneralizedPlant(P, nmeas, ncon)
+    gp = generalized_plant(P, nmeas, ncon, "h2_syn")
     _check_options(method, check, None)
     check_hinf_plant(gp)
     scaled, unscale = _preconditioned(gp)

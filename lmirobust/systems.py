@@ -7,11 +7,13 @@ outputs as measurements ``y`` and its *last* ``ncon`` inputs as controls
 
 from __future__ import annotations
 
+import warnings
+
 import control
 import numpy as np
 
 from . import _validation as V
-from .exceptions import AssumptionError, DimensionError, InvalidOptionError, TimebaseError
+from .exceptions import AssumptionError, DimensionError, InvalidOptionError, LmiRobustWarning, TimebaseError
 from .results import LoopMaps
 
 __all__ = ["as_discrete", "c2d", "discretize_weight", "GeneralizedPlant", "lft", "feedback_loop", "spectral_radius"]
@@ -52,14 +54,15 @@ def as_discrete(sys, name: str = "sys") -> control.StateSpace:
     return V.discrete_system(sys, name)
 
 
-def c2d(sys, dt: float, method: str = "bilinear", prewarp_frequency: float | None = None) -> control.StateSpace:
-    """Discretise a continuous-time system.
+def c2d(sys, dt: float, method: str = "zoh", prewarp_frequency: float | None = None) -> control.StateSpace:
+    """Discretise a continuous-time system (default: zero-order hold, as MATLAB's ``c2d``).
 
-    The bilinear (Tustin) map is ``s = (2/T)(z − 1)/(z + 1)``, the one the thesis
-    uses to move weights designed in s to the z-domain (§4.4.3).  With
-    ``prewarp_frequency = ω_p`` the map is scaled so that the discrete response
-    at ``ω_p`` equals the continuous one there.  ``"zoh"`` is the exact
-    discretisation of a plant driven through a zero-order hold.
+    ``"zoh"`` (the default, as MATLAB's ``c2d`` and python-control's ``sample_system``)
+    is the exact discretisation of a plant driven through a zero-order hold.  The
+    bilinear (Tustin) map ``s = (2/T)(z − 1)/(z + 1)`` is the one the thesis uses to
+    move weights designed in s to the z-domain (§4.4.3): :func:`discretize_weight`
+    and the weight helpers use it.  With ``prewarp_frequency = ω_p`` the bilinear map
+    is scaled so that the discrete response at ``ω_p`` equals the continuous one there.
 
     This wraps ``control.sample_system`` (itself ``scipy.signal.cont2discrete``)
     after checking the input.
@@ -70,7 +73,8 @@ def c2d(sys, dt: float, method: str = "bilinear", prewarp_frequency: float | Non
         Continuous-time system (``dt=0``).
     dt : float
         Sample time in seconds, > 0.
-    method : {"bilinear", "zoh"}
+    method : {"zoh", "bilinear"}
+        ``"zoh"`` (default) for plants, ``"bilinear"`` for weights and filters designed in s.
     prewarp_frequency : float, optional
         rad/s, bilinear only, below the Nyquist frequency ``π/dt``.
 
@@ -166,8 +170,9 @@ class GeneralizedPlant:
     ----------
     P : StateSpace, TransferFunction or GeneralizedPlant
         Discrete-time plant.
-    nmeas, ncon : int
-        Number of measurements and of controls.
+    nmeas, ncon : int, optional
+        Number of measurements and of controls; required for a plain system, taken
+        from ``P`` when it is a ``GeneralizedPlant`` (given, they re-split it).
 
     Attributes
     ----------
@@ -175,15 +180,31 @@ class GeneralizedPlant:
         The blocks.
     nx, nw, nu, nz, ny : int
         States, disturbances, controls, performance outputs, measurements.
+    nmeas, ncon : int
+        Aliases of ``ny`` and ``nu`` (MATLAB's names): ``hinf_syn(P)`` and the other
+        syntheses take the split from here.
     system : StateSpace
         The whole plant.
     dt : float or True
         Sample time.
+
+    Examples
+    --------
+    >>> import control, lmirobust as lr
+    >>> P = control.ss([[0.5]], [[1.0, 1.0]], [[1.0], [1.0]], [[0.0, 1.0], [1.0, 0.0]], 1.0)
+    >>> gp = lr.GeneralizedPlant(P, nmeas=1, ncon=1)
+    >>> gp.nmeas, gp.ncon, gp.nz, gp.nw
+    (1, 1, 1, 1)
     """
 
-    def __init__(self, P, nmeas: int, ncon: int):
+    def __init__(self, P, nmeas: int | None = None, ncon: int | None = None):
         if isinstance(P, GeneralizedPlant):
+            nmeas = P.ny if nmeas is None else nmeas
+            ncon = P.nu if ncon is None else ncon
             P = P.system
+        elif nmeas is None or ncon is None:
+            raise DimensionError("nmeas and ncon are needed to split a plain system into [w; u] → [z; y]: pass "
+                                 "both (the last nmeas outputs are measurements, the last ncon inputs controls)")
         ss = V.discrete_system(P, "P")
         nmeas, ncon = V.partition_sizes(ss.noutputs, ss.ninputs, nmeas, ncon, "P")
         self.system = ss
@@ -198,6 +219,16 @@ class GeneralizedPlant:
         self.C1, self.C2 = C[:nz, :], C[nz:, :]
         self.D11, self.D12 = D[:nz, :nw], D[:nz, nw:]
         self.D21, self.D22 = D[nz:, :nw], D[nz:, nw:]
+
+    @property
+    def nmeas(self) -> int:
+        """Number of measurements ``y`` (the last outputs); ``= ny``."""
+        return self.ny
+
+    @property
+    def ncon(self) -> int:
+        """Number of controls ``u`` (the last inputs); ``= nu``."""
+        return self.nu
 
     @classmethod
     def from_blocks(cls, A, B1, B2, C1, C2, D11, D12, D21, D22, dt=True) -> "GeneralizedPlant":
@@ -243,6 +274,23 @@ class GeneralizedPlant:
     def __repr__(self) -> str:
         return (f"GeneralizedPlant(nx={self.nx}, nw={self.nw}, nu={self.nu}, nz={self.nz}, "
                 f"ny={self.ny}, dt={self.dt})")
+
+
+def generalized_plant(P, nmeas: int | None, ncon: int | None, caller: str) -> GeneralizedPlant:
+    """``P`` split for a synthesis: the split of a ``GeneralizedPlant`` unless ``nmeas``/``ncon`` change it.
+
+    A ``GeneralizedPlant`` with another split than the one given is re-split, with an
+    :class:`~lmirobust.exceptions.LmiRobustWarning` naming both, since the caller's numbers
+    contradict the plant's own partition.
+    """
+    if isinstance(P, GeneralizedPlant) and ((nmeas is not None and nmeas != P.ny) or
+                                            (ncon is not None and ncon != P.nu)):
+        new = GeneralizedPlant(P, nmeas, ncon)
+        warnings.warn(f"{caller}: P is a GeneralizedPlant split as nmeas={P.ny}, ncon={P.nu}; it is re-split as "
+                      f"nmeas={new.ny}, ncon={new.nu} as asked (omit nmeas/ncon to keep the plant's split)",
+                      LmiRobustWarning, stacklevel=3)
+        return new
+    return GeneralizedPlant(P, nmeas, ncon)
 
 
 def _controller_for(K, ny: int, nu: int, dt) -> control.StateSpace:

@@ -106,7 +106,7 @@ s = control.tf("s")
 @pytest.mark.parametrize("method", ["riccati", "lmi"])
 def test_ncfsyn_on_the_ifac_plant(method):
     G = ifac1993_nominal(0.1)
-    W1 = lr.c2d(2 * (s + 1) / (s + 1e-3), 0.1)                 # thesis-style PI-like precompensator
+    W1 = lr.discretize_weight(2 * (s + 1) / (s + 1e-3), 0.1)                 # thesis-style PI-like precompensator
     res = lr.ncfsyn(G, W1, method=method, factor=1.1)
     assert res.verification.passed
     assert res.gamma == pytest.approx(1.1 * res.gamma_opt) and res.margin == pytest.approx(1 / res.gamma)
@@ -120,7 +120,7 @@ def test_ncfsyn_on_the_ifac_plant(method):
 def test_ncfsyn_with_integral_action_in_w1():
     # the thesis's PI form (4.46), W1 = 3.33 + a/s (a is garbled in the OCR; a = 1 here)
     G = ifac1993_nominal(0.1)
-    res = lr.ncfsyn(G, W1=lr.c2d(3.33 + 1 / s, 0.1), method="riccati")
+    res = lr.ncfsyn(G, W1=lr.c2d(3.33 + 1 / s, 0.1, method="bilinear"), method="riccati")
     loop = lr.feedback_loop(G, res.controller, sign=+1)
     assert res.verification.passed and loop.stable
     assert abs(loop.S(1.0)) < 1e-8                         # integral action: no steady-state error
@@ -134,7 +134,7 @@ def test_ncfsyn_bad_inputs():
     with pytest.raises(lr.AssumptionError, match="must be square 2x2"):
         lr.ncfsyn(control.ss(np.eye(2) * 0.5, np.ones((2, 2)), np.ones((1, 2)), np.zeros((1, 2)), 0.1), W1=2.0)
     with pytest.raises(lr.AssumptionError, match="minimum phase"):
-        lr.ncfsyn(G, W1=lr.c2d((1 - s) / (s + 1), 0.1))
+        lr.ncfsyn(G, W1=lr.c2d((1 - s) / (s + 1), 0.1, method="bilinear"))
     with pytest.raises(lr.AssumptionError, match="not stable"):
         lr.ncfsyn(G, W1=control.tf([1], [1, -1.2], 0.1))
 
@@ -143,7 +143,7 @@ def test_ncfsyn_bad_inputs():
 
 def test_lsdp_2dof_routes_agree_and_follow_the_model():
     G = ifac1993_nominal(0.1)
-    W1 = lr.c2d(3.33 + 1 / s, 0.1)
+    W1 = lr.c2d(3.33 + 1 / s, 0.1, method="bilinear")
     Mo = 1 / (0.5 * s + 1) ** 2
     ric = lr.lsdp_2dof(G, W1, Mo, rho=1.0, method="riccati")
     lmi = lr.lsdp_2dof(G, W1, Mo, rho=1.0)
@@ -163,9 +163,9 @@ def test_lsdp_2dof_routes_agree_and_follow_the_model():
 
 def test_lsdp_2dof_rejects_gamma_below_condition_1i():
     G = ifac1993_nominal(0.1)
-    res = lr.lsdp_2dof(G, lr.c2d(3.33 + 1 / s, 0.1), 1 / (0.5 * s + 1), method="riccati")
+    res = lr.lsdp_2dof(G, lr.c2d(3.33 + 1 / s, 0.1, method="bilinear"), 1 / (0.5 * s + 1), method="riccati")
     with pytest.raises(lr.InfeasibleError, match="condition 1\\(i\\)"):
-        lr.lsdp_2dof(G, lr.c2d(3.33 + 1 / s, 0.1), 1 / (0.5 * s + 1), method="riccati",
+        lr.lsdp_2dof(G, lr.c2d(3.33 + 1 / s, 0.1, method="bilinear"), 1 / (0.5 * s + 1), method="riccati",
                      gamma=0.99 * res.certificates["parrott_bound"])
 
 

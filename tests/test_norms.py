@@ -65,8 +65,8 @@ def test_unstable_and_marginal_systems_are_infinite():
 # --- hard but ordinary plants -------------------------------------------------------------------------
 
 HARD = {
-    "near-integrator weight 1/(s+1e-6), Tustin": lr.c2d((s / 2 + 1) / (s + 1e-6), 0.1),
-    "Skogestad A=1e-4 weight": lr.c2d((s / 2 + 1) / (s + 1e-4), 0.1),
+    "near-integrator weight 1/(s+1e-6), Tustin": lr.c2d((s / 2 + 1) / (s + 1e-6), 0.1, method="bilinear"),
+    "Skogestad A=1e-4 weight": lr.c2d((s / 2 + 1) / (s + 1e-4), 0.1, method="bilinear"),
     "lightly damped, zeta=1e-4": control.ss(control.sample_system(1 / (s**2 + 2e-4 * s + 1), 0.05)),
     "pole at z=-0.999": control.ss(control.tf([1], [1, 0.999], 0.1)),
     "B and C spread over 8 decades": control.ss(np.diag([0.5, 0.9, 0.99]), [[1e4], [1], [1e-4]],

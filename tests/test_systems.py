@@ -26,7 +26,7 @@ def test_c2d_bilinear_is_tustin():
 
 def test_c2d_prewarp_matches_at_the_prewarp_frequency():
     W = control.tf([1], [1, 0.5, 4])
-    Wd = lr.c2d(W, 0.2, prewarp_frequency=2.0)
+    Wd = lr.c2d(W, 0.2, method="bilinear", prewarp_frequency=2.0)
     assert abs(response(Wd, 2.0 * 0.2)[0, 0] - 1 / ((2j) ** 2 + 0.5 * 2j + 4)) < 1e-10
 
 
@@ -36,11 +36,24 @@ def test_c2d_zoh_step_invariance():
     assert np.allclose(control.ss2tf(Gd).num[0][0][-1], 1 - a) and np.allclose(Gd.A, a)
 
 
+def test_c2d_defaults_to_zoh_as_matlab_and_python_control():
+    G = control.tf([1, 2], [1, 0.4, 3])
+    Gd = lr.c2d(G, 0.05)
+    reference = control.sample_system(control.ss(G), 0.05)       # python-control's default: ZOH
+    for theta in (0.01, 0.5, 2.0):
+        assert abs(response(Gd, theta)[0, 0] - response(reference, theta)[0, 0]) < 1e-12
+    assert abs(response(Gd, 0.5)[0, 0] - response(lr.c2d(G, 0.05, method="zoh"), 0.5)[0, 0]) < 1e-15
+    with pytest.raises(lr.InvalidOptionError, match="method='bilinear' only"):
+        lr.c2d(G, 0.05, prewarp_frequency=1.0)                  # prewarping needs method="bilinear"
+    W = lr.discretize_weight(G, 0.05)                            # weights keep the thesis's bilinear map
+    assert abs(response(W, 0.5)[0, 0] - response(lr.c2d(G, 0.05, method="bilinear"), 0.5)[0, 0]) < 1e-15
+
+
 def test_c2d_refuses_a_discrete_system_and_a_bad_prewarp():
     with pytest.raises(lr.TimebaseError, match="needs a continuous-time system"):
         lr.c2d(control.tf([1], [1, -0.5], 0.1), 0.1)
     with pytest.raises(lr.InvalidOptionError, match="Nyquist"):
-        lr.c2d(control.tf([1], [1, 1]), 0.1, prewarp_frequency=40.0)
+        lr.c2d(control.tf([1], [1, 1]), 0.1, method="bilinear", prewarp_frequency=40.0)
 
 
 def test_discretize_weight_accepts_continuous_discrete_and_constants():
@@ -103,3 +116,18 @@ def test_feedback_loop_stability_of_a_known_loop():
     assert lr.feedback_loop(G, control.ss([], [], [], [[1.0]], 1.0), sign=-1).stable
     loop = lr.feedback_loop(G, control.ss([], [], [], [[2.0]], 1.0), sign=-1)
     assert not loop.stable and np.isclose(loop.spectral_radius, 1.5)
+
+
+def test_generalized_plant_carries_its_split():
+    P = control.ss([[0.5]], [[1.0, 1.0, 0.3]], [[1.0], [1.0], [0.2]], [[0, 0, 1.0], [1.0, 0, 0], [0, 1.0, 0]], 1.0)
+    gp = lr.GeneralizedPlant(P, 2, 1)
+    assert (gp.nmeas, gp.ncon) == (2, 1) == (gp.ny, gp.nu)
+    assert (lr.GeneralizedPlant(gp).nmeas, lr.GeneralizedPlant(gp, 1).nmeas) == (2, 1)
+    with pytest.raises(lr.DimensionError, match="nmeas and ncon are needed"):
+        lr.GeneralizedPlant(P)
+    taken = lr.hinf_syn(gp, method="riccati")
+    given = lr.hinf_syn(P, 2, 1, method="riccati")
+    assert taken.gamma == pytest.approx(given.gamma, rel=1e-12)
+    with pytest.warns(lr.LmiRobustWarning, match="re-split as nmeas=1, ncon=1"):
+        resplit = lr.h2_syn(gp, 1, 1, method="riccati")
+    assert resplit.controller.ninputs == 1

@@ -104,3 +104,13 @@ def test_mismatched_sample_times_in_lft():
     K = control.ss([[0.1]], [[1]], [[1]], [[0]], 0.2)
     with pytest.raises(lr.TimebaseError, match="dt=0.2 but P has dt=0.1"):
         lr.lft(P, K, 1, 1)
+
+
+@pytest.mark.parametrize("dt", [0, 0.1])
+def test_an_improper_weight_is_named(dt):
+    G = control.tf([0.5], [1, -0.5], 0.1)
+    W3 = control.tf([1, 1], [1], dt)
+    with pytest.raises(lr.AssumptionError, match="W3 is improper"):
+        lr.mixsyn(G, 1.0, 0.1, W3)
+    with pytest.raises(lr.AssumptionError, match="sys is improper"):
+        lr.hinf_norm(control.tf([1, 1, 1], [1, 0.5], 0.1))

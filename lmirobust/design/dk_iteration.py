@@ -47,22 +47,24 @@ from ..mu.bounds import mu_upper_bound
 from ..mu.sweep import frequency_grid, mu_sweep
 from ..results import MusynResult
 from ..synthesis import hinf_syn
-from ..systems import GeneralizedPlant, lft
+from .._progress import progress_bar
+from ..systems import GeneralizedPlant, generalized_plant, lft
 from .dfit import fit_magnitude
 
 __all__ = ["musyn"]
 
 
-def musyn(P, nmeas: int, ncon: int, blocks, omega=None, *, order: int = 4, method: str = "lmi", check=True,
-          max_iter: int = 10, rtol: float = 1e-3, progress: bool = False) -> MusynResult:
+def musyn(P, nmeas: int | None, ncon: int | None, blocks, omega=None, *, order: int = 4, method: str = "lmi", check=True,
+          max_iter: int = 10, rtol: float = 1e-3, progress: bool | None = None) -> MusynResult:
     """D-K iteration: a controller that minimises the peak μ of the closed loop (thesis §2.4.5).
 
     Parameters
     ----------
     P : system or GeneralizedPlant
         Discrete plant with inputs [w; u] and outputs [z; y]; Δ closes w = Δ z.
-    nmeas, ncon : int
-        Measurements (last outputs) and controls (last inputs).
+    nmeas, ncon : int or None
+        Measurements (last outputs) and controls (last inputs); ``None`` takes them from a
+        ``GeneralizedPlant`` ``P``.
     blocks : array_like
         The structure of Δ (mussv convention), performance block included (last); full
         blocks only.
@@ -76,8 +78,9 @@ def musyn(P, nmeas: int, ncon: int, blocks, omega=None, *, order: int = 4, metho
         Bound on the D-K iterations.
     rtol : float
         Relative decrease of the peak μ below which the iteration stops.
-    progress : bool
-        tqdm progress bar over the iterations.
+    progress : bool or None
+        tqdm progress bar over the iterations; ``None`` (default) shows it only when run
+        interactively (a terminal or a notebook).
 
     Returns
     -------
@@ -94,7 +97,8 @@ def musyn(P, nmeas: int, ncon: int, blocks, omega=None, *, order: int = 4, metho
     UnsupportedError
         Repeated scalar blocks (their D is a matrix function; fit not implemented).
     """
-    gp = GeneralizedPlant(P, nmeas, ncon)
+    gp = generalized_plant(P, nmeas, ncon, "musyn")
+    nmeas, ncon = gp.ny, gp.nu
     structure = as_structure(blocks)
     if any(b.scalar for b in structure.blocks):
         raise UnsupportedError("musyn fits scalar dᵢ(z) for full blocks only; a repeated scalar block needs a "
@@ -112,37 +116,39 @@ def musyn(P, nmeas: int, ncon: int, blocks, omega=None, *, order: int = 4, metho
     theta = omega * dt
     scalings = [_unit(dt)] * len(structure)
     history, best, previous, stop_reason = [], None, np.inf, ""
-    iterations = range(1, max_iter + 1)
-    if progress:
-        from tqdm.auto import tqdm
-
-        iterations = tqdm(iterations, desc="D-K iteration", unit="it")
-    for it in iterations:
-        try:
-            step = hinf_syn(_scaled_plant(gp, structure, scalings), nmeas, ncon, method=method, check=check)
-        except (VerificationError, InfeasibleError, SolverError) as exc:
-            if best is None:
-                raise
-            stop_reason = (f"the K-step of iteration {it} failed ({type(exc).__name__}: {str(exc).splitlines()[0]}); "
-                           "the best controller so far is returned (a lower scaling order may help)")
-            warnings.warn(f"musyn: {stop_reason}", LmiRobustWarning, stacklevel=2)
-            break
-        N = lft(gp.system, step.controller, nmeas, ncon)
-        mu_peak, d_total = _d_step(N, structure, scalings, theta)
-        history.append({"iteration": it, "gamma": step.gamma, "mu_peak": mu_peak,
-                        "scaling_order": sum(s.nstates for s in scalings),
-                        "controller_order": step.controller.nstates})
-        if best is None or mu_peak < best[1]:
-            best = (step, mu_peak, tuple(scalings), N)
-        if mu_peak > previous * (1 - rtol):
-            stop_reason = (f"peak μ decreased by less than rtol={rtol:g} at iteration {it} ({mu_peak:.6g} after "
-                           f"{previous:.6g}); the best controller is returned")
-            break
-        previous = mu_peak
-        scalings = [fit_magnitude(theta, d, order, dt) for d in d_total[:-1]] + [_unit(dt)]
-    else:
-        stop_reason = f"iteration bound max_iter={max_iter} reached while the peak μ was still decreasing"
-        warnings.warn(f"musyn: {stop_reason}; raise max_iter for a lower peak", LmiRobustWarning, stacklevel=2)
+    bar = progress_bar(progress, total=max_iter, desc="D-K iteration", unit="it")
+    try:
+        for it in range(1, max_iter + 1):
+            try:
+                step = hinf_syn(_scaled_plant(gp, structure, scalings), nmeas, ncon, method=method, check=check,
+                                progress=False)
+            except (VerificationError, InfeasibleError, SolverError) as exc:
+                if best is None:
+                    raise
+                first_line = str(exc).splitlines()[0]
+                stop_reason = (f"the K-step of iteration {it} failed ({type(exc).__name__}: {first_line}); "
+                               "the best controller so far is returned (a lower scaling order may help)")
+                warnings.warn(f"musyn: {stop_reason}", LmiRobustWarning, stacklevel=2)
+                break
+            N = lft(gp.system, step.controller, nmeas, ncon)
+            mu_peak, d_total = _d_step(N, structure, scalings, theta)
+            history.append({"iteration": it, "gamma": step.gamma, "mu_peak": mu_peak,
+                            "scaling_order": sum(s.nstates for s in scalings),
+                            "controller_order": step.controller.nstates})
+            if best is None or mu_peak < best[1]:
+                best = (step, mu_peak, tuple(scalings), N)
+            if mu_peak > previous * (1 - rtol):
+                stop_reason = (f"peak μ decreased by less than rtol={rtol:g} at iteration {it} ({mu_peak:.6g} after "
+                               f"{previous:.6g}); the best controller is returned")
+                break
+            previous = mu_peak
+            scalings = [fit_magnitude(theta, d, order, dt) for d in d_total[:-1]] + [_unit(dt)]
+        else:
+            stop_reason = f"iteration bound max_iter={max_iter} reached while the peak μ was still decreasing"
+            warnings.warn(f"musyn: {stop_reason}; raise max_iter for a lower peak", LmiRobustWarning, stacklevel=2)
+    finally:
+        bar.total = bar.n   # stopped early: the bar ends full
+        bar.close()
     return _result(best, history, stop_reason, structure, omega, method)
 
 
