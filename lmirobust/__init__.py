@@ -27,6 +27,7 @@ from .exceptions import (
 )
 from .mu import mu_lower_bound, mu_sweep, mu_upper_bound, robust_performance, robust_stability
 from .ncf import CoprimeFactors, ncf
+from .plotting import mu_plot, sigma_plot
 from .robust_stabilization import ncf_gamma_opt, ncf_margin
 from .reduction import balred, hankel_singular_values, ncf_reduce
 from .results import (CrossCheck, ImcLoop, ImcResult, LoopMaps, LoopShapingResult, MuResult, MusynResult, MuSweep,
@@ -58,8 +59,8 @@ __all__ = [
     "imc_2dof", "lq_imf", "ImcResult", "ImcLoop", "delay_factorization", "DelayFactorization", "add_delays",
     # reduction
     "hankel_singular_values", "balred", "ncf_reduce", "ReductionResult",
-    # verification
-    "verify", "crosscheck",
+    # verification and plots (matplotlib is imported only when a plot is drawn)
+    "verify", "crosscheck", "sigma_plot", "mu_plot",
     # results
     "NormResult", "SynthesisResult", "VerificationReport", "CrossCheck", "SolverInfo", "LoopMaps",
     # errors and warnings

@@ -7,6 +7,7 @@ All are frozen dataclasses.  ``summary()`` gives a short human-readable text;
 from __future__ import annotations
 
 import dataclasses
+import numbers
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -31,6 +32,9 @@ __all__ = [
 ]
 
 
+_MAX_ITEMS = 6
+
+
 def _short(value: Any) -> str:
     """One-line representation: arrays and systems by shape, floats with 6 digits."""
     if isinstance(value, np.ndarray):
@@ -40,9 +44,16 @@ def _short(value: Any) -> str:
     if isinstance(value, float):
         return f"{value:.6g}"
     if isinstance(value, dict):
-        return "{" + ", ".join(f"{k!r}: {_short(v)}" for k, v in value.items()) + "}"
+        items = [f"{k!r}: {_short(v)}" for k, v in list(value.items())[:_MAX_ITEMS]]
+        more = f", ... {len(value)} keys" if len(value) > _MAX_ITEMS else ""
+        return "{" + ", ".join(items) + more + "}"
     if isinstance(value, (tuple, list)):
+        if len(value) > 3:
+            kinds = sorted({_short(v) if not isinstance(v, (float, int)) else type(v).__name__ for v in value})
+            return f"<{type(value).__name__} of {len(value)}: {' | '.join(kinds[:2])}{' | ...' if len(kinds) > 2 else ''}>"
         return "(" + ", ".join(_short(v) for v in value) + ")"
+    if isinstance(value, str) and len(value) > 80:
+        return repr(value[:77] + "...")
     if dataclasses.is_dataclass(value):
         return f"<{type(value).__name__}>"
     return repr(value)
@@ -82,9 +93,60 @@ class SolverInfo(_ReprMixin):
     iterations: int | None = None
 
 
-@dataclass(frozen=True, repr=False)
-class NormResult(_ReprMixin):
+class _ScalarMixin:
+    """A result that stands for one number, ``value``: ``float(r)``, ``r < 2``, ``f"{r:.3f}"``, ``round(r, 3)``.
+
+    Equality with a plain number compares ``value``; two results compare equal when their
+    values, methods and kinds agree (the certificates are not compared).
+    """
+
+    def __float__(self) -> float:
+        return float(self.value)
+
+    def __format__(self, spec: str) -> str:
+        return format(float(self), spec) if spec else repr(self)
+
+    def __round__(self, ndigits=None):
+        return round(float(self), ndigits)
+
+    def _other(self, other):
+        if isinstance(other, _ScalarMixin):
+            return float(other)
+        if isinstance(other, numbers.Real):
+            return float(other)
+        return None
+
+    def __eq__(self, other):
+        if isinstance(other, type(self)):
+            return (self.value, self.method, self._kind()) == (other.value, other.method, other._kind())
+        value = self._other(other)
+        return NotImplemented if value is None else float(self) == value
+
+    def __lt__(self, other):
+        value = self._other(other)
+        return NotImplemented if value is None else float(self) < value
+
+    def __le__(self, other):
+        value = self._other(other)
+        return NotImplemented if value is None else float(self) <= value
+
+    def __gt__(self, other):
+        value = self._other(other)
+        return NotImplemented if value is None else float(self) > value
+
+    def __ge__(self, other):
+        value = self._other(other)
+        return NotImplemented if value is None else float(self) >= value
+
+    __hash__ = None
+
+
+@dataclass(frozen=True, repr=False, eq=False)
+class NormResult(_ScalarMixin, _ReprMixin):
     """A system norm.
+
+    It behaves as its ``value`` where a number is natural: ``float(r)``, comparisons with
+    numbers and with other results, format specifications and ``round``.
 
     Attributes
     ----------
@@ -117,6 +179,9 @@ class NormResult(_ReprMixin):
     def gamma(self) -> float:
         """Alias of ``value``, so that norms and syntheses compare alike."""
         return self.value
+
+    def _kind(self):
+        return self.norm
 
     def summary(self) -> str:
         where = "" if self.frequency is None else f" at {self.frequency:.6g} rad/s"
@@ -411,9 +476,9 @@ class TwoDofResult(LoopShapingResult):
     model_error: float = 0.0
 
 
-@dataclass(frozen=True, repr=False)
-class MuResult(_ReprMixin):
-    """A bound on the structured singular value μ(M).
+@dataclass(frozen=True, repr=False, eq=False)
+class MuResult(_ScalarMixin, _ReprMixin):
+    """A bound on the structured singular value μ(M); behaves as its ``value`` like :class:`NormResult`.
 
     Attributes
     ----------
@@ -459,6 +524,9 @@ class MuResult(_ReprMixin):
     crosscheck: CrossCheck | None = None
     certificate: dict = field(default_factory=dict)
     solver: SolverInfo | None = None
+
+    def _kind(self):
+        return self.bound
 
     def summary(self) -> str:
         return f"μ {self.bound} bound = {self.value:.10g} (method: {self.method})"
