@@ -18,6 +18,7 @@ import control
 import numpy as np
 
 from .._frequency import frequency_response, not_stable
+from .._progress import progress_bar
 from .._validation import choice, discrete_system, sample_time
 from ..exceptions import AssumptionError, DimensionError, InvalidOptionError, LmiRobustWarning
 from ..results import MuSweep, RobustAnalysis
@@ -40,7 +41,7 @@ def frequency_grid(sys, n: int = 200) -> np.ndarray:
 
 
 def mu_sweep(sys, blocks, omega=None, *, method: str = "fast", lower: bool = True, check: bool = True,
-             executor=None, progress: bool = False) -> MuSweep:
+             executor=None, progress: bool | None = None) -> MuSweep:
     """μ upper (and lower) bounds of ``sys(e^{jωT})`` over the grid ``omega``.
 
     Parameters
@@ -66,8 +67,9 @@ def mu_sweep(sys, blocks, omega=None, *, method: str = "fast", lower: bool = Tru
         Re-solve the peak frequency by the other route and keep it in ``peak_check``.
     executor : concurrent.futures.Executor, optional
         Spread the frequencies over its workers.
-    progress : bool
-        tqdm progress bar (serial sweeps).
+    progress : bool or None
+        tqdm progress bar (serial sweeps); ``None`` (default) shows it only when run
+        interactively (a terminal or a notebook).
 
     Returns
     -------
@@ -157,12 +159,7 @@ def _sweep_chunk(responses, blocks_array, method, lower, progress):
     """Bounds at each frequency of one contiguous chunk, warm-starting the fast route along it."""
     structure = as_structure(blocks_array)
     rows, start = [], None
-    iterator = responses
-    if progress:
-        from tqdm.auto import tqdm
-
-        iterator = tqdm(responses, desc="μ sweep", unit="freq")
-    for M in iterator:
+    for M in progress_bar(progress, iterable=responses, desc="μ sweep", unit="freq", leave=False):
         up = mu_upper_bound(M, structure, method=method, check=False, start=start)
         if up.method == "fast":
             start = up.certificate["params"]

@@ -60,6 +60,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ._dare import DareSolution, _gain_and_residual, solve_dare, sqrtm_psd, sym
+from .._progress import progress_bar
 
 __all__ = ["CentralController", "central_controller", "loop_shift", "state_feedback", "StateFeedback"]
 
@@ -380,8 +381,13 @@ class _Bracket:
         return float(min(max(root, lo * (1 + rtol / 2)), hi * (1 - rtol / 2)))
 
 
+def _bisection_steps(lo: float, hi: float, rtol: float) -> int:
+    """Levels geometric-mean bisection still needs to bring ``hi/lo`` to ``1 + rtol`` (an upper estimate)."""
+    return max(1, int(np.ceil(np.log2(max(np.log(hi / lo) / np.log1p(rtol), 1.0)))))
+
+
 def gamma_iteration(accept, lower: float, *, rtol: float = 1e-6, max_iter: int = 200, upper_max: float = 1e12,
-                    progress: bool = False, label: str = "γ-iteration", floor: float = 1e-12,
+                    progress: bool | None = None, label: str = "γ-iteration", floor: float = 1e-12,
                     indicator=None) -> GammaIteration:
     """Bisection on γ (thesis §2.4.4) between a lower bound and a found upper bound, regula falsi where it can.
 
@@ -401,8 +407,10 @@ def gamma_iteration(accept, lower: float, *, rtol: float = 1e-6, max_iter: int =
         Bound on the number of levels tried (raises ``IterationLimitError``).
     upper_max : float
         Give up (``InfeasibleError``) when no level up to this is feasible.
-    progress : bool
-        Show a tqdm progress bar.
+    progress : bool or None
+        tqdm progress bar; ``None`` shows it only when run interactively
+        (:mod:`lmirobust._progress`).  Its total is the count of levels still needed
+        once a bracket exists (unknown before).
     floor : float
         Absolute resolution: stop when the accepted level is below it (problems
         whose optimal γ is 0) or when ``upper − lower ≤ floor``.
@@ -425,17 +433,13 @@ def gamma_iteration(accept, lower: float, *, rtol: float = 1e-6, max_iter: int =
     bracket, secant_steps = _Bracket(), SECANT_STEPS if indicator is not None else 0
     lo = max(lower, 0.0)
     level = max(10.0 * lo, floor * 1e7)
-    bar = None
-    if progress:
-        from tqdm.auto import tqdm
-        bar = tqdm(total=max_iter, desc=label, leave=False)
+    bar = progress_bar(progress, total=None, desc=label, unit="level", leave=False)
     try:
         for _ in range(max_iter):
             controller, reason = accept(level)
             history.append((level, controller is not None, reason))
-            if bar is not None:
-                bar.update(1)
-                bar.set_postfix(gamma=f"{level:.8g}", ok=controller is not None)
+            bar.update(1)
+            bar.set_postfix(gamma=f"{level:.8g}", ok=controller is not None)
             numerical = controller is None and str(reason).startswith(NUMERICAL)
             strikes = strikes + 1 if numerical else 0
             if controller is not None:
@@ -458,6 +462,8 @@ def gamma_iteration(accept, lower: float, *, rtol: float = 1e-6, max_iter: int =
                                           status=reason)
                 level *= 10.0
             elif (lo > 0 and hi / lo - 1 <= rtol) or hi <= floor:
+                bar.total = bar.n
+                bar.refresh()
                 return GammaIteration(hi, lo, best, tuple(history))
             elif lo == 0:
                 level = hi / 10.0
@@ -465,8 +471,9 @@ def gamma_iteration(accept, lower: float, *, rtol: float = 1e-6, max_iter: int =
                 root = bracket.root(lo, hi, rtol) if secant_steps > 0 else None
                 level = float(np.sqrt(hi * lo)) if root is None else root
                 secant_steps -= root is not None
+                bar.total = bar.n + _bisection_steps(lo, hi, rtol)   # the bar's total: what is left, not max_iter
+                bar.refresh()
     finally:
-        if bar is not None:
-            bar.close()
+        bar.close()
     raise IterationLimitError(f"{label} reached max_iter={max_iter} levels (bracket [{lo:.10g}, "
                               f"{np.inf if hi is None else hi:.10g}]); raise max_iter or rtol")

@@ -41,7 +41,7 @@ def disturbance_feedforward(A, B1, B2, C1, D11, D12, gamma: float, tol: float = 
 
 
 def df_gamma_iteration(A, B1, B2, C1, D11, D12, dt, *, lower: float = 0.0, rtol: float = 1e-6,
-                       progress: bool = False):
+                       progress: bool | None = None):
     """Bisection on γ for the disturbance-feedforward problem, accepting a level only on a verified loop."""
     import control
 
