@@ -1,8 +1,12 @@
 """lmirobust: discrete-time robust control, every problem solved by LMIs and by closed forms.
 
-The public API is listed in ``__all__``; see ``DESIGN.md`` for the conventions
-(discrete time only, lower LFT ``u = K y``, results as objects, every result
-verified before it is returned).
+The public API is listed in ``__all__``.  The documentation (``docs/``, built with
+``python -m sphinx -b html docs docs/_build/html``) has a getting-started page, the user
+guide (the notebooks), the conventions (discrete time only, lower LFT ``u = K y``, feedback
+signs, discretisation), how verification works and what each tolerance means, and the API.
+Methods and equation numbers are those of G. A. Murad, *Robust Multivariable Control of
+Industrial Production Processes: A Discrete-Time Multi-Objective Approach*, PhD thesis
+(c. 1995), "the thesis" in the docstrings.
 """
 
 from .analysis import h2_norm, hinf_norm

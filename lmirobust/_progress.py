@@ -2,10 +2,11 @@
 
 ``progress=None`` (the default of every long operation) is tqdm's own "auto" idea made
 explicit: a bar on an interactive terminal (``sys.stderr.isatty()``) or in a Jupyter
-kernel, none in pipes, logs and CI.  ``True``/``False`` force it; the environment variable
-``LMIROBUST_PROGRESS`` (``0`` or ``1``) overrides the automatic choice for a whole session.
-In a notebook the widget bar of ``tqdm.notebook`` is used when ipywidgets is installed,
-the text bar otherwise (``tqdm.auto`` would warn about the missing widgets instead).
+kernel with ipywidgets (the widget bar of ``tqdm.notebook``), none in pipes, logs and CI.
+Without ipywidgets a notebook gets no automatic bar: the text bar would store one output
+per update in the notebook, and ``tqdm.auto`` would warn about the missing widgets.
+``True``/``False`` force it; the environment variable ``LMIROBUST_PROGRESS`` (``0`` or
+``1``) overrides the automatic choice for a whole session.
 The bars themselves are tqdm's; only the choice of when to show them is written here.
 """
 
@@ -37,7 +38,10 @@ def progress_enabled(progress) -> bool:
     if forced in ("0", "1"):
         return forced == "1"
     stream = sys.stderr
-    return bool(getattr(stream, "isatty", lambda: False)()) or _in_notebook()
+    if bool(getattr(stream, "isatty", lambda: False)()):
+        return True
+    # in a notebook only the widget bar: a text bar would store one output per update in the notebook
+    return _in_notebook() and importlib.util.find_spec("ipywidgets") is not None
 
 
 def progress_bar(progress, **options):

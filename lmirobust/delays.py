@@ -60,7 +60,22 @@ def delay_system(samples: int, dt, size: int = 1) -> control.StateSpace:
 
 
 def add_delays(G, input_delays=None, output_delays=None) -> control.StateSpace:
-    """diag(z^{−k_out}) · G · diag(z^{−k_in}) with integer sample delays per channel."""
+    """diag(z^{−k_out}) · G · diag(z^{−k_in}) with integer sample delays per channel.
+
+    Parameters
+    ----------
+    G : system
+        Discrete system, ``p × m``.
+    input_delays : sequence of int, optional
+        ``m`` delays (samples) on the inputs.
+    output_delays : sequence of int, optional
+        ``p`` delays (samples) on the outputs.
+
+    Returns
+    -------
+    StateSpace
+        The delayed system (each delay adds its samples as states).
+    """
     ss = V.discrete_system(G, "G")
     out = ss
     if input_delays is not None:
@@ -100,6 +115,19 @@ class DelayFactorization:
 
 def delay_factorization(G) -> DelayFactorization:
     """Diagonal delay factorization G = G₊G₋ of a square discrete plant (thesis 8.2–8.4).
+
+    ``G₊ = diag(z^{−τ_j})`` with the smallest ``τ_j`` that make ``G₋⁻¹ = G⁻¹G₊`` proper:
+    ``τ_j = max(0, maxᵢ rᵢⱼ)`` where ``z^{rᵢⱼ}`` is the prediction each entry of ``G⁻¹`` needs.
+
+    Parameters
+    ----------
+    G : system
+        Square discrete plant with delays (e.g. from :func:`add_delays`).
+
+    Returns
+    -------
+    DelayFactorization
+        ``delays`` (τ_j, samples), ``prediction`` (rᵢⱼ), ``G_plus`` and ``inverse`` (``G₋⁻¹``).
 
     Raises
     ------

@@ -67,7 +67,18 @@ class CoprimeFactors:
     extras: dict = field(default_factory=dict)
 
     def normalization_error(self, points: int = 400) -> float:
-        """``max_θ max(‖NN* + MM* − I‖, ‖N_r*N_r + M_r*M_r − I‖)`` on a frequency grid."""
+        """``max_θ max(‖NN* + MM* − I‖, ‖N_r*N_r + M_r*M_r − I‖)`` on a frequency grid.
+
+        Parameters
+        ----------
+        points : int
+            Grid points on ``θ ∈ [0, π]``.
+
+        Returns
+        -------
+        float
+            The largest deviation from normalization (round-off level for exact factors).
+        """
         worst = 0.0
         for theta in np.linspace(0.0, np.pi, points):
             z = np.exp(1j * theta)

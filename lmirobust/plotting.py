@@ -67,6 +67,19 @@ def mu_plot(sweep, ax=None, title: str | None = None, label: str | None = None, 
     ``label`` prefixes the legend entries and ``color`` sets the line colour, so several sweeps can
     share one axis.
 
+    Parameters
+    ----------
+    sweep : MuSweep
+        From :func:`lmirobust.mu_sweep`.
+    ax : matplotlib.axes.Axes, optional
+        Axis to draw on (a new figure otherwise).
+    title : str, optional
+        Axis title.
+    label : str, optional
+        Prefix of the legend entries.
+    color : str, optional
+        Colour of both curves.
+
     Returns
     -------
     matplotlib.figure.Figure

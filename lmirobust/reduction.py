@@ -81,7 +81,26 @@ def _svd_of_factors(ss):
 
 
 def hankel_singular_values(sys) -> np.ndarray:
-    """Hankel singular values of a stable discrete system, descending (square-root method, no ``BBᵀ``/``CᵀC``)."""
+    """Hankel singular values of a stable discrete system, descending (square-root method, no ``BBᵀ``/``CᵀC``).
+
+    Parameters
+    ----------
+    sys : system
+        Stable discrete system (``AssumptionError`` otherwise).
+
+    Returns
+    -------
+    ndarray
+        ``σ₁ ≥ … ≥ σ_n ≥ 0``, the singular values of ``R_o R_cᵀ`` (Hammarling factors, thesis
+        6.30–6.36): invariant under state transformations, accurate down to ``n·eps·σ₁``.
+
+    Examples
+    --------
+    >>> import control, lmirobust as lr
+    >>> hsv = lr.hankel_singular_values(control.tf([1, 0.5], [1, -1.2, 0.35], 0.1))
+    >>> bool(hsv[0] >= hsv[1] > 0)
+    True
+    """
     ss = _stable(sys)
     if ss.nstates == 0:
         return np.zeros(0)

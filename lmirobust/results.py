@@ -184,6 +184,13 @@ class NormResult(_ScalarMixin, _ReprMixin):
         return self.norm
 
     def summary(self) -> str:
+        """A short human-readable account of the result.
+
+        Returns
+        -------
+        str
+            One line, or a few for results that carry a verification report.
+        """
         where = "" if self.frequency is None else f" at {self.frequency:.6g} rad/s"
         name = "H-infinity" if self.norm == "hinf" else "H2"
         return f"{name} norm = {self.value:.10g}{where} (method: {self.method})"
@@ -230,6 +237,13 @@ class CrossCheck(_ReprMixin):
         return self.closed_form
 
     def summary(self) -> str:
+        """A short human-readable account of the result.
+
+        Returns
+        -------
+        str
+            One line, or a few for results that carry a verification report.
+        """
         if self.quantity.startswith("feasibility"):
             return (f"cross-check: no optimum to compare at a prescribed level; both routes (LMI and "
                     f"{self.closed_form_route}) delivered a controller at γ = {self.gamma_lmi:.10g}")
@@ -275,6 +289,13 @@ class VerificationReport(_ReprMixin):
     crosscheck: CrossCheck | None = None
 
     def summary(self) -> str:
+        """A short human-readable account of the result.
+
+        Returns
+        -------
+        str
+            One line, or a few for results that carry a verification report.
+        """
         head = "verification PASSED" if self.passed else "verification FAILED"
         lines = [f"{head}: claimed {self.claimed:.10g}, achieved {self.achieved:.10g}, "
                  f"spectral radius {self.spectral_radius:.6g}"]
@@ -326,6 +347,13 @@ class SynthesisResult(_ReprMixin):
     history: tuple = ()
 
     def summary(self) -> str:
+        """A short human-readable account of the result.
+
+        Returns
+        -------
+        str
+            One line, or a few for results that carry a verification report.
+        """
         k = self.controller
         optimum = "" if self.gamma_opt is None else f"; optimum estimate γ_opt = {self.gamma_opt:.10g}"
         lines = [f"{type(self).__name__}: γ = {self.gamma:.10g}, the level the returned controller is certified "
@@ -417,6 +445,13 @@ class ReductionResult(_ReprMixin):
         return self.error_bound + (self.error_floor or 0.0)
 
     def summary(self) -> str:
+        """A short human-readable account of the result.
+
+        Returns
+        -------
+        str
+            One line, or a few for results that carry a verification report.
+        """
         floor = "" if self.error_floor is None else f" + numerical floor {self.error_floor:.3e}"
         return (f"{self.method} reduction to {self.reduced.nstates} states: H∞ error {self.error:.3e} "
                 f"(a-priori bound {self.error_bound:.3e}{floor})")
@@ -529,6 +564,13 @@ class MuResult(_ScalarMixin, _ReprMixin):
         return self.bound
 
     def summary(self) -> str:
+        """A short human-readable account of the result.
+
+        Returns
+        -------
+        str
+            One line, or a few for results that carry a verification report.
+        """
         return f"μ {self.bound} bound = {self.value:.10g} (method: {self.method})"
 
 
@@ -570,11 +612,28 @@ class MuSweep(_ReprMixin):
     peak_check: MuResult | None = None
 
     def summary(self) -> str:
+        """A short human-readable account of the result.
+
+        Returns
+        -------
+        str
+            One line, or a few for results that carry a verification report.
+        """
         return (f"μ sweep over {len(self.omega)} frequencies: peak upper bound {self.peak_upper:.6g} at "
                 f"{self.peak_frequency:.6g} rad/s, peak lower bound {self.peak_lower:.6g}")
 
     def plot(self, ax=None):
-        """Plot both bounds against frequency with the peak marked (see :func:`lmirobust.plotting.mu_plot`)."""
+        """Plot both bounds against frequency with the peak marked (see :func:`lmirobust.plotting.mu_plot`).
+
+        Parameters
+        ----------
+        ax : matplotlib.axes.Axes, optional
+            Axis to draw on (a new figure otherwise).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
         from .plotting import mu_plot
 
         return mu_plot(self, ax=ax)
@@ -605,6 +664,13 @@ class RobustAnalysis(_ReprMixin):
     performance_level: float | None
 
     def summary(self) -> str:
+        """A short human-readable account of the result.
+
+        Returns
+        -------
+        str
+            One line, or a few for results that carry a verification report.
+        """
         lines = [f"robust stability: peak μ {self.robust_stability.peak_upper:.6g}, "
                  f"margin {self.stability_margin:.6g}"]
         if self.robust_performance is not None:

@@ -129,6 +129,18 @@ def discretize_weight(W, dt, method: str = "bilinear", prewarp_frequency: float 
     allow_integrators : bool
         Accept poles on the unit circle (integral action in a loop-shaping
         precompensator); poles outside are always refused.
+
+    Returns
+    -------
+    StateSpace
+        The discrete weight (a static gain for a constant ``W``), sample time ``dt``.
+
+    Raises
+    ------
+    AssumptionError
+        An unstable (or, without ``allow_integrators``, marginally stable) or improper weight.
+    TimebaseError
+        A discrete ``W`` with another sample time.
     """
     if np.isscalar(W) or isinstance(W, (list, np.ndarray)):
         gain = V.real_matrix(W, name)
@@ -151,7 +163,18 @@ def discretize_weight(W, dt, method: str = "bilinear", prewarp_frequency: float 
 
 
 def spectral_radius(A) -> float:
-    """Largest eigenvalue modulus of ``A`` (0 for an empty matrix)."""
+    """Largest eigenvalue modulus of ``A`` (0 for an empty matrix).
+
+    Parameters
+    ----------
+    A : (n, n) array_like
+        Square matrix (a discrete system's ``A``: stable iff the result is < 1).
+
+    Returns
+    -------
+    float
+        ``max |λᵢ(A)|``.
+    """
     A = np.asarray(A, dtype=float)
     return float(np.max(np.abs(np.linalg.eigvals(A)))) if A.size else 0.0
 
@@ -258,6 +281,11 @@ class GeneralizedPlant:
         r = 2·max(1, ρ(A)) (8 points) make it independent of the state coordinates:
         the earlier ‖[C1 D11 D12]‖·‖[B1; D11; D21]‖ grew by 10¹¹ when the state balancing
         of the synthesis preconditioner met a delay chain (measured), and the floor with it.
+
+        Returns
+        -------
+        float
+            The size, at least 1e-300.
         """
         n = self.nx
         radius = 2.0 * max(1.0, float(np.max(np.abs(np.linalg.eigvals(self.A)))) if n else 1.0)
@@ -322,6 +350,9 @@ def lft(P, K, nmeas: int | None = None, ncon: int | None = None) -> control.Stat
         Plant; ``nmeas`` and ``ncon`` are required unless ``P`` is a ``GeneralizedPlant``.
     K : system
         Controller, ``ncon x nmeas``, same sample time.
+    nmeas, ncon : int, optional
+        Measurements (last outputs of ``P``) and controls (last inputs); required for a plain
+        system, and must match a ``GeneralizedPlant``'s own split when given for one.
 
     Returns
     -------
@@ -360,6 +391,15 @@ def feedback_loop(G, K, sign: int = -1) -> LoopMaps:
     ``[d; d_i; v]`` and outputs ``[y; v; u + d_i; y]`` (``v = K y`` the
     controller output, ``u = sign·v``), and each map is a channel of it, so all
     maps share one minimal-size realization with ``n_G + n_K`` states.
+
+    Parameters
+    ----------
+    G : system
+        Discrete plant, ``p × m``.
+    K : system
+        Controller, ``m × p``, same sample time.
+    sign : {-1, +1}
+        ``-1`` (default): ``u = −K y``; ``+1``: ``u = K y``.
 
     Returns
     -------

@@ -199,6 +199,8 @@ def crosscheck(fn, *args, rtol: float | None = None, **kwargs) -> CrossCheck:
     ----------
     fn : callable
         A public lmirobust function with a ``method`` argument.
+    *args, **kwargs
+        Passed to ``fn`` by both routes.
     rtol : float, optional
         Agreement tolerance (default :data:`NORM_TOL` for norms,
         :data:`SYNTHESIS_TOL` otherwise).

@@ -20,5 +20,22 @@ def test_notebook_executes(path):
             assert "Warning" not in text, f"cell {index} of {path.name} warns: {text[:300]}"
 
 
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.name for p in NOTEBOOKS])
+def test_stored_outputs_come_from_one_clean_run(path):
+    """The site shows the stored outputs: one top-to-bottom run, nothing of the build machine, no warnings.
+
+    Refresh them with ``python docs/refresh_notebooks.py``.
+    """
+    nb = nbformat.read(path, as_version=4)
+    code = [cell for cell in nb.cells if cell.cell_type == "code"]
+    assert [cell.execution_count for cell in code] == list(range(1, len(code) + 1))
+    for cell in code:
+        for output in cell.outputs:
+            text = output.get("text", "") + str(output.get("data", {}).get("text/plain", ""))
+            assert output.get("name") != "stderr", text[:300]
+            for fragment in ("/work/", "/home/", "site-packages", "<matplotlib."):
+                assert fragment not in text, f"{path.name}: {fragment!r} in a stored output: {text[:300]}"
+
+
 def test_there_are_notebooks():
     assert NOTEBOOKS, "docs/notebooks/*.ipynb not found"

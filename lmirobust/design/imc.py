@@ -60,6 +60,20 @@ def stable_model(Gm, name: str = "Gm") -> control.StateSpace:
 def imc_from_feedback(K, Gm, sign: int = 1) -> control.StateSpace:
     """The IMC controller Q of a feedback controller K: Q = K (I − sign·G_m K)⁻¹ (thesis 5.4 for sign = −1).
 
+    Parameters
+    ----------
+    K : system
+        Feedback controller, ``m × p``, of the loop ``u = sign·K y``.
+    Gm : system
+        Stable model, ``p × m``, same sample time.
+    sign : {+1, -1}
+        Loop convention; ``+1`` (default) is the thesis's positive-feedback IMC loop.
+
+    Returns
+    -------
+    StateSpace
+        ``Q`` (stable when ``K`` stabilises ``G_m``), ``m × p``.
+
     Raises
     ------
     AssumptionError
@@ -76,7 +90,22 @@ def imc_from_feedback(K, Gm, sign: int = 1) -> control.StateSpace:
 
 
 def feedback_from_imc(Q, Gm, sign: int = 1) -> control.StateSpace:
-    """The feedback controller K of an IMC controller Q: K = Q (I + sign·G_m Q)⁻¹ (thesis 5.3 for sign = −1)."""
+    """The feedback controller K of an IMC controller Q: K = Q (I + sign·G_m Q)⁻¹ (thesis 5.3 for sign = −1).
+
+    Parameters
+    ----------
+    Q : system
+        IMC controller, ``m × p`` (stable for internal stability of the IMC loop).
+    Gm : system
+        Stable model, ``p × m``, same sample time.
+    sign : {+1, -1}
+        Loop convention of the returned ``K`` (``u = sign·K y``); ``+1`` by default.
+
+    Returns
+    -------
+    StateSpace
+        ``K``, the inverse map of :func:`imc_from_feedback`.
+    """
     sign = _sign(sign)
     G = stable_model(Gm)
     Q = _fitting(Q, G, "Q")

@@ -79,6 +79,8 @@ def imc_2dof(Gm, W1, Mo, rho: float = 1.0, method: str = "lmi", gamma: float | N
         ``None``: the optimum; a number: the controller at that level.
     check : bool
         Run the other route too; the optimal levels must agree to 1e-4.
+    strict : bool
+        A failed verification raises ``VerificationError`` (``False``: a ``VerificationWarning``).
     tracking_type : {1, 2}
         1: the prefilter is scaled statically for unit steady-state gain (5.11).  2 (§8.4): the
         conditions (5.12) are imposed exactly by the FIR correction of

@@ -70,6 +70,10 @@ def imc_fir_syn(Gm, Wo=None, Wi=None, problem: str = "mixed", length: int = 20, 
         Step-response bounds (SISO models only; see the module docstring).
     horizon : int, optional
         Samples over which the step bounds are imposed (default 4·L).
+    solver : str, optional
+        cvxpy solver of the FIR SDP (default clarabel).
+    strict : bool
+        A failed verification raises ``VerificationError`` (``False``: a ``VerificationWarning``).
 
     Returns
     -------

@@ -54,6 +54,8 @@ def lq_imf(Gm, Ar, Qw=None, R=None, method: str = "riccati", *, filter_time_cons
         Route of the LQ gain; with ``check=True`` the other route must agree.
     filter_time_constant : float, optional
         τ_f of the error filter G_f (5.13–5.14); none by default.
+    check : bool
+        Also compute the LQ gain by the other route and require agreement (1e-6).
 
     Returns
     -------

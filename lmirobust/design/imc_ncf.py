@@ -104,6 +104,8 @@ def imc_ncfsyn(Gm, W1=None, W2=None, method: str = "lmi", factor: float = 1.1, *
     check : bool
         Also minimise γ by the LMI route on the IMC plant and compare the optimum with the closed
         form γ_o (relative 1e-4; a disagreement is a ``VerificationError``).
+    strict : bool
+        A failed verification raises ``VerificationError`` (``False``: a ``VerificationWarning``).
 
     Returns
     -------

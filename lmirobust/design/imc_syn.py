@@ -136,6 +136,8 @@ def imc_syn(Gm, Wo=None, Wi=None, problem: str = "mixed", method: str = "lmi", *
         Regularisation of the 1-block problem (ignored by the others).
     check : bool
         Also run the other route; the optimal γ must agree to 1e-4 (``VerificationError``).
+    strict : bool
+        A failed verification raises ``VerificationError`` (``False``: a ``VerificationWarning``).
     gamma : float, optional
         A fixed level instead of the optimum.
 

@@ -228,6 +228,10 @@ def lsdp_2dof(G, W1, Mo, rho: float = 1.0, method: str = "lmi", gamma: float | N
     method : {"lmi", "riccati"}
     gamma : float, optional
         ``None``: the optimal γ; a number: the controller at that level.
+    W2 : system or constant, optional
+        Postcompensator (keyword), ``p × p``; ``None`` is the identity.
+    check, strict, solver
+        As in :func:`lmirobust.hinf_syn`.
 
     Returns
     -------

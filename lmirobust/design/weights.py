@@ -31,6 +31,11 @@ def performance_weight(M: float, wb: float, A: float, dt, *, prewarp: bool = Fal
         Sample time.
     prewarp : bool
         Prewarp the bilinear map at ``ω_b``.
+
+    Returns
+    -------
+    StateSpace
+        The discrete first-order weight, sample time ``dt``.
     """
     M = checks.positive_float(M, "M")
     wb = checks.positive_float(wb, "wb")

@@ -191,10 +191,29 @@ def _checked_grid(sys, omega) -> np.ndarray:
 def robust_stability(M, blocks, omega=None, **kwargs) -> RobustAnalysis:
     """Robust stability of the loop M–Δ: stable for every structured ‖Δ‖∞ < 1/peak μ.
 
-    ``M`` is the (stable) map that the uncertainty sees (N11 of the N–Δ form).
-    Returns a :class:`RobustAnalysis` whose ``robust_stability`` sweep has the bounds and
-    whose ``stability_margin`` = 1/peak upper bound (guaranteed; 1/peak lower bound is
-    the largest size that is certainly not tolerated).
+    Parameters
+    ----------
+    M : stable discrete system
+        The map the uncertainty sees (N11 of the N–Δ form), ``Σc × Σr`` of the structure.
+    blocks : array_like
+        The structure of Δ (MATLAB ``mussv`` convention: ``[r, c]`` full, ``[r, 0]`` repeated
+        complex scalar).
+    omega : array_like, optional
+        Frequencies in rad/s; default a grid refined near lightly damped poles.
+    **kwargs
+        Passed to :func:`lmirobust.mu_sweep` (``method``, ``executor``, ``progress``, ...).
+
+    Returns
+    -------
+    RobustAnalysis
+        ``robust_stability`` (the μ sweep with its bounds) and ``stability_margin`` =
+        1/peak upper bound (guaranteed; 1/peak lower bound is the largest size that is
+        certainly not tolerated).
+
+    Raises
+    ------
+    AssumptionError
+        ``M`` is unstable (μ analysis assumes a nominally stable loop).
     """
     sweep = mu_sweep(_stable_system(M, "M"), blocks, omega, **kwargs)
     return RobustAnalysis(robust_stability=sweep, robust_performance=None, nominal_performance=None,
@@ -213,6 +232,10 @@ def robust_performance(N, blocks, nperf_in: int, nperf_out: int, omega=None, **k
     nperf_in, nperf_out : int
         Sizes of w_perf and z_perf; the fictitious performance block Δ_P is
         nperf_in × nperf_out (it maps z_perf back to w_perf).
+    omega : array_like, optional
+        Frequencies in rad/s, as in :func:`robust_stability`.
+    **kwargs
+        Passed to :func:`lmirobust.mu_sweep`.
 
     Returns
     -------
