@@ -30,7 +30,8 @@ def hinf_norm(sys, method: str = "pencil", tol: float = 1e-9, *, solver: str | N
     -------
     NormResult
         ``value`` (``inf`` if the system is not stable), ``frequency`` (rad/s,
-        pencil only), ``method``, ``certificate``.
+        pencil only; for ``dt=True`` the sample time is taken as 1, so it is in rad/sample,
+        in ``[0, π]``), ``method``, ``certificate``.
 
     Raises
     ------

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import argparse
+import re
+import textwrap
 import sys
 import time
 from pathlib import Path
@@ -16,23 +18,30 @@ def _demo(args) -> int:
     start = time.perf_counter()
     plants = demo_plants()
     rows = run_demo(plants)
-    print("lmirobust demo: each quantity by the closed-form route and by the LMI route "
-          "(SLICOT: ab13dd for H-inf norms, ab13md for μ; for μ the closed-form column is the fast "
-          "Osborne + BFGS route)\n")
-    print(format_table(rows))
+    width = args.width
+    print("\n".join(textwrap.wrap("lmirobust demo: each quantity by the closed-form route and by the LMI route "
+                                  "(SLICOT: ab13dd for H∞ norms, ab13md for μ; for μ the closed-form column is the "
+                                  "fast Osborne + BFGS route); sample time 0.1 s unless a T is named", width)) + "\n")
+    print(format_table(rows, width))
     from .demo import reduction_rows
 
     print("\nModel reduction (Hammarling Cholesky factors, balanced SPA / truncation):\n")
     print("\n".join(reduction_rows()))
     from .demo import dk_rows
 
-    print("\nD-K iteration (μ-synthesis), LV distillation column, input uncertainty + performance, T = 0.1 min:\n")
-    print("\n".join(dk_rows()))
+    print("\n" + "\n".join(textwrap.wrap("D-K iteration (μ-synthesis), LV distillation column, input uncertainty + "
+                                         "performance, T = 0.1 min:", width)) + "\n")
+    print("\n".join(dk_rows(width=width)))
     failed = [r for r in rows if not r.verified]
     print(f"\n{len(rows)} rows, {len(failed)} failed verification, {time.perf_counter() - start:.1f} s")
     if args.plots:
         _plots(plants, Path(args.plots))
     return 1 if failed else 0
+
+
+def _slug(name: str) -> str:
+    """A file-name form of a plant's name: ``"IFAC 1993 (4.1), ZOH 0.1"`` → ``"ifac-1993-4-1-zoh-0-1"``."""
+    return re.sub(r"[^a-z0-9]+", "-", name.lower()).strip("-") or "plant"
 
 
 def _plots(plants: dict, folder: Path) -> None:
@@ -45,9 +54,9 @@ def _plots(plants: dict, folder: Path) -> None:
     from .plotting import sigma_plot
 
     folder.mkdir(parents=True, exist_ok=True)
-    for index, (name, G) in enumerate(plants.items(), start=1):
+    for name, G in plants.items():
         fig = sigma_plot(G, hinf_norm(G), title=name)
-        path = folder / f"sigma_{index}.png"
+        path = folder / f"sigma-{_slug(name)}.png"
         fig.savefig(path, dpi=110)
         plt.close(fig)
         print(f"wrote {path}")
@@ -61,7 +70,10 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"lmirobust {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     demo = sub.add_parser("demo", help="solve the built-in examples by both routes and print the comparison table")
-    demo.add_argument("--plots", metavar="DIR", help="also write PNG figures (singular values, H∞ peak) to DIR")
+    demo.add_argument("--plots", metavar="DIR", help="also write PNG figures (singular values, H∞ peak) to DIR, "
+                      "one sigma-<plant>.png per demo plant")
+    demo.add_argument("--width", type=int, default=100, metavar="N",
+                      help="widest line of the tables (default 100; the system names are shortened to fit)")
     demo.set_defaults(func=_demo)
     return parser
 

@@ -8,7 +8,7 @@ verification, and the times.  Later problem families add rows here.
 from __future__ import annotations
 
 import inspect
-
+import textwrap
 import time
 from dataclasses import dataclass
 
@@ -51,10 +51,10 @@ def demo_plants() -> dict:
     """Built-in discrete plants: name → StateSpace."""
     s = control.tf("s")
     return {
-        "IFAC 1993 nominal (4.1), ZOH T=0.1": ifac1993_nominal(0.1),
-        "MIMO 2x2, 3 states (MATLAB ref.)": _matlab_mimo_example(),
-        "Skogestad W1, A=1e-4, Tustin T=0.1": c2d((s / 2 + 1) / (s + 1e-4), 0.1, method="bilinear"),
-        "random MIMO 2x3, 8 states, D!=0": _random_mimo(),
+        "IFAC 1993 (4.1), ZOH": ifac1993_nominal(0.1),
+        "MIMO 2x2 (MATLAB ref.)": _matlab_mimo_example(),
+        "Skogestad W1, A=1e-4": c2d((s / 2 + 1) / (s + 1e-4), 0.1, method="bilinear"),
+        "random 2x3, n=8, T=.05": _random_mimo(),
     }
 
 
@@ -93,11 +93,11 @@ def run_demo(plants: dict | None = None, synthesis: bool = True) -> list[DemoRow
     """Compute every row of the demo table (norms, then synthesis problems)."""
     rows = []
     for name, G in (plants or demo_plants()).items():
-        for quantity, fn, cf in (("H-inf norm", hinf_norm, "pencil"), ("H2 norm", h2_norm, "gramian")):
+        for quantity, fn, cf in (("H∞ norm", hinf_norm, "pencil"), ("H2 norm", h2_norm, "gramian")):
             a, ta = _timed(fn, G, method=cf)
             b, tb = _timed(fn, G, method="lmi")
             report = verify(b)
-            ref = _slycot_hinf(G) if quantity == "H-inf norm" else None
+            ref = _slycot_hinf(G) if hinf_norm is fn else None
             rows.append(DemoRow(name, quantity, a.value, b.value, relative_gap(a.value, b.value), report.passed,
                                 ta, tb, ref))
     extra = run_synthesis_rows() + run_loop_shaping_rows() + run_mu_rows() + run_imc_rows() if synthesis else []
@@ -118,10 +118,10 @@ def synthesis_problems() -> dict:
     P = control.ss(A, rng.standard_normal((4, 3)), rng.standard_normal((3, 4)), rng.standard_normal((3, 3)), 0.1)
     P.D[2, 2] = 0.0
     return {
-        "NCF γ_o (3.55), IFAC 1993 (4.1)": (ncf_gamma_opt, (G,)),
-        "H-inf synthesis, unstable 4-state plant": (hinf_syn, (P, 1, 1)),
-        "H2 synthesis, unstable 4-state plant": (h2_syn, (P, 1, 1)),
-        "mixsyn IFAC 1993, W1 A=1e-4, W2=0.1": (mixsyn, (G, W1, 0.1)),
+        "NCF γo (3.55), IFAC": (ncf_gamma_opt, (G,)),
+        "H∞ syn., unstable n=4": (hinf_syn, (P, 1, 1)),
+        "H2 syn., unstable n=4": (h2_syn, (P, 1, 1)),
+        "mixsyn IFAC, W2 = 0.1": (mixsyn, (G, W1, 0.1)),
     }
 
 
@@ -158,9 +158,9 @@ def run_mu_rows() -> list[DemoRow]:
     N = lft(problem.plant, K, 2, 2)
     rng = np.random.default_rng(5)
     M6 = rng.standard_normal((6, 6)) + 1j * rng.standard_normal((6, 6))
-    cases = {"distillation RP, 0.35 rad/min, H-inf K": (frequency_response(N.A, N.B, N.C, N.D, 0.35 * N.dt),
+    cases = {"distillation RP, 0.35": (frequency_response(N.A, N.B, N.C, N.D, 0.35 * N.dt),
                                                          problem.blocks),
-             "random complex 6x6, blocks 1+2+3": (M6, [[1, 1], [2, 2], [3, 3]])}
+             "complex 6x6, 1+2+3": (M6, [[1, 1], [2, 2], [3, 3]])}
     rows = []
     for name, (M, blocks) in cases.items():
         fast, tf = _timed(mu_upper_bound, M, blocks, method="fast", check=False)
@@ -181,13 +181,13 @@ def run_loop_shaping_rows() -> list[DemoRow]:
     res, t_cf = _timed(ncfsyn, G, None, None, method="riccati", factor=1, check=False)
     lmi, t_lmi = _timed(ncf_gamma_opt, res.shaped_plant, method="lmi")
     gap = relative_gap(lmi.value, res.gamma_opt)
-    rows.append(DemoRow(f"ncfsyn optimal (3.81), order {res.kinf.nstates}/{G.nstates}", "optimal γ",
+    rows.append(DemoRow(f"ncfsyn opt. (3.81) {res.kinf.nstates}/{G.nstates}", "optimal γ",
                         res.gamma_opt, lmi.value, gap, res.verification.passed and gap <= SYNTHESIS_TOL, t_cf, t_lmi))
     W1 = control.tf([1.0, 1.0], [1.0, 1e-3])
     Mo = control.tf([1.0], [0.5, 1.0])
     b, tb = _timed(lsdp_2dof, G, W1, Mo, 1.0, method="riccati", check=False)
     a, ta = _timed(lsdp_2dof, G, W1, Mo, 1.0, method="lmi", check=False)
-    rows.append(DemoRow("lsdp_2dof IFAC 1993, Mo = 1/(0.5s+1)", "optimal γ", b.gamma_opt, a.gamma_opt,
+    rows.append(DemoRow("lsdp_2dof IFAC, 2-DOF", "optimal γ", b.gamma_opt, a.gamma_opt,
                         relative_gap(a.gamma_opt, b.gamma_opt), a.verification.passed and b.verification.passed,
                         tb, ta))
     return rows
@@ -206,14 +206,14 @@ def run_imc_rows() -> list[DemoRow]:
     rows = []
     b, tb = _timed(imc_syn, G, Wo, None, "mixed", method="riccati", check=False)
     a, ta = _timed(imc_syn, G, Wo, None, "mixed", method="lmi", check=False)
-    rows.append(DemoRow("IMC 2-block, 2nd-order lag, Wo A=1e-4", "optimal γ", b.gamma_opt, a.gamma_opt,
+    rows.append(DemoRow("IMC 2-block, 2nd order", "optimal γ", b.gamma_opt, a.gamma_opt,
                         relative_gap(a.gamma_opt, b.gamma_opt), a.verification.passed and b.verification.passed,
                         tb, ta))
     res, t_cf = _timed(imc_ncfsyn, G, None, None, method="riccati", factor=1.1, check=False)
     P = ncf_imc_plant(res.extras["shaped_plant"])[0]
     lmi, t_lmi = _timed(hinf_syn, P, G.noutputs, G.ninputs, method="lmi", check=False)
     gap = relative_gap(lmi.gamma_opt, res.gamma_opt)
-    rows.append(DemoRow("NCF-IMC γo (3.55) vs IMC-plant LMI", "optimal γ", res.gamma_opt, lmi.gamma_opt, gap,
+    rows.append(DemoRow("NCF-IMC γo vs IMC LMI", "optimal γ", res.gamma_opt, lmi.gamma_opt, gap,
                         res.verification.passed and gap <= SYNTHESIS_TOL, t_cf, t_lmi))
     return rows
 
@@ -227,7 +227,7 @@ def _slycot_mu(M, blocks):
     return float(ab13md(np.asarray(M, dtype=complex), sizes, np.full(len(sizes), 2))[0])
 
 
-def dk_rows(max_iter: int = 4) -> list[str]:
+def dk_rows(max_iter: int = 4, width: int = 100) -> list[str]:
     """Lines of the D-K table: the distillation robust-performance problem, Riccati K-steps."""
     import warnings
 
@@ -244,21 +244,33 @@ def dk_rows(max_iter: int = 4) -> list[str]:
     for h in result.history:
         lines.append(f"{h['iteration']:9d} {h['gamma']:12.6f} {h['mu_peak']:12.6f} {h['scaling_order']:8d} "
                      f"{h['controller_order']:8d}")
-    lines.append(f"final: peak μ {result.mu_peak:.6f} ≤ γ {result.gamma:.6f}; LMI at the peak: "
-                 f"{result.mu_sweep.peak_check.crosscheck.summary()}; {t:.1f} s")
-    lines.append(f"stop: {result.stop_reason}")
+    lines += textwrap.wrap(f"final: peak μ {result.mu_peak:.6f} ≤ γ {result.gamma:.6f}; LMI at the peak: "
+                           f"{result.mu_sweep.peak_check.crosscheck.summary()}; {t:.1f} s", width,
+                           subsequent_indent="  ")
+    lines += textwrap.wrap(f"stop: {result.stop_reason}", width, subsequent_indent="  ")
     return lines
 
 
-def format_table(rows: list[DemoRow]) -> str:
-    """The demo table as text."""
-    head = (f"{'system':40s} {'quantity':11s} {'closed form':>16s} {'LMI':>16s} {'rel. gap':>9s} "
-            f"{'verified':>8s} {'t_cf [ms]':>9s} {'t_lmi [ms]':>10s} {'SLICOT':>16s}")
+#: Width of the fixed columns of :func:`format_table` (everything but the system name).
+_FIXED_COLUMNS = 78
+
+
+def format_table(rows: list[DemoRow], width: int = 100) -> str:
+    """The demo table as text, at most ``width`` (≥ 90) columns wide (system names are shortened to fit).
+
+    Columns: system, quantity, the closed-form and LMI values (9 significant digits), their
+    relative gap, whether every independent check passed, the time of each route in ms and
+    SLICOT's value where it computes the same quantity (AB13DD, AB13MD).
+    """
+    name = max(12, width - _FIXED_COLUMNS)
+    head = (f"{'system':{name}s} {'quantity':10s} {'closed form':>12s} {'LMI':>12s} {'rel.gap':>7s} {'ok':>3s} "
+            f"{'cf ms':>7s} {'LMI ms':>7s} {'SLICOT':>12s}")
     lines = [head, "-" * len(head)]
     for r in rows:
-        ref = f"{r.reference:16.10g}" if r.reference is not None else f"{'':16s}"
-        lines.append(f"{r.system:40s} {r.quantity:11s} {r.closed_form:16.10g} {r.lmi:16.10g} {r.rel_gap:9.1e} "
-                     f"{'yes' if r.verified else 'NO':>8s} {1e3 * r.t_closed_form:9.1f} {1e3 * r.t_lmi:10.1f} {ref}")
+        ref = f"{r.reference:12.9g}" if r.reference is not None else f"{'':12s}"
+        system = r.system if len(r.system) <= name else r.system[:name - 1] + "…"
+        lines.append(f"{system:{name}s} {r.quantity:10s} {r.closed_form:12.9g} {r.lmi:12.9g} {r.rel_gap:7.1e} "
+                     f"{'yes' if r.verified else 'NO':>3s} {1e3 * r.t_closed_form:7.1f} {1e3 * r.t_lmi:7.1f} {ref}")
     return "\n".join(lines)
 
 
@@ -275,15 +287,15 @@ def reduction_rows() -> list[str]:
     B = np.vstack([K.B, 1e-9 * np.ones((3, 1)), [[0.0]]])
     C = np.hstack([K.C, 1e-9 * np.ones((1, 3)), [[1.0]]])
     Kbig = control.ss(A, B, C, K.D, 0.1)
-    lines = [f"{'system':28s} {'method':9s} {'order':>5s} {'bound 2Σσ_tail':>14s} {'+ floor':>10s} "
+    lines = [f"{'system':26s} {'method':9s} {'order':>5s} {'bound 2Σσ_tail':>14s} {'+ floor':>10s} "
              f"{'H-inf error':>11s} {'|ΔDC gain|':>10s} {'t [ms]':>7s}"]
     for method in ("spa", "truncate"):
         for order in (3, 4):
             res, t = _timed(balred, Kbig, order, method=method)
             ddc = float(np.max(np.abs(control.dcgain(res.reduced) - control.dcgain(Kbig))))
             floor = "-" if res.error_floor is None else f"{res.error_floor:.3e}"
-            lines.append(f"{'mixsyn K + 4 padding modes':28s} {method:9s} {order:5d} {res.error_bound:14.3e} "
+            lines.append(f"{'mixsyn K + 4 padding modes':26s} {method:9s} {order:5d} {res.error_bound:14.3e} "
                          f"{floor:>10s} {res.error:11.3e} {ddc:10.1e} {1e3 * t:7.1f}")
-    lines.append("(floor: the measured error of the balancing itself, shown when only rounding-level Hankel values "
-                 "were\n removed; error ≤ bound + floor)")
+    lines.append("(floor: the measured error of the balancing itself, shown when only rounding-level Hankel\n"
+                 " values were removed; error ≤ bound + floor)")
     return lines

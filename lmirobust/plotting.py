@@ -38,27 +38,41 @@ def sigma_plot(sys, norm=None, omega=None, ax=None, title: str | None = None):
     """
     fig, ax = _figure(ax)
     ss = V.discrete_system(sys)
-    nyquist = np.pi / V.sample_time(ss)
+    T = V.sample_time(ss)
+    nyquist = np.pi / T
     if omega is None:
-        omega = np.logspace(np.log10(nyquist) - 4, np.log10(nyquist), 800)
+        omega = np.logspace(np.log10(_lowest_frequency(ss, T, nyquist)), np.log10(nyquist), 800)
         if norm is not None and norm.frequency:
             omega = np.unique(np.append(omega, norm.frequency))
+    omega = np.asarray(omega, dtype=float)
     sv = singular_values(ss, omega)
     ax.loglog(omega, sv, color="tab:blue", lw=1.2)
     if norm is not None and np.isfinite(norm.value):
-        w = norm.frequency if norm.frequency else omega[0]
-        where = f"{norm.frequency:.4g} rad/s" if norm.frequency else "ω = 0 (DC)"
-        ax.plot([w], [norm.value], "o", color="tab:red", label=f"H∞ peak {norm.value:.6g} at {where}")
+        if norm.frequency:
+            w, level, where = norm.frequency, norm.value, f"{norm.frequency:.4g} rad/s"
+        else:   # a peak at DC is off a logarithmic axis: mark the curve's left end, which has reached it
+            w, level, where = omega[0], float(np.max(sv[0])), "ω = 0 (DC; the curve's left end)"
+        ax.plot([w], [level], "o", color="tab:red", label=f"H∞ peak {norm.value:.6g} at {where}")
         ax.axhline(norm.value, color="tab:red", lw=0.6, ls="--")
         ax.legend(loc="best", fontsize=8)
     ax.axvline(nyquist, color="0.5", lw=0.6, ls=":")
-    ax.set_xlabel("frequency ω [rad/s] (Nyquist π/T dotted)")
+    unit = "rad/sample (dt=True: T = 1)" if ss.dt is True else "rad/s"
+    ax.set_xlabel(f"frequency ω [{unit}] (Nyquist π/T dotted)")
     ax.set_ylabel(r"singular values $\sigma_i(G(e^{j\omega T}))$")
     ax.grid(True, which="both", alpha=0.3)
     if title:
         ax.set_title(title)
     fig.tight_layout()
     return fig
+
+
+def _lowest_frequency(ss, T, nyquist) -> float:
+    """Left end of the default grid: 1e-4·Nyquist, or lower so that the slowest mode has settled (DC reached)."""
+    low = nyquist * 1e-4
+    poles = np.linalg.eigvals(np.asarray(ss.A, dtype=float)) if ss.nstates else np.zeros(0)
+    rates = np.abs(np.log(poles[np.abs(poles) > 0].astype(complex))) / T   # |ln λ|/T: the mode's |s| in rad/s
+    rates = rates[rates > 0]
+    return float(min(low, 1e-2 * rates.min())) if rates.size else low
 
 
 def mu_plot(sweep, ax=None, title: str | None = None, label: str | None = None, color: str | None = None):

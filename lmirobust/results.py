@@ -219,6 +219,9 @@ class CrossCheck(_ReprMixin):
         routes must deliver a controller at that level, and ``rel_gap`` is 0).
     closed_form_route : str
         Name of the second route in messages (``"Riccati"``, ``"pencil"``, ``"fast"``, ...).
+    atol : float
+        Absolute agreement floor, for problems whose optimum is 0 (``agree`` also holds when
+        ``|γ_lmi − γ_cf| ≤ atol``); 0 when none applies.
     """
 
     lmi: Any
@@ -230,6 +233,7 @@ class CrossCheck(_ReprMixin):
     tol: float
     quantity: str = "optimal γ"
     closed_form_route: str = "closed form"
+    atol: float = 0.0
 
     @property
     def riccati(self):
@@ -248,8 +252,9 @@ class CrossCheck(_ReprMixin):
             return (f"cross-check: no optimum to compare at a prescribed level; both routes (LMI and "
                     f"{self.closed_form_route}) delivered a controller at γ = {self.gamma_lmi:.10g}")
         verdict = "agree" if self.agree else "DISAGREE"
+        tol = f"tol {self.tol:.0e}" + (f", or absolute {self.atol:.1e}" if self.atol else "")
         return (f"cross-check of the {self.quantity}: LMI {self.gamma_lmi:.10g}, {self.closed_form_route} "
-                f"{self.gamma_closed_form:.10g}, relative gap {self.rel_gap:.2e} (tol {self.tol:.0e}): {verdict}")
+                f"{self.gamma_closed_form:.10g}, relative gap {self.rel_gap:.2e} ({tol}): {verdict}")
 
 
 @dataclass(frozen=True, repr=False)
@@ -356,7 +361,8 @@ class SynthesisResult(_ReprMixin):
         """
         k = self.controller
         optimum = "" if self.gamma_opt is None else f"; optimum estimate γ_opt = {self.gamma_opt:.10g}"
-        lines = [f"{type(self).__name__}: γ = {self.gamma:.10g}, the level the returned controller is certified "
+        level = "γ" if self.norm == "hinf" else "γ (closed-loop H2 norm bound)"
+        lines = [f"{type(self).__name__}: {level} = {self.gamma:.10g}, the level the returned controller is certified "
                  f"for (method: {self.method}{optimum}), controller {k.noutputs}x{k.ninputs} with {k.nstates} states"]
         if self.verification is not None:
             lines.append(self.verification.summary())

@@ -247,7 +247,7 @@ def _route_crosscheck(primary, other, tol, atol=0.0) -> CrossCheck:
     gb = cf.gamma_opt if cf.gamma_opt is not None else cf.gamma
     gap = relative_gap(ga, gb)
     return CrossCheck(lmi=lmi, closed_form=cf, gamma_lmi=ga, gamma_closed_form=gb, rel_gap=gap,
-                      agree=gap <= tol or abs(ga - gb) <= atol, tol=tol, closed_form_route="Riccati")
+                      agree=gap <= tol or abs(ga - gb) <= atol, tol=tol, closed_form_route="Riccati", atol=atol)
 
 
 def _finish(primary, run_other, method, check, tol, strict, verify_tol=None, atol=0.0):
@@ -383,7 +383,10 @@ def h2_syn(P, nmeas: int | None = None, ncon: int | None = None, method: str = "
            "lmi": lambda: _in_original(_h2_lmi(scaled, solver), gp, unscale)}
     primary = run[method]()
     other = "riccati" if method == "lmi" else "lmi"
-    return _finish(primary, run[other], method, check, H2_TOL, strict, verify_tol=1e-6)
+    # The LMI minimises trace W = ‖T_zw‖₂² to the solver's absolute accuracy (~1e-9 for unit data), so an
+    # optimum at 0 (square invertible D12 and D21) comes out as ‖·‖₂ ≈ 3e-5: an absolute floor of
+    # 1e-4·gamma_scale on the norm (measured 5.4e-5 against the Riccati 3e-8 on such a plant).
+    return _finish(primary, run[other], method, check, H2_TOL, strict, verify_tol=1e-6, atol=1e-4 * gp.gamma_scale())
 
 
 h2_syn.closed_form_method = "riccati"

@@ -64,7 +64,7 @@ def test_ncfsyn_on_non_square_plants(shape, factor):
 
 
 def _plant():
-    return synthesis_problems()["H-inf synthesis, unstable 4-state plant"][1][0]
+    return next(args[0] for fn, args in synthesis_problems().values() if fn is lr.hinf_syn)
 
 
 @pytest.mark.parametrize("call, error, match", [

@@ -47,3 +47,13 @@ def test_summaries_say_what_was_compared():
     assert "no optimum to compare" in level.summary()
     optimal = lr.hinf_syn(P, 1, 1)
     assert "certified for" in optimal.summary() and "optimum estimate γ_opt" in optimal.summary()
+
+
+def test_h2_design_with_optimum_zero_agrees_within_the_absolute_floor():
+    # square invertible D12 and D21: the optimal H2 norm is 0; the LMI minimises its square to ~1e-9
+    P = control.ss([[0.5]], [[1.0, 1.0]], [[1.0], [1.0]], [[0.0, 1.0], [1.0, 0.0]], 1.0)
+    res = lr.h2_syn(P, 1, 1)
+    cc = res.verification.crosscheck
+    assert res.verification.passed and cc.agree and cc.atol > 0 and abs(cc.gamma_lmi - cc.gamma_closed_form) <= cc.atol
+    assert res.verification.achieved <= res.gamma and "absolute" in cc.summary()
+    assert "H2 norm bound" in res.summary()
