@@ -173,8 +173,8 @@ def test_bad_inputs(rng):
     M = _random_m(rng, [[2, 2], [1, 1]])
     with pytest.raises(lr.DimensionError, match="needs 3x3"):
         lr.mu_upper_bound(M[:, :2], [[2, 2], [1, 1]])
-    with pytest.raises(lr.UnsupportedError, match="real"):
-        lr.mu_upper_bound(M, [[-1, 0], [2, 2]])
+    with pytest.raises(lr.DimensionError, match="repeated real scalar"):
+        lr.mu_upper_bound(M, [[-1, 1], [2, 2]])
     bad = M.copy()
     bad[0, 0] = np.nan
     with pytest.raises(lr.AssumptionError, match="NaN"):

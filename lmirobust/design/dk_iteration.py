@@ -100,6 +100,11 @@ def musyn(P, nmeas: int | None, ncon: int | None, blocks, omega=None, *, order: 
     gp = generalized_plant(P, nmeas, ncon, "musyn")
     nmeas, ncon = gp.ny, gp.nu
     structure = as_structure(blocks)
+    if structure.has_real:
+        raise UnsupportedError("musyn's D-step fits complex D-scalings only; real parameter blocks [-r, 0] need "
+                               "D-G scalings fitted over frequency (not built). Design for a complex cover of the "
+                               "parameters ([1, 0] per real scalar) and analyse the design with the real structure: "
+                               "lmirobust.mu_sweep(N, blocks) or robust_stability(...) take [-r, 0]")
     if any(b.scalar for b in structure.blocks):
         raise UnsupportedError("musyn fits scalar dᵢ(z) for full blocks only; a repeated scalar block needs a "
                                "matrix-valued D(z). Replace [r, 0] by r blocks [1, 1] (a conservative cover)")

@@ -4,7 +4,8 @@ A structure is a list of rows ``[r, c]``:
 
 * ``[r, c]`` with ``c > 0``: a full complex block Δᵢ of size r×c;
 * ``[r, 0]``: a repeated complex scalar block δᵢ·I_r;
-* ``[-r, 0]`` would be a repeated *real* scalar; it is refused with :class:`UnsupportedError`.
+* ``[-r, 0]``: a repeated *real* scalar block δᵢ·I_r, δᵢ ∈ ℝ (a real parameter; mixed μ,
+  :mod:`lmirobust.mu.mixed`).
 
 Δ = blockdiag(Δᵢ) is (Σr)×(Σc), so the matrix it closes the loop with, M in
 det(I − MΔ), is (Σc)×(Σr): block i takes the cᵢ *rows* and rᵢ *columns* of M that
@@ -24,18 +25,19 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..exceptions import DimensionError, InputTypeError, UnsupportedError
+from ..exceptions import DimensionError, InputTypeError
 
 __all__ = ["Block", "BlockStructure", "as_structure"]
 
 
 @dataclass(frozen=True)
 class Block:
-    """One uncertainty block: ``rows``×``cols`` full, or ``rows``-times repeated scalar."""
+    """One uncertainty block: ``rows``×``cols`` full, or ``rows``-times repeated scalar (``real``: δ ∈ ℝ)."""
 
     rows: int
     cols: int
     scalar: bool
+    real: bool = False
 
     @property
     def n_params(self) -> int:
@@ -70,12 +72,19 @@ class BlockStructure:
         return len(self.blocks)
 
     def as_array(self) -> np.ndarray:
-        """The structure back in ``mussv`` form (``[r, 0]`` for scalar blocks)."""
-        return np.array([[b.rows, 0 if b.scalar else b.cols] for b in self.blocks], dtype=int)
+        """The structure back in ``mussv`` form (``[r, 0]`` for scalar blocks, ``[-r, 0]`` for real ones)."""
+        return np.array([[-b.rows, 0] if b.real else [b.rows, 0 if b.scalar else b.cols] for b in self.blocks],
+                        dtype=int)
 
     @property
     def all_full(self) -> bool:
+        """No repeated scalar block (real or complex): the commutant is diagonal."""
         return not any(b.scalar for b in self.blocks)
+
+    @property
+    def has_real(self) -> bool:
+        """Some block is a real scalar: μ is the mixed μ (:mod:`lmirobust.mu.mixed`)."""
+        return any(b.real for b in self.blocks)
 
     @property
     def bound_is_exact(self) -> bool:
@@ -171,8 +180,6 @@ def as_structure(blocks) -> BlockStructure:
         Non-integer entries.
     DimensionError
         Not an n×2 array, no blocks, or zero/negative sizes.
-    UnsupportedError
-        Real blocks (``[-r, 0]``), not supported yet.
     """
     if isinstance(blocks, BlockStructure):
         return blocks
@@ -188,11 +195,12 @@ def as_structure(blocks) -> BlockStructure:
         raise InputTypeError(f"block sizes must be integers, got {array.tolist()}")
     parsed = []
     for r, c in array.astype(int).tolist():
+        if r < 0 and c == 0:
+            parsed.append(Block(rows=-r, cols=-r, scalar=-r > 1, real=True))
+            continue
         if r < 0:
-            raise UnsupportedError(
-                f"block [{r}, {c}] is a real uncertainty block; real (parametric) blocks are not supported "
-                "yet. Cover the real parameter by a complex block ([1, 0] for a scalar) for a conservative "
-                "bound")
+            raise DimensionError(f"block [{r}, {c}]: a real block is a repeated real scalar [-r, 0]; full real "
+                                 "blocks are not part of the mussv convention (use a complex full block)")
         if r == 0 or c < 0:
             raise DimensionError(f"block [{r}, {c}] has a zero or negative size; every block needs r >= 1 and "
                                  "c >= 1 (full) or c = 0 (repeated scalar)")

@@ -17,6 +17,7 @@ from ..riccati.mu import fast_upper_bound, osborne_start
 from ..verify import relative_gap
 from .blocks import BlockStructure, as_structure
 from .lower import power_iteration
+from .mixed import mixed_lower_bound, mixed_upper_bound
 
 __all__ = ["mu_upper_bound", "mu_lower_bound", "MU_TOL"]
 
@@ -33,7 +34,8 @@ def mu_upper_bound(M, blocks, *, method: str = "lmi", check: bool = True, start=
         Complex matrix; block i owns cᵢ rows and rᵢ columns (``det(I − MΔ)``).
     blocks : array_like of [r, c] pairs
         MATLAB ``mussv`` convention: ``[r, c]`` full complex r×c block, ``[r, 0]`` repeated
-        complex scalar δ·I_r.
+        complex scalar δ·I_r, ``[-r, 0]`` repeated real scalar (mixed μ: the D-G bound of
+        :mod:`lmirobust.mu.mixed`, both routes).
     method : {"lmi", "fast"}
         ``"lmi"``: the generalized-eigenvalue LMI Mᴴ X_L M ⪯ β² X_R (:mod:`lmirobust.lmi.mu`);
         ``"fast"``: Osborne balancing and BFGS on the log-scalings (:mod:`lmirobust.riccati.mu`).
@@ -53,8 +55,6 @@ def mu_upper_bound(M, blocks, *, method: str = "lmi", check: bool = True, start=
     ------
     DimensionError
         M is not (Σc)×(Σr), or the structure is malformed.
-    UnsupportedError
-        Real blocks.
     AssumptionError
         NaN or Inf in M.
 
@@ -69,6 +69,12 @@ def mu_upper_bound(M, blocks, *, method: str = "lmi", check: bool = True, start=
     structure = as_structure(blocks)
     structure.check_matrix(M)
     choice(method, "method", ("lmi", "fast"))
+    if structure.has_real:
+        result = mixed_upper_bound(M, structure, method=method, check=check, tol=MU_TOL)
+        if result.crosscheck is not None and not result.crosscheck.agree:
+            warnings.warn(f"mixed μ upper bound: {result.crosscheck.summary()}; both are valid bounds and the "
+                          "smaller is returned", VerificationWarning, stacklevel=2)
+        return result
     exact = _exact_upper(M, structure)
     if exact is not None:
         return exact
@@ -121,6 +127,8 @@ def mu_lower_bound(M, blocks, *, n_random: int = 4, seed: int = 0, max_iter: int
     M = complex_matrix(M, "M")
     structure = as_structure(blocks)
     structure.check_matrix(M)
+    if structure.has_real:
+        return mixed_lower_bound(M, structure, seed=seed, n_segments=max(8, 6 * n_random))
     _, D_left, D_right, _, _ = fast_upper_bound(M, structure)
     return lower_from_scaling(M, structure, D_left, D_right, n_random=n_random, seed=seed, max_iter=max_iter)
 
@@ -128,6 +136,8 @@ def mu_lower_bound(M, blocks, *, n_random: int = 4, seed: int = 0, max_iter: int
 def lower_from_scaling(M, structure: BlockStructure, D_left, D_right, *, n_random: int = 4, seed: int = 0,
                        max_iter: int = 300) -> MuResult:
     """:func:`mu_lower_bound` started from a known (near-)optimal scaling (checked inputs)."""
+    if structure.has_real:
+        return mixed_lower_bound(M, structure, seed=seed, n_segments=max(8, 6 * n_random))
     rng = np.random.default_rng(seed)
     _, _, Vh = np.linalg.svd(D_left @ np.linalg.solve(D_right.T, M.T).T)
     v = Vh[0].conj()
