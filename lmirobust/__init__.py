@@ -38,6 +38,8 @@ from .results import (CrossCheck, ImcLoop, ImcResult, LoopMaps, LoopShapingResul
                       NormResult,
                       ReductionResult, RobustAnalysis, SolverInfo, SynthesisResult, TwoDofResult,
                       VerificationReport)
+from .uncertain import UncertainMatrix, UncertainSystem, ureal, uss
+from .uncertain.robust import RobustStabilityMargin, WorstCaseGain, worst_case_gain
 from .synthesis import h2_state_feedback, h2_syn, hinf_state_feedback, hinf_syn, lqg
 from .systems import GeneralizedPlant, as_discrete, c2d, discretize_weight, feedback_loop, lft, spectral_radius
 from .verify import crosscheck, verify
@@ -58,6 +60,8 @@ __all__ = [
     # structured singular value
     "mu_upper_bound", "mu_lower_bound", "mu_sweep", "robust_stability", "robust_performance", "MuResult",
     "MuSweep", "RobustAnalysis",
+    # uncertain parameters (real μ)
+    "ureal", "uss", "UncertainMatrix", "UncertainSystem", "worst_case_gain", "RobustStabilityMargin", "WorstCaseGain",
     # internal model control and delays
     "imc_from_feedback", "feedback_from_imc", "imc_loop", "simulate_imc", "imc_syn", "imc_fir_syn", "imc_ncfsyn",
     "imc_2dof", "lq_imf", "ImcResult", "ImcLoop", "delay_factorization", "DelayFactorization", "add_delays",

@@ -161,7 +161,7 @@ def _sweep_chunk(responses, blocks_array, method, lower, progress):
     rows, start = [], None
     for M in progress_bar(progress, iterable=responses, desc="μ sweep", unit="freq", leave=False):
         up = mu_upper_bound(M, structure, method=method, check=False, start=start)
-        if up.method == "fast":
+        if up.method == "fast" and "params" in up.certificate:      # the complex route's warm start
             start = up.certificate["params"]
         lo = np.nan
         if lower:
@@ -188,13 +188,19 @@ def _checked_grid(sys, omega) -> np.ndarray:
     return omega
 
 
-def robust_stability(M, blocks, omega=None, **kwargs) -> RobustAnalysis:
+def robust_stability(M, blocks=None, omega=None, **kwargs):
     """Robust stability of the loop M–Δ: stable for every structured ‖Δ‖∞ < 1/peak μ.
+
+    For an :class:`~lmirobust.UncertainSystem` (a loop whose uncertainty is a box of real
+    parameters) the margin over the box is returned instead, with certified bounds over all
+    frequencies and the worst parameters verified: :func:`lmirobust.uncertain.robust.
+    parametric_stability_margin` (``blocks`` and ``omega`` are not used; ``kwargs`` go there).
 
     Parameters
     ----------
-    M : stable discrete system
-        The map the uncertainty sees (N11 of the N–Δ form), ``Σc × Σr`` of the structure.
+    M : stable discrete system or UncertainSystem
+        The map the uncertainty sees (N11 of the N–Δ form), ``Σc × Σr`` of the structure; or
+        an uncertain closed loop.
     blocks : array_like
         The structure of Δ (MATLAB ``mussv`` convention: ``[r, c]`` full, ``[r, 0]`` repeated
         complex scalar).
@@ -205,16 +211,25 @@ def robust_stability(M, blocks, omega=None, **kwargs) -> RobustAnalysis:
 
     Returns
     -------
-    RobustAnalysis
+    RobustAnalysis or RobustStabilityMargin
         ``robust_stability`` (the μ sweep with its bounds) and ``stability_margin`` =
-        1/peak upper bound (guaranteed; 1/peak lower bound is the largest size that is
-        certainly not tolerated).
+        1/peak upper bound (guaranteed on the grid; 1/peak lower bound is the largest size that
+        is certainly not tolerated); for an ``UncertainSystem`` a
+        :class:`~lmirobust.uncertain.robust.RobustStabilityMargin`.
 
     Raises
     ------
     AssumptionError
         ``M`` is unstable (μ analysis assumes a nominally stable loop).
     """
+    from ..uncertain import UncertainSystem
+
+    if isinstance(M, UncertainSystem):
+        from ..uncertain.robust import parametric_stability_margin
+
+        return parametric_stability_margin(M, **kwargs)
+    if blocks is None:
+        raise DimensionError("robust_stability(M, blocks): give the block structure of Δ (or pass an UncertainSystem)")
     sweep = mu_sweep(_stable_system(M, "M"), blocks, omega, **kwargs)
     return RobustAnalysis(robust_stability=sweep, robust_performance=None, nominal_performance=None,
                           stability_margin=_inverse(sweep.peak_upper), performance_level=None)

@@ -104,8 +104,21 @@ def _certificate(structure, params):
     return D_left.conj().T @ D_left, D_right.conj().T @ D_right, Gc
 
 
-def mixed_fast_upper_bound(M: np.ndarray, structure: BlockStructure, *, max_iter: int = 300, max_passes: int = 4):
+class _Reached(Exception):
+    """Raised inside the objective when the bound is below the target: the search can stop."""
+
+    def __init__(self, params):
+        super().__init__()
+        self.params = params
+
+
+def mixed_fast_upper_bound(M: np.ndarray, structure: BlockStructure, *, max_iter: int = 300, max_passes: int = 4,
+                           target: float | None = None):
     """Minimise the D-G bound by BFGS after a complex-μ preconditioning, restarted on the rescaled matrix.
+
+    With ``target`` the search stops as soon as a certificate proves a bound below it (a
+    feasibility test μ < target, as the robust-stability certification needs), and the value
+    returned is that of the certificate, recomputed.
 
     Returns
     -------
@@ -121,7 +134,7 @@ def mixed_fast_upper_bound(M: np.ndarray, structure: BlockStructure, *, max_iter
     total, passes, converged = 0, 0, False
     n = structure.n_params + n_g_params(structure)
     start_info = {"complex_bound": complex_value, "complex_scaling": (D_left, D_right)}
-    if complex_value == 0 or n_g_params(structure) == 0:
+    if complex_value == 0 or n_g_params(structure) == 0 or (target is not None and best[0] < target):
         return best[0], best[1], {"iterations": 0, "passes": 0, "converged": True, **start_info}
     DL, DR, G0 = D_left, D_right, Gc
     for passes in range(1, max_passes + 1):
@@ -132,20 +145,27 @@ def mixed_fast_upper_bound(M: np.ndarray, structure: BlockStructure, *, max_iter
         G1 = np.linalg.solve(DR.conj().T, np.linalg.solve(DL.T, G0.T).T) / scale
         start = np.concatenate([np.zeros(structure.n_params), _g_params(structure, G1)])
 
+        goal = None if target is None else (target / scale) ** 2 * (1 - 1e-6)
+
         def objective(p):
-            return _objective(M1, structure, p)
+            value, grad = _objective(M1, structure, p)
+            if goal is not None and value < goal:
+                raise _Reached(p.copy())
+            return value, grad
 
-        start = _g_ray(M1, structure, objective, start)
-
-        res = scipy.optimize.minimize(objective, start, jac=True, method="BFGS",
-                                      options={"maxiter": max_iter, "gtol": 1e-12})
-        total += int(res.nit)
-        converged = bool(res.success)
-        p = res.x if np.all(np.isfinite(res.x)) else start
+        try:
+            start = _g_ray(M1, structure, objective, start)
+            res = scipy.optimize.minimize(objective, start, jac=True, method="BFGS",
+                                          options={"maxiter": max_iter, "gtol": 1e-11})
+            total += int(res.nit)
+            converged = bool(res.success)
+            p = res.x if np.all(np.isfinite(res.x)) else start
+        except _Reached as reached:
+            p, converged = reached.params, True
         X1L, X1R, G1c = _certificate(structure, p)
         XL, XR, Gc = transformed(DL, DR, X1L, X1R, G1c, scale)
         value = dg_bound(M, structure, XL, XR, Gc)
-        if not value < best[0] * (1 - 1e-9):
+        if not value < best[0] * (1 - 1e-8):
             break
         best = (value, (XL, XR, Gc))
         D1L, D1R = structure.scalings(structure.factors(p[:structure.n_params]))

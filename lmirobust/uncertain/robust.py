@@ -1,0 +1,434 @@
+r"""Robust stability of a discrete loop over a box of real parameters: the margin with certified bounds.
+
+The loop G(δ) = F_u(M, Δ), Δ = diag(δᵢI_{rᵢ}), δᵢ ∈ [−1, 1] the normalized parameters, is
+nominally stable.  Its *stability margin* is the largest α such that G(δ) is stable for every
+δ in the scaled box α·[−1, 1]^k (MATLAB's ``robstab`` margin; > 1 means the whole box is safe).
+A pole crosses the unit circle at z = e^{jθ} exactly when det(I − M₁₁(e^{jθ})·αD) = 0, so
+α = 1/μ_peak with μ the mixed μ of M₁₁ over the real structure.
+
+Upper bound (destabilising parameters, exact along each direction)
+    For a direction d (‖d‖∞ = 1, D_d = diag(dᵢI)), det(I − ρM₁₁(e^{jθ})D_d) = 0 with ρ > 0 means
+    that 1/ρ is a real positive eigenvalue of M₁₁(e^{jθ})D_d.  The eigenvalues are tracked over
+    a θ grid on [0, π] (θ = 0 and π included: there M₁₁ is real and crossings through z = ±1
+    happen), a sign change of an imaginary part is bisected in θ, and ρ(d) is the smallest such
+    crossing.  The directions are the vertices of the box (all of them for k ≤ 10), then each
+    coordinate of the best vertices is swept over [−1, 1].  The smallest ρ found is an upper bound
+    of the margin, and the parameters ρ·d are *verified* by closing the loop there: a pole on the
+    unit circle (:attr:`RobustStabilityMargin.verified`).
+
+Lower bound (certified over every frequency, not a grid)
+    An arc θ ∈ [θ₀ − h, θ₀ + h] is one more real uncertainty: with t = tan((θ − θ₀)/2) ∈ [−τ, τ],
+    τ = tan(h/2), e^{−jθ} = c(1 − jt)/(1 + jt) (c = e^{−jθ₀}) is the LFT F_u([[−jτ, 1], [−2jτc, c]], s)
+    of s = t/τ ∈ [−1, 1], and M(z) = F_u([[A, B], [C, D]], z⁻¹I_n).  Eliminating the signals
+    (E = (I − cA)⁻¹) gives M over the arc as F_u(R, sI_n) with
+
+    .. math::
+        R = \begin{bmatrix} −jτI − 2jτc\,EA & EB\\ −2jτc\,CE & D + c\,CEB\end{bmatrix},
+
+    so the loop is stable on the arc for every δ in α·box if the mixed μ of R·diag(I_n, αI) over
+    diag(sI_n, Δ) (all real) is < 1: one D-G upper bound (:mod:`lmirobust.mu.mixed`, the fast
+    route) per arc.  Arcs that fail are halved; if an arc narrower than ``min_arc`` still fails,
+    the level α is lowered.  The arcs cover [0, π] (a real system is conjugate-symmetric), so the
+    certified α holds on the whole circle.  This is the frequency-interval idea of the MATLAB
+    Robust Control Toolbox's ``robstab``, written for the unit circle.
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import scipy.optimize
+
+from .._frequency import frequency_response
+from ..exceptions import AssumptionError, IterationLimitError
+from ..mu.blocks import as_structure
+from ..riccati.mixed_mu import mixed_fast_upper_bound
+from ..results import _ReprMixin
+from ..systems import spectral_radius
+from .system import UncertainSystem
+
+__all__ = ["RobustStabilityMargin", "parametric_stability_margin", "WorstCaseGain", "worst_case_gain"]
+
+
+@dataclass(frozen=True, repr=False)
+class RobustStabilityMargin(_ReprMixin):
+    """The stability margin of a loop over a box of real parameters (module notes).
+
+    Attributes
+    ----------
+    margin : float
+        Certified: stable for every parameter in ``margin``·box (the lower bound).
+    margin_upper : float
+        A destabilising scaling found: some parameters in ``margin_upper``·box put a pole on the circle.
+    frequency : float
+        rad/s of the destabilising pole (θ/T).
+    worst_parameters : dict
+        name → value at the destabilising point.
+    worst_normalized : dict
+        name → δ at that point (|δ| ≤ ``margin_upper``).
+    pole : complex
+        The closed-loop pole of the sampled system nearest the unit circle there.
+    verified : bool
+        The sampled system at ``worst_parameters`` has that pole on the circle (to 1e-6).
+    certificate : dict
+        ``arcs`` (the certified frequency arcs and their μ), ``directions`` searched, ``level`` tries.
+    """
+
+    margin: float
+    margin_upper: float
+    frequency: float
+    worst_parameters: dict
+    worst_normalized: dict
+    pole: complex
+    verified: bool
+    certificate: dict = field(default_factory=dict)
+
+    def summary(self) -> str:
+        """One line: the bracket, the frequency and the worst parameters.
+
+        Returns
+        -------
+        str
+        """
+        worst = ", ".join(f"{k} = {v:.6g}" for k, v in self.worst_parameters.items())
+        check = "verified" if self.verified else "NOT verified"
+        return (f"robust stability margin in [{self.margin:.6g}, {self.margin_upper:.6g}] of the parameter box; "
+                f"destabilised at {self.frequency:.6g} rad/s by {worst} ({check}: pole {self.pole:.6g})")
+
+
+def _m11(loop: UncertainSystem):
+    M, n = loop.M, loop.n_channels
+    A, B, C, D = (np.asarray(X, dtype=float) for X in (M.A, M.B, M.C, M.D))
+    return A, B[:, :n], C[:n], D[:n, :n]
+
+
+def _direction_matrix(loop: UncertainSystem, d: np.ndarray) -> np.ndarray:
+    reps = list(loop.repetitions.values())
+    return np.diag(np.repeat(d, reps))
+
+
+def _crossing_scale(A, B, C, D, Dd, thetas, responses) -> tuple[float, float]:
+    """Smallest ρ > 0 with det(I − ρM₁₁(e^{jθ})D_d) = 0 on the circle, and its θ (module notes)."""
+    best, where = np.inf, np.nan
+    tracks, previous = [], None
+    for Mt in responses:
+        eigs = np.linalg.eigvals(Mt @ Dd)
+        if previous is not None:
+            eigs = eigs[scipy.optimize.linear_sum_assignment(np.abs(previous[:, None] - eigs[None, :]))[1]]
+        tracks.append(eigs)
+        previous = eigs
+    tracks = np.array(tracks)
+    for edge in (0, len(thetas) - 1):                 # z = 1 and z = −1: M₁₁ is real there
+        for lam in tracks[edge]:
+            if abs(lam.imag) <= 1e-9 * max(abs(lam), 1e-300) and lam.real > 0 and 1 / lam.real < best:
+                best, where = 1 / lam.real, thetas[edge]
+    floor = 1e-9 * max(float(np.max(np.abs(tracks))), 1e-300)
+    for j in range(tracks.shape[1]):
+        track = tracks[:, j]
+        im = track.imag
+        # only crossings of the positive real axis matter (ρ = 1/λ > 0); eigenvalues at 0 carry none
+        candidates = (im[:-1] * im[1:] < 0) & (track.real[:-1] > 0) & (np.abs(track[:-1]) > floor)
+        for k in np.flatnonzero(candidates):
+            if 1 / (1.5 * max(track.real[k], track.real[k + 1])) >= best:
+                continue                                  # cannot beat the crossing already found
+            theta, lam = _bisect_theta(A, B, C, D, Dd, thetas[k], thetas[k + 1], tracks[k, j])
+            if lam.real > 0 and 1 / lam.real < best:
+                best, where = 1 / lam.real, theta
+    return best, where
+
+
+def _bisect_theta(A, B, C, D, Dd, a, b, lam_a, steps: int = 50):
+    def eig_near(theta, target):
+        eigs = np.linalg.eigvals(frequency_response(A, B, C, D, theta) @ Dd)
+        return eigs[np.argmin(np.abs(eigs - target))]
+
+    fa, lam = lam_a.imag, lam_a
+    for _ in range(steps):
+        mid = 0.5 * (a + b)
+        lam = eig_near(mid, lam)
+        if np.sign(lam.imag) == np.sign(fa):
+            a, fa = mid, lam.imag
+        else:
+            b = mid
+    theta = 0.5 * (a + b)
+    return theta, eig_near(theta, lam)
+
+
+def _directions(k: int, rng) -> list[np.ndarray]:
+    if k <= 10:
+        return [np.array(v, dtype=float) for v in itertools.product((-1.0, 1.0), repeat=k)]
+    return [rng.choice([-1.0, 1.0], k) for _ in range(1024)]
+
+
+def _ray_search(loop: UncertainSystem, n_theta: int, rng):
+    A, B, C, D = _m11(loop)
+    thetas = np.linspace(0.0, np.pi, n_theta)
+    responses = [frequency_response(A, B, C, D, t) for t in thetas]
+    k = len(loop.parameters)
+    scored = []
+    for d in _directions(k, rng):
+        rho, theta = _crossing_scale(A, B, C, D, _direction_matrix(loop, d), thetas, responses)
+        scored.append((rho, theta, d))
+    scored.sort(key=lambda item: item[0])
+    best = scored[0]
+    for rho, theta, d in scored[:3]:                  # sweep each coordinate of the best vertices
+        for i in range(k):
+            for value in np.linspace(-1.0, 1.0, 21):
+                e = d.copy()
+                e[i] = value
+                if not np.any(e):
+                    continue
+                e = e / np.max(np.abs(e))
+                r, t = _crossing_scale(A, B, C, D, _direction_matrix(loop, e), thetas, responses)
+                if r < best[0]:
+                    best = (r, t, e)
+    return best, len(scored)
+
+
+def _arc_matrix(A, B, C, D, theta0: float, half: float) -> np.ndarray:
+    """R of the module notes for the arc θ₀ ± half (frequency block first)."""
+    n = A.shape[0]
+    tau, c = np.tan(half / 2), np.exp(-1j * theta0)
+    E = np.linalg.inv(np.eye(n) - c * A)
+    R11 = -1j * tau * np.eye(n) - 2j * tau * c * E @ A
+    return np.block([[R11, E @ B], [-2j * tau * c * C @ E, D + c * C @ E @ B]])
+
+
+def _certify(loop: UncertainSystem, level: float, arcs: int, min_arc: float, max_tests: int):
+    """Whether every arc of [0, π] passes the μ test at ``level``; the arcs and μ values used."""
+    A, B, C, D = _m11(loop)
+    n = A.shape[0]
+    structure = as_structure([[-n, 0]] + loop.blocks.tolist() if n else loop.blocks.tolist())
+    scale = np.diag(np.concatenate([np.ones(n), level * np.ones(loop.n_channels)]))
+    edges = np.linspace(0.0, np.pi, arcs + 1)
+    pending = [(a, b) for a, b in zip(edges[:-1], edges[1:])]
+    passed, tests = [], 0
+    while pending:
+        a, b = pending.pop()
+        tests += 1
+        if tests > max_tests:
+            raise IterationLimitError(f"the arc certification used {max_tests} μ tests without covering [0, π]")
+        R = _arc_matrix(A, B, C, D, 0.5 * (a + b), 0.5 * (b - a)) @ scale
+        mu = mixed_fast_upper_bound(R, structure, target=1.0)[0]     # a feasibility test: stops below 1
+        if mu < 1:
+            passed.append((a, b, mu))
+        elif b - a > min_arc:
+            mid = 0.5 * (a + b)
+            pending += [(a, mid), (mid, b)]
+        else:
+            return False, passed, tests
+    return True, passed, tests
+
+
+def parametric_stability_margin(loop: UncertainSystem, *, n_theta: int = 400, arcs: int = 8, tol: float = 2e-2,
+                                min_arc: float = 1e-3, max_tests: int = 2000, seed: int = 0) -> RobustStabilityMargin:
+    """The robust-stability margin of a discrete loop over its parameter box, bracketed (module notes).
+
+    Parameters
+    ----------
+    loop : UncertainSystem
+        The closed loop (any inputs and outputs; the Δ channels are what matters), discrete,
+        nominally stable.
+    n_theta : int
+        θ grid of the destabilising search on [0, π] (crossings are bisected between points).
+    arcs : int
+        Initial number of arcs of the certification (halved where needed).
+    tol : float
+        The certified margin is sought at ``margin_upper/(1 + tol)``, lowered by that factor until
+        it is certified.
+    min_arc : float
+        The narrowest arc (rad) before the level is lowered.
+    max_tests : int
+        Bound on the μ tests of one certification (``IterationLimitError`` beyond).
+    seed : int
+        Seed for the direction search when there are more than 10 parameters.
+
+    Returns
+    -------
+    RobustStabilityMargin
+    """
+    if loop.dt in (0, None, False):
+        raise AssumptionError("the margin is computed on the unit circle: discretise the uncertain loop first "
+                              "(UncertainSystem.c2d(dt), bilinear)")
+    A = np.asarray(loop.M.A, dtype=float)
+    if A.size and spectral_radius(A) >= 1:
+        raise AssumptionError(f"the nominal loop is unstable (spectral radius {spectral_radius(A):.6g}): the "
+                              "margin measures how far the parameters can go before stability is lost")
+    rng = np.random.default_rng(seed)
+    (rho, theta, d), n_dirs = _ray_search(loop, n_theta, rng)
+    names = [p.name for p in loop.parameters]
+    if not np.isfinite(rho):
+        rho, theta, d = np.inf, np.nan, np.zeros(len(names))
+    level, tries = (rho / (1 + tol) if np.isfinite(rho) else 1e3), []
+    for _ in range(40):
+        ok, passed, tests = _certify(loop, level, arcs, min_arc, max_tests)
+        tries.append((level, ok, tests))
+        if ok:
+            break
+        level /= 1 + tol
+    else:
+        level = 0.0
+    worst_norm = {name: float(rho * di) for name, di in zip(names, d)} if np.isfinite(rho) else {}
+    worst = {p.name: p.nominal + p.half_width * worst_norm[p.name] for p in loop.parameters} if worst_norm else {}
+    pole, verified = complex(np.nan), False
+    if worst_norm:
+        sampled = loop.sample(normalized=worst_norm)
+        poles = np.linalg.eigvals(np.asarray(sampled.A, dtype=float))
+        pole = complex(poles[np.argmin(np.abs(np.abs(poles) - 1))])
+        verified = bool(abs(abs(pole) - 1) < 1e-6)
+    T = 1.0 if loop.dt is True else float(loop.dt)
+    return RobustStabilityMargin(margin=float(level), margin_upper=float(rho), frequency=float(theta / T),
+                                 worst_parameters=worst, worst_normalized=worst_norm, pole=pole, verified=verified,
+                                 certificate={"arcs": passed if tries and tries[-1][1] else [], "levels": tries,
+                                              "directions": n_dirs})
+
+
+@dataclass(frozen=True, repr=False)
+class WorstCaseGain(_ReprMixin):
+    """The peak H∞ gain of an uncertain system over its parameter box, bracketed.
+
+    Attributes
+    ----------
+    lower : float
+        ‖G(δ*)‖∞ at the worst parameters found (attained: ``verified`` recomputes it).
+    upper : float
+        Certified: ‖G(δ)‖∞ ≤ ``upper`` for every δ in the box, on every frequency.
+    frequency : float
+        rad/s of the peak at δ*.
+    worst_parameters, worst_normalized : dict
+        name → value and name → δ at δ*.
+    verified : bool
+        The sampled system at δ* has H∞ norm ``lower`` (to 1e-9 relative) by the pencil.
+    certificate : dict
+        ``arcs`` certified at ``upper``, ``levels`` tried, ``evaluations`` of the search.
+    """
+
+    lower: float
+    upper: float
+    frequency: float
+    worst_parameters: dict
+    worst_normalized: dict
+    verified: bool
+    certificate: dict = field(default_factory=dict)
+
+    def __float__(self) -> float:
+        return float(self.upper)
+
+    def summary(self) -> str:
+        """One line: the bracket and the worst parameters.
+
+        Returns
+        -------
+        str
+        """
+        worst = ", ".join(f"{k} = {v:.6g}" for k, v in self.worst_parameters.items())
+        return (f"worst-case gain in [{self.lower:.6g}, {self.upper:.6g}] over the parameter box; peak at "
+                f"{self.frequency:.6g} rad/s for {worst}")
+
+
+def _gain_search(loop: UncertainSystem, rng):
+    from ..riccati.norms import hinf_norm_pencil
+
+    names = [p.name for p in loop.parameters]
+    k = len(names)
+
+    def gain(d):
+        try:
+            r = hinf_norm_pencil(loop.sample(normalized=dict(zip(names, d))))
+        except Exception:    # an ill-posed corner (I − D_ΔΔ·Δ singular) counts as an infinite gain
+            return np.inf, np.nan
+        return r.value, r.frequency
+
+    scored = sorted(((*gain(d), d) for d in _directions(k, rng)), key=lambda item: -item[0])
+    best, evaluations = scored[0], len(scored)
+    for _, _, d in scored[:3]:
+        for i in range(k):
+            for value in np.linspace(-1.0, 1.0, 21):
+                e = d.copy()
+                e[i] = value
+                g, w = gain(e)
+                evaluations += 1
+                if g > best[0]:
+                    best = (g, w, e)
+    return best, evaluations
+
+
+def _certify_gain(loop: UncertainSystem, level: float, arcs: int, min_arc: float, max_tests: int):
+    """μ < 1 on every arc for [[M_ΔΔ, M_Δw], [M_zΔ/level, M_zw/level]] over diag(sI, Δ, Δ_perf)."""
+    M, nc = loop.M, loop.n_channels
+    A, B, C, D = (np.asarray(X, dtype=float) for X in (M.A, M.B, M.C, M.D))
+    n, p, m = A.shape[0], loop.noutputs, loop.ninputs
+    blocks = ([[-n, 0]] if n else []) + loop.blocks.tolist() + [[m, p]]
+    structure = as_structure(blocks)
+    rows = np.concatenate([np.ones(n + nc), np.ones(p) / level])
+    edges = np.linspace(0.0, np.pi, arcs + 1)
+    pending = [(a, b) for a, b in zip(edges[:-1], edges[1:])]
+    passed, tests = [], 0
+    while pending:
+        a, b = pending.pop()
+        tests += 1
+        if tests > max_tests:
+            raise IterationLimitError(f"the gain certification used {max_tests} μ tests without covering [0, π]")
+        R = rows[:, None] * _arc_matrix(A, B, C, D, 0.5 * (a + b), 0.5 * (b - a))
+        mu = mixed_fast_upper_bound(R, structure, target=1.0)[0]
+        if mu < 1:
+            passed.append((a, b, mu))
+        elif b - a > min_arc:
+            mid = 0.5 * (a + b)
+            pending += [(a, mid), (mid, b)]
+        else:
+            return False, passed, tests
+    return True, passed, tests
+
+
+def worst_case_gain(loop: UncertainSystem, *, tol: float = 2e-2, arcs: int = 8, min_arc: float = 1e-3,
+                    max_tests: int = 2000, seed: int = 0) -> WorstCaseGain:
+    """The largest H∞ gain of a discrete uncertain system over its parameter box, bracketed.
+
+    The lower bound is the gain of the worst parameters a vertex-and-coordinate search finds
+    (each a pencil H∞ norm of the sampled system).  The upper bound is certified on every
+    frequency by the main-loop theorem on arcs (module notes): ‖F_u(M, Δ)‖∞ < β for all Δ
+    in the box if the mixed μ of the arc matrix with the performance rows divided by β is < 1
+    over diag(sI_n, Δ, Δ_perf), Δ_perf a full complex block; β starts at lower·(1 + tol) and
+    grows by that factor until it is certified.
+
+    Parameters
+    ----------
+    loop : UncertainSystem
+        Discrete, nominally stable.
+    tol, arcs, min_arc, max_tests, seed
+        As in :func:`parametric_stability_margin`.
+
+    Returns
+    -------
+    WorstCaseGain
+    """
+    from ..riccati.norms import hinf_norm_pencil
+
+    if loop.dt in (0, None, False):
+        raise AssumptionError("discretise the uncertain system first (UncertainSystem.c2d(dt), bilinear)")
+    rng = np.random.default_rng(seed)
+    (gain, omega, d), evaluations = _gain_search(loop, rng)
+    names = [p.name for p in loop.parameters]
+    if not np.isfinite(gain):
+        raise AssumptionError("the uncertain system is unstable or ill posed somewhere in its box: its worst-case "
+                              "gain is infinite (see parametric_stability_margin for the margin)")
+    level, tries = gain * (1 + tol), []
+    for _ in range(60):
+        ok, passed, tests = _certify_gain(loop, level, arcs, min_arc, max_tests)
+        tries.append((level, ok, tests))
+        if ok:
+            break
+        level *= 1 + tol
+    else:
+        raise IterationLimitError(f"no level up to {level:.6g} could be certified; the gain may be unbounded")
+    worst_norm = {name: float(x) for name, x in zip(names, d)}
+    worst = {p.name: p.nominal + p.half_width * worst_norm[p.name] for p in loop.parameters}
+    again = hinf_norm_pencil(loop.sample(normalized=worst_norm)).value
+    return WorstCaseGain(lower=float(gain), upper=float(level), frequency=float(omega) if omega is not None else 0.0,
+                         worst_parameters=worst, worst_normalized=worst_norm,
+                         verified=bool(abs(again - gain) <= 1e-9 * max(gain, 1e-300)),
+                         certificate={"arcs": passed, "levels": tries, "evaluations": evaluations})
