@@ -40,12 +40,12 @@ from .lower import power_iteration
 
 __all__ = ["mixed_upper_bound", "mixed_lower_bound", "real_spectral_radius"]
 
-#: |Im λ| ≤ this·|λ| counts as a real eigenvalue.
+#: ``|Im λ| ≤ REAL_TOL·|λ|`` counts as a real eigenvalue.
 REAL_TOL = 1e-10
 
 
 def real_spectral_radius(M: np.ndarray) -> float:
-    """ρ_R(M): the largest |λ| over the real eigenvalues of M (0 if none)."""
+    """ρ_R(M): the largest ``|λ|`` over the real eigenvalues of M (0 if none)."""
     eigs = np.linalg.eigvals(M)
     real = eigs[np.abs(eigs.imag) <= REAL_TOL * np.maximum(np.abs(eigs), 1e-300)]
     return float(np.max(np.abs(real))) if real.size else 0.0
@@ -144,7 +144,7 @@ class _Parametrisation:
         return _blockdiag(parts)
 
     def size(self, p: np.ndarray) -> float:
-        """σ̄(Q(p)): the largest |δᵢ| and 1 for a complex block."""
+        """σ̄(Q(p)): the largest ``|δᵢ|`` and 1 for a complex block."""
         real = np.abs(p[:self.n_real])
         return float(max(real.max() if real.size else 0.0, 1.0 if self.n_complex else 0.0))
 

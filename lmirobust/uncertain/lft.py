@@ -78,11 +78,28 @@ class ureal:
         return (self.nominal - self.half_width, self.nominal + self.half_width)
 
     def normalized(self, value: float) -> float:
-        """δ of a parameter value: (value − nominal)/half_width."""
+        """δ of a parameter value: (value − nominal)/half_width.
+
+        Parameters
+        ----------
+        value : float
+            A value of the parameter.
+
+        Returns
+        -------
+        float
+            Its normalized δ (in [−1, 1] inside the interval).
+        """
         return (float(value) - self.nominal) / self.half_width
 
     def as_matrix(self) -> "UncertainMatrix":
-        """The 1×1 uncertain matrix p(δ) = nominal + h·δ."""
+        """The 1×1 uncertain matrix p(δ) = nominal + h·δ.
+
+        Returns
+        -------
+        UncertainMatrix
+            One channel, A = 0, B = 1, C = h, D = nominal.
+        """
         return UncertainMatrix(np.zeros((1, 1)), np.ones((1, 1)), np.array([[self.half_width]]),
                                np.array([[self.nominal]]), (self,))
 
@@ -159,7 +176,13 @@ class UncertainMatrix:
         return out
 
     def sorted(self) -> "UncertainMatrix":
-        """The same LFT with each parameter's channels contiguous (order of first appearance)."""
+        """The same LFT with each parameter's channels contiguous (order of first appearance).
+
+        Returns
+        -------
+        UncertainMatrix
+            A permutation of the channels: the same X(δ).
+        """
         order = []
         for p in self.parameters:
             order += [i for i, c in enumerate(self.channels) if c.name == p.name]
@@ -168,7 +191,20 @@ class UncertainMatrix:
                                [self.channels[i] for i in order])
 
     def delta(self, values: dict | None = None, normalized: dict | None = None) -> np.ndarray:
-        """Δ for parameter values (``values``: name → value; ``normalized``: name → δ; missing → nominal)."""
+        """Δ for parameter values (``values``: name → value; ``normalized``: name → δ; missing → nominal).
+
+        Parameters
+        ----------
+        values : dict, optional
+            name → parameter value.
+        normalized : dict, optional
+            name → δ (takes precedence over ``values``).
+
+        Returns
+        -------
+        ndarray
+            The diagonal Δ, one entry per channel.
+        """
         values, normalized = values or {}, normalized or {}
         d = []
         for p in self.channels:
@@ -181,7 +217,18 @@ class UncertainMatrix:
         return np.diag(d)
 
     def evaluate(self, values: dict | None = None, normalized: dict | None = None) -> np.ndarray:
-        """X at the given parameter values (nominal for those not given)."""
+        """X at the given parameter values (nominal for those not given).
+
+        Parameters
+        ----------
+        values, normalized : dict, optional
+            As in :meth:`delta`.
+
+        Returns
+        -------
+        ndarray
+            D + CΔ(I − AΔ)⁻¹B.
+        """
         Delta = self.delta(values, normalized)
         n = len(self.channels)
         if n == 0:
@@ -244,7 +291,13 @@ class UncertainMatrix:
         return _as_uncertain(other) * self.inv()
 
     def inv(self) -> "UncertainMatrix":
-        """X(δ)⁻¹ as an LFT (needs D, the nominal value, invertible): same channels, the repetitions unchanged."""
+        """X(δ)⁻¹ as an LFT (needs D, the nominal value, invertible): same channels, the repetitions unchanged.
+
+        Returns
+        -------
+        UncertainMatrix
+            F_u([[A − BD⁻¹C, −BD⁻¹], [D⁻¹C, D⁻¹]], Δ).
+        """
         if self.shape[0] != self.shape[1]:
             raise DimensionError(f"only a square uncertain matrix has an inverse, got {self.shape}")
         try:

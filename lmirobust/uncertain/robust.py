@@ -68,7 +68,7 @@ class RobustStabilityMargin(_ReprMixin):
     worst_parameters : dict
         name → value at the destabilising point.
     worst_normalized : dict
-        name → δ at that point (|δ| ≤ ``margin_upper``).
+        name → δ at that point (``|δ| ≤ margin_upper``).
     pole : complex
         The closed-loop pole of the sampled system nearest the unit circle there.
     verified : bool

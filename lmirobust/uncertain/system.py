@@ -86,13 +86,37 @@ class UncertainSystem:
         return self.M.noutputs - self.n_channels
 
     def delta(self, values: dict | None = None, normalized: dict | None = None) -> np.ndarray:
-        """Δ for parameter values (name → value) or normalized values (name → δ ∈ [−1, 1])."""
+        """Δ for parameter values (name → value) or normalized values (name → δ ∈ [−1, 1]).
+
+        Parameters
+        ----------
+        values : dict, optional
+            name → parameter value (nominal for those not given).
+        normalized : dict, optional
+            name → δ (takes precedence).
+
+        Returns
+        -------
+        ndarray
+            The diagonal Δ of the channels.
+        """
         values, normalized = values or {}, normalized or {}
         return np.diag([float(normalized[p.name]) if p.name in normalized else
                         p.normalized(values[p.name]) if p.name in values else 0.0 for p in self.channels])
 
     def sample(self, values: dict | None = None, normalized: dict | None = None) -> control.StateSpace:
-        """The system at given parameter values (nominal for those not given)."""
+        """The system at given parameter values (nominal for those not given).
+
+        Parameters
+        ----------
+        values, normalized : dict, optional
+            As in :meth:`delta`.
+
+        Returns
+        -------
+        control.StateSpace
+            F_u(M, Δ).
+        """
         return close_delta(self.M, self.delta(values, normalized))
 
     @property
@@ -101,7 +125,19 @@ class UncertainSystem:
         return self.sample()
 
     def c2d(self, dt: float, method: str = "bilinear") -> "UncertainSystem":
-        """The bilinear discretisation, exact for every parameter value (module notes)."""
+        """The bilinear discretisation, exact for every parameter value (module notes).
+
+        Parameters
+        ----------
+        dt : float
+            Sample time.
+        method : {"bilinear"}
+            The only map that keeps the LFT exact; ``"zoh"`` raises ``UnsupportedError``.
+
+        Returns
+        -------
+        UncertainSystem
+        """
         if method != "bilinear":
             raise UnsupportedError(f"method={method!r}: only the bilinear map keeps the uncertain model an exact LFT "
                                    "(a zero-order hold makes e^(A(δ)T), not rational in δ); use method='bilinear'")
@@ -110,8 +146,20 @@ class UncertainSystem:
         return UncertainSystem(c2d(self.M, dt, method="bilinear"), self.channels)
 
     def lft(self, K, nmeas: int, ncon: int) -> "UncertainSystem":
-        """Close u = K y on the last ``nmeas`` outputs and ``ncon`` inputs: F_l(G(δ), K), still an LFT in δ."""
-        n = self.n_channels
+        """Close u = K y on the last ``nmeas`` outputs and ``ncon`` inputs: F_l(G(δ), K), still an LFT in δ.
+
+        Parameters
+        ----------
+        K : system
+            Controller, ``ncon × nmeas``, same sample time.
+        nmeas, ncon : int
+            Measurements (last outputs) and controls (last inputs) of this system.
+
+        Returns
+        -------
+        UncertainSystem
+            The closed loop; its Δ channels unchanged.
+        """
         P = control.ss(self.M.A, self.M.B, self.M.C, self.M.D, self.M.dt)
         return UncertainSystem(lft(P, K, nmeas, ncon), self.channels)
 
