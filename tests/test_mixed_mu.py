@@ -154,3 +154,21 @@ def test_all_complex_structure_is_the_complex_mu(rng):
 
     value, _, info = mixed_fast_upper_bound(M, as_structure([[1, 1], [2, 0]]))
     assert value == pytest.approx(complex_result.value, rel=1e-6) and info["passes"] == 0
+
+
+def test_mu_sweep_takes_real_blocks_and_an_executor():
+    import concurrent.futures
+
+    import control
+
+    G = control.ss(control.tf([0.5, 0.1], [1, -0.5], 0.1))
+    H = control.ss(control.tf([0.2, 0.0], [1, -0.3], 0.1))
+    N = control.ss(control.append(G, H))
+    N = control.ss(N.A, N.B, N.C, N.D + np.array([[0.0, 0.3], [0.2, 0.0]]), 0.1)
+    omega = np.linspace(0, np.pi / 0.1, 6)
+    serial = lr.mu_sweep(N, [[-1, 0], [-1, 0]], omega, progress=False)
+    with concurrent.futures.ThreadPoolExecutor(2) as pool:
+        parallel = lr.mu_sweep(N, [[-1, 0], [-1, 0]], omega, executor=pool, progress=False)
+    assert np.allclose(serial.upper, parallel.upper, rtol=1e-9)
+    assert np.all(serial.lower <= serial.upper * (1 + 1e-9))
+    assert serial.peak_check.crosscheck.quantity == "mixed-μ upper bound"
