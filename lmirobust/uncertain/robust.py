@@ -110,37 +110,43 @@ def _direction_matrix(loop: UncertainSystem, d: np.ndarray) -> np.ndarray:
     return np.diag(np.repeat(d, reps))
 
 
-def _crossing_scale(A, B, C, D, Dd, thetas, responses) -> tuple[float, float]:
-    """Smallest ρ > 0 with det(I − ρM₁₁(e^{jθ})D_d) = 0 on the circle, and its θ (module notes)."""
+def _crossing_scale(A, B, C, D, Dd, thetas, responses, cutoff: float = np.inf) -> tuple[float, float]:
+    """Smallest ρ > 0 with det(I − ρM₁₁(e^{jθ})D_d) = 0 on the circle, and its θ (module notes).
+
+    Crossings whose interpolated ρ cannot come within 5 % of ``cutoff`` (the best of other
+    directions) are not refined: the direction then reports ``inf`` or a larger ρ.
+    """
     best, where = np.inf, np.nan
-    tracks, previous = [], None
-    for Mt in responses:
-        eigs = np.linalg.eigvals(Mt @ Dd)
-        if previous is not None:
-            eigs = eigs[scipy.optimize.linear_sum_assignment(np.abs(previous[:, None] - eigs[None, :]))[1]]
-        tracks.append(eigs)
-        previous = eigs
-    tracks = np.array(tracks)
+    tracks = np.linalg.eigvals(responses @ Dd)          # one batched call over the θ grid
+    for i in range(1, len(tracks)):
+        cost = np.abs(tracks[i - 1][:, None] - tracks[i][None, :])
+        tracks[i] = tracks[i][scipy.optimize.linear_sum_assignment(cost)[1]]
     for edge in (0, len(thetas) - 1):                 # z = 1 and z = −1: M₁₁ is real there
         for lam in tracks[edge]:
             if abs(lam.imag) <= 1e-9 * max(abs(lam), 1e-300) and lam.real > 0 and 1 / lam.real < best:
                 best, where = 1 / lam.real, thetas[edge]
     floor = 1e-9 * max(float(np.max(np.abs(tracks))), 1e-300)
+    candidates = []
     for j in range(tracks.shape[1]):
         track = tracks[:, j]
         im = track.imag
         # only crossings of the positive real axis matter (ρ = 1/λ > 0); eigenvalues at 0 carry none
-        candidates = (im[:-1] * im[1:] < 0) & (track.real[:-1] > 0) & (np.abs(track[:-1]) > floor)
-        for k in np.flatnonzero(candidates):
-            if 1 / (1.5 * max(track.real[k], track.real[k + 1])) >= best:
-                continue                                  # cannot beat the crossing already found
-            theta, lam = _bisect_theta(A, B, C, D, Dd, thetas[k], thetas[k + 1], tracks[k, j])
-            if lam.real > 0 and 1 / lam.real < best:
-                best, where = 1 / lam.real, theta
+        for k in np.flatnonzero((im[:-1] * im[1:] < 0) & (track.real[:-1] > 0) & (np.abs(track[:-1]) > floor)):
+            w = im[k] / (im[k] - im[k + 1])                  # linear interpolation to Im λ = 0
+            estimate = (1 - w) * track.real[k] + w * track.real[k + 1]
+            if estimate > 0:
+                candidates.append((1 / estimate, k, j))
+    # refine the most dangerous crossings first; stop when no estimate can beat the refined best by 5 %
+    for estimate, k, j in sorted(candidates):
+        if estimate * 0.95 >= min(best, cutoff):
+            break
+        theta, lam = _bisect_theta(A, B, C, D, Dd, thetas[k], thetas[k + 1], tracks[k, j])
+        if lam.real > 0 and 1 / lam.real < best:
+            best, where = 1 / lam.real, theta
     return best, where
 
 
-def _bisect_theta(A, B, C, D, Dd, a, b, lam_a, steps: int = 50):
+def _bisect_theta(A, B, C, D, Dd, a, b, lam_a, steps: int = 36):
     def eig_near(theta, target):
         eigs = np.linalg.eigvals(frequency_response(A, B, C, D, theta) @ Dd)
         return eigs[np.argmin(np.abs(eigs - target))]
@@ -166,12 +172,12 @@ def _directions(k: int, rng) -> list[np.ndarray]:
 def _ray_search(loop: UncertainSystem, n_theta: int, rng):
     A, B, C, D = _m11(loop)
     thetas = np.linspace(0.0, np.pi, n_theta)
-    responses = [frequency_response(A, B, C, D, t) for t in thetas]
+    responses = np.array([frequency_response(A, B, C, D, t) for t in thetas])
     k = len(loop.parameters)
     scored = []
     for d in _directions(k, rng):
         rho, theta = _crossing_scale(A, B, C, D, _direction_matrix(loop, d), thetas, responses)
-        scored.append((rho, theta, d))
+        scored.append((rho, theta, d))     # every vertex refined: the best three seed the sweeps below
     scored.sort(key=lambda item: item[0])
     best = scored[0]
     for rho, theta, d in scored[:3]:                  # sweep each coordinate of the best vertices
@@ -182,7 +188,7 @@ def _ray_search(loop: UncertainSystem, n_theta: int, rng):
                 if not np.any(e):
                     continue
                 e = e / np.max(np.abs(e))
-                r, t = _crossing_scale(A, B, C, D, _direction_matrix(loop, e), thetas, responses)
+                r, t = _crossing_scale(A, B, C, D, _direction_matrix(loop, e), thetas, responses, best[0])
                 if r < best[0]:
                     best = (r, t, e)
     return best, len(scored)
