@@ -83,13 +83,25 @@ def main(argv=None):
     start = time.perf_counter()
     fast = lr.mu_sweep(Mdd, cl.blocks, omega, method="fast", lower=False, check=False, progress=False)
     t_fast = time.perf_counter() - start
+    from lmirobust._frequency import frequency_response
+
     start = time.perf_counter()
-    lmi = lr.mu_sweep(Mdd, cl.blocks, omega, method="lmi", lower=False, check=False, progress=False)
+    lmi, failed = [], 0
+    for w in omega:
+        Mw = frequency_response(*(np.asarray(X, dtype=float) for X in (Mdd.A, Mdd.B, Mdd.C, Mdd.D)), w * 0.1)
+        try:
+            lmi.append(lr.mu_upper_bound(Mw, cl.blocks, method="lmi", check=False).value)
+        except lr.SolverError:
+            lmi.append(np.nan)
+            failed += 1
     t_lmi = time.perf_counter() - start
-    gap = np.max(np.abs(fast.upper - lmi.upper) / np.maximum(np.maximum(fast.upper, lmi.upper), 1e-300))
+    lmi = np.array(lmi)
+    ok = np.isfinite(lmi)
+    gap = np.max(np.abs(fast.upper[ok] - lmi[ok]) / np.maximum(np.maximum(fast.upper[ok], lmi[ok]), 1e-300))
     print(f"μ sweep, {args.frequencies} frequencies: fast {t_fast:.1f} s, LMI {t_lmi:.1f} s (ratio "
-          f"{t_lmi / t_fast:.1f}); worst relative gap {gap:.1e}; grid peaks: fast {fast.peak_upper:.6g}, "
-          f"LMI {lmi.peak_upper:.6g} (1/peak {1 / max(fast.peak_upper, 1e-300):.6g}: grid only, not certified)")
+          f"{t_lmi / t_fast:.1f}; {failed} SolverError); worst relative gap {gap:.1e}; grid peaks: fast "
+          f"{fast.peak_upper:.6g}, LMI {np.nanmax(lmi):.6g} (1/peak {1 / max(fast.peak_upper, 1e-300):.6g}: "
+          "on the grid only, not certified)")
 
     start = time.perf_counter()
     grid = brute_force(cl, args.grid, margin.margin_upper)

@@ -29,7 +29,10 @@ from ..mu.dg import dg_bound
 from ._core import ParametricProblem
 from .mu import RTOL, _commutant, _regularised
 
-__all__ = ["MixedMuLmi"]
+__all__ = ["MixedMuLmi", "G_BOUND"]
+
+#: Bound on the real-block scalings G of the LMI (data normalized to unit norm, tr X_R = Σr).
+G_BOUND = 1e3
 
 
 class MixedMuLmi:
@@ -50,6 +53,14 @@ class MixedMuLmi:
         # s ≥ −t: where the D-G bound is 0 (a real structure that no real Δ destabilises) F(t) is unbounded
         # below as G grows; the floor keeps a finite certificate, and is inactive near a positive optimum
         constraints = [(lmi + lmi.H) / 2 >> 0, cp.real(cp.trace(X_right)) == nc, s >= -self.t]
+        # |G| ≤ G_BOUND on the unit-norm data keeps the SDP bounded where the bound is approached only as G
+        # grows (clarabel failed outright on such frequencies of the IFAC five-parameter loop, measured)
+        for var in self.g_vars:
+            if var.ndim == 0:
+                constraints += [var <= G_BOUND, var >= -G_BOUND]
+            else:
+                eye = np.eye(var.shape[0])
+                constraints += [var << G_BOUND * eye, var >> -G_BOUND * eye]
         self._s = s
         self.problem = ParametricProblem(cp.Problem(cp.Minimize(s), constraints),
                                          {"M": self.M, "t": self.t, "B": self.B}, solver=solver,
