@@ -34,7 +34,7 @@ from ..lmi.mixed_mu import MixedMuLmi
 from ..results import CrossCheck, MuResult
 from ..riccati.mixed_mu import mixed_fast_upper_bound
 from ..verify import relative_gap
-from .blocks import BlockStructure, as_structure
+from .blocks import BlockStructure, _blockdiag, as_structure
 from .dg import dg_bound, transformed
 from .lower import power_iteration
 
@@ -147,17 +147,6 @@ class _Parametrisation:
         """σ̄(Q(p)): the largest ``|δᵢ|`` and 1 for a complex block."""
         real = np.abs(p[:self.n_real])
         return float(max(real.max() if real.size else 0.0, 1.0 if self.n_complex else 0.0))
-
-
-def _blockdiag(parts):
-    rows = sum(p.shape[0] for p in parts)
-    cols = sum(p.shape[1] for p in parts)
-    out = np.zeros((rows, cols), dtype=complex)
-    r = c = 0
-    for p in parts:
-        out[r:r + p.shape[0], c:c + p.shape[1]] = p
-        r, c = r + p.shape[0], c + p.shape[1]
-    return out
 
 
 def _segment_crossings(M, par: _Parametrisation, p0, p1, grid: int, floor: float = 0.0):

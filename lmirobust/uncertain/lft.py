@@ -130,6 +130,22 @@ class ureal:
         return -self.as_matrix()
 
 
+def parameters_of(channels) -> tuple[ureal, ...]:
+    """The distinct parameters of a channel list, in order of first appearance."""
+    seen = {}
+    for p in channels:
+        seen.setdefault(p.name, p)
+    return tuple(seen.values())
+
+
+def repetitions_of(channels) -> dict:
+    """name → how many channels belong to the parameter."""
+    out = {}
+    for p in channels:
+        out[p.name] = out.get(p.name, 0) + 1
+    return out
+
+
 class UncertainMatrix:
     """X(δ) = D + CΔ(I − AΔ)⁻¹B with Δ = diag(δᵢ I_{rᵢ}) (module notes).
 
@@ -162,18 +178,12 @@ class UncertainMatrix:
     @property
     def parameters(self) -> tuple[ureal, ...]:
         """The parameters, in order of first appearance."""
-        seen = {}
-        for p in self.channels:
-            seen.setdefault(p.name, p)
-        return tuple(seen.values())
+        return parameters_of(self.channels)
 
     @property
     def repetitions(self) -> dict:
         """name → how many times the parameter's δ is repeated in Δ."""
-        out = {}
-        for p in self.channels:
-            out[p.name] = out.get(p.name, 0) + 1
-        return out
+        return repetitions_of(self.channels)
 
     def sorted(self) -> "UncertainMatrix":
         """The same LFT with each parameter's channels contiguous (order of first appearance).

@@ -203,12 +203,12 @@ def _arc_matrix(A, B, C, D, theta0: float, half: float) -> np.ndarray:
     return np.block([[R11, E @ B], [-2j * tau * c * C @ E, D + c * C @ E @ B]])
 
 
-def _certify(loop: UncertainSystem, level: float, arcs: int, min_arc: float, max_tests: int):
-    """Whether every arc of [0, π] passes the μ test at ``level``; the arcs and μ values used."""
-    A, B, C, D = _m11(loop)
-    n = A.shape[0]
-    structure = as_structure([[-n, 0]] + loop.blocks.tolist() if n else loop.blocks.tolist())
-    scale = np.diag(np.concatenate([np.ones(n), level * np.ones(loop.n_channels)]))
+def _cover_arcs(arc_test, arcs: int, min_arc: float, max_tests: int, what: str):
+    """Whether ``arc_test(a, b) < 1`` on arcs covering [0, π], halving the arcs that fail (module notes).
+
+    Returns ``(ok, passed, tests)``: ``passed`` lists ``(a, b, μ)`` of the certified arcs; ``ok`` is
+    False as soon as an arc narrower than ``min_arc`` fails.
+    """
     edges = np.linspace(0.0, np.pi, arcs + 1)
     pending = [(a, b) for a, b in zip(edges[:-1], edges[1:])]
     passed, tests = [], 0
@@ -216,9 +216,8 @@ def _certify(loop: UncertainSystem, level: float, arcs: int, min_arc: float, max
         a, b = pending.pop()
         tests += 1
         if tests > max_tests:
-            raise IterationLimitError(f"the arc certification used {max_tests} μ tests without covering [0, π]")
-        R = _arc_matrix(A, B, C, D, 0.5 * (a + b), 0.5 * (b - a)) @ scale
-        mu = mixed_fast_upper_bound(R, structure, target=1.0)[0]     # a feasibility test: stops below 1
+            raise IterationLimitError(f"the {what} certification used {max_tests} μ tests without covering [0, π]")
+        mu = arc_test(a, b)
         if mu < 1:
             passed.append((a, b, mu))
         elif b - a > min_arc:
@@ -227,6 +226,20 @@ def _certify(loop: UncertainSystem, level: float, arcs: int, min_arc: float, max
         else:
             return False, passed, tests
     return True, passed, tests
+
+
+def _certify(loop: UncertainSystem, level: float, arcs: int, min_arc: float, max_tests: int):
+    """Whether every arc of [0, π] passes the μ test at ``level``; the arcs and μ values used."""
+    A, B, C, D = _m11(loop)
+    n = A.shape[0]
+    structure = as_structure([[-n, 0]] + loop.blocks.tolist() if n else loop.blocks.tolist())
+    scale = np.diag(np.concatenate([np.ones(n), level * np.ones(loop.n_channels)]))
+
+    def arc_test(a, b):            # a feasibility test: the D-G search stops below 1
+        R = _arc_matrix(A, B, C, D, 0.5 * (a + b), 0.5 * (b - a)) @ scale
+        return mixed_fast_upper_bound(R, structure, target=1.0)[0]
+
+    return _cover_arcs(arc_test, arcs, min_arc, max_tests, "stability")
 
 
 def parametric_stability_margin(loop: UncertainSystem, *, n_theta: int = 400, arcs: int = 8, tol: float = 2e-2,
@@ -367,27 +380,14 @@ def _certify_gain(loop: UncertainSystem, level: float, arcs: int, min_arc: float
     M, nc = loop.M, loop.n_channels
     A, B, C, D = (np.asarray(X, dtype=float) for X in (M.A, M.B, M.C, M.D))
     n, p, m = A.shape[0], loop.noutputs, loop.ninputs
-    blocks = ([[-n, 0]] if n else []) + loop.blocks.tolist() + [[m, p]]
-    structure = as_structure(blocks)
+    structure = as_structure(([[-n, 0]] if n else []) + loop.blocks.tolist() + [[m, p]])
     rows = np.concatenate([np.ones(n + nc), np.ones(p) / level])
-    edges = np.linspace(0.0, np.pi, arcs + 1)
-    pending = [(a, b) for a, b in zip(edges[:-1], edges[1:])]
-    passed, tests = [], 0
-    while pending:
-        a, b = pending.pop()
-        tests += 1
-        if tests > max_tests:
-            raise IterationLimitError(f"the gain certification used {max_tests} μ tests without covering [0, π]")
+
+    def arc_test(a, b):
         R = rows[:, None] * _arc_matrix(A, B, C, D, 0.5 * (a + b), 0.5 * (b - a))
-        mu = mixed_fast_upper_bound(R, structure, target=1.0)[0]
-        if mu < 1:
-            passed.append((a, b, mu))
-        elif b - a > min_arc:
-            mid = 0.5 * (a + b)
-            pending += [(a, mid), (mid, b)]
-        else:
-            return False, passed, tests
-    return True, passed, tests
+        return mixed_fast_upper_bound(R, structure, target=1.0)[0]
+
+    return _cover_arcs(arc_test, arcs, min_arc, max_tests, "gain")
 
 
 def worst_case_gain(loop: UncertainSystem, *, tol: float = 2e-2, arcs: int = 8, min_arc: float = 1e-3,

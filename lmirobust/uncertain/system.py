@@ -25,7 +25,7 @@ import numpy as np
 from .. import _validation as V
 from ..exceptions import DimensionError, TimebaseError, UnsupportedError
 from ..systems import c2d, lft
-from .lft import UncertainMatrix, _as_uncertain, block, ureal
+from .lft import _as_uncertain, block, parameters_of, repetitions_of, ureal
 
 __all__ = ["UncertainSystem", "uss"]
 
@@ -59,18 +59,12 @@ class UncertainSystem:
     @property
     def parameters(self) -> tuple[ureal, ...]:
         """The parameters in the order of their blocks."""
-        seen = {}
-        for p in self.channels:
-            seen.setdefault(p.name, p)
-        return tuple(seen.values())
+        return parameters_of(self.channels)
 
     @property
     def repetitions(self) -> dict:
         """name → repetition rᵢ of δᵢ in Δ."""
-        out = {}
-        for p in self.channels:
-            out[p.name] = out.get(p.name, 0) + 1
-        return out
+        return repetitions_of(self.channels)
 
     @property
     def blocks(self) -> np.ndarray:
