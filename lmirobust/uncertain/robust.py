@@ -93,6 +93,9 @@ class RobustStabilityMargin(_ReprMixin):
         -------
         str
         """
+        if not self.worst_parameters:
+            return (f"robust stability margin ≥ {self.margin:.6g} of the parameter box (certified); the search "
+                    "found no destabilising parameters")
         worst = ", ".join(f"{k} = {v:.6g}" for k, v in self.worst_parameters.items())
         check = "verified" if self.verified else "NOT verified"
         return (f"robust stability margin in [{self.margin:.6g}, {self.margin_upper:.6g}] of the parameter box; "
