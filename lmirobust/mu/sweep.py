@@ -55,7 +55,11 @@ def mu_sweep(sys, blocks, omega=None, *, method: str = "fast", lower: bool = Tru
         array of ``M(e^{jω_kT})`` (shape ``(N, rows, cols)``) and the ``N`` frequencies; the
         frequencies are only carried along (``omega`` must then be ``None``).
     blocks : array_like
-        Block structure, ``mussv`` convention (see :func:`mu_upper_bound`).
+        Block structure, ``mussv`` convention (see :func:`mu_upper_bound`).  With real blocks
+        ``[-r, 0]`` the bounds hold at the grid points only, and real μ can be nonzero at
+        isolated frequencies between them (a single real parameter crosses at one θ): for a
+        margin that holds on every frequency use :func:`robust_stability` on an
+        :class:`~lmirobust.UncertainSystem`, which certifies frequency arcs.
     omega : array_like, optional
         Frequencies in rad/s within [0, π/T]; default :func:`frequency_grid` (without the
         angles of poles on the unit circle, where the response is infinite).
