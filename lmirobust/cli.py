@@ -32,6 +32,12 @@ def _demo(args) -> int:
     print("\n" + "\n".join(textwrap.wrap("D-K iteration (μ-synthesis), LV distillation column, input uncertainty + "
                                          "performance, T = 0.1 min:", width)) + "\n")
     print("\n".join(dk_rows(width=width)))
+    from .demo import real_parameter_rows
+
+    print("\n" + "\n".join(textwrap.wrap("Real parameters: the IFAC 1993 loop (mixsyn K) over K, T1, T2, ω0, ζ each "
+                                         "± 10 % (an assumed box; the thesis's table is damaged in the OCR), "
+                                         "bilinear LFT, margin certified on frequency arcs:", width)) + "\n")
+    print("\n".join(real_parameter_rows(width)))
     failed = [r for r in rows if not r.verified]
     print(f"\n{len(rows)} rows, {len(failed)} failed verification, {time.perf_counter() - start:.1f} s")
     if args.plots:

@@ -299,3 +299,20 @@ def reduction_rows() -> list[str]:
     lines.append("(floor: the measured error of the balancing itself, shown when only rounding-level Hankel\n"
                  " values were removed; error ≤ bound + floor)")
     return lines
+
+
+def real_parameter_rows(width: int = 100, percent: float = 10.0) -> list[str]:
+    """Lines of the real-parameter section: the IFAC loop's margin over a box of its five parameters.
+
+    The box (± ``percent`` % of every nominal value) is an assumption: the thesis's interval table is
+    damaged in the OCR.  The controller is the mixed-sensitivity design of the synthesis rows.
+    """
+    from .casestudies import NOMINAL_PARAMETERS, ifac1993_uncertain
+    from .design import mixsyn, performance_weight
+    from .uncertain.robust import parametric_stability_margin
+
+    box = {name: abs(value) * percent / 100 for name, value in NOMINAL_PARAMETERS.items()}
+    G = ifac1993_uncertain(box, dt=0.1)
+    K = mixsyn(G.nominal, performance_weight(2.0, 1.0, 1e-4, 0.1), W2=0.1, method="riccati", check=False).controller
+    result, t = _timed(parametric_stability_margin, G.lft(-K, 1, 1))
+    return textwrap.wrap(result.summary() + f"; {t:.1f} s", width, subsequent_indent="  ")
