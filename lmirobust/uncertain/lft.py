@@ -57,6 +57,9 @@ class ureal:
     plusminus: float | None = None
     percent: float | None = None
 
+    #: numpy defers to the operators below (``array * p`` is an uncertain matrix, not an object array)
+    __array_ufunc__ = None
+
     def __post_init__(self):
         if not isinstance(self.name, str) or not self.name:
             raise InputTypeError("ureal needs a non-empty name")
@@ -157,7 +160,7 @@ class UncertainMatrix:
         The parameter of each of the Σr channels, in order.
     """
 
-    __array_priority__ = 100
+    __array_ufunc__ = None      # ``ndarray @ X``, ``ndarray * X`` use X's reflected operators
 
     def __init__(self, A, B, C, D, channels):
         self.A, self.B, self.C, self.D = (np.atleast_2d(np.asarray(X, dtype=complex if np.iscomplexobj(X) else float))
