@@ -73,7 +73,7 @@ class RobustStabilityMargin(_ReprMixin):
     verified : bool
         The sampled system at ``worst_parameters`` has that pole on the circle (to 1e-6).
     certificate : dict
-        ``arcs`` (the certified frequency arcs and their μ), ``directions`` searched, ``level`` tries.
+        ``arcs`` (the certified frequency arcs ``(a, b, μ, level)``), ``levels`` tried, ``directions`` searched.
     """
 
     margin: float
@@ -205,43 +205,63 @@ def _arc_matrix(A, B, C, D, theta0: float, half: float) -> np.ndarray:
     return np.block([[R11, E @ B], [-2j * tau * c * C @ E, D + c * C @ E @ B]])
 
 
-def _cover_arcs(arc_test, arcs: int, min_arc: float, max_tests: int, what: str):
-    """Whether ``arc_test(a, b) < 1`` on arcs covering [0, π], halving the arcs that fail (module notes).
+def _certified_level(make_test, level: float, step: float, arcs: int, min_arc: float, max_tests: int,
+                     max_levels: int, what: str):
+    """The first of ``level, level·step, level·step², …`` at which ``make_test(level)(a, b) < 1`` on arcs covering [0, π].
 
-    Returns ``(ok, passed, tests)``: ``passed`` lists ``(a, b, μ)`` of the certified arcs; ``ok`` is
-    False as soon as an arc narrower than ``min_arc`` fails.
+    Arcs that fail are halved down to ``min_arc``; below that the level moves.  An arc certified at
+    one level stays certified at the next (a smaller box, or a larger gain bound, only relaxes the
+    test), so each move re-tests only the arcs not yet passed.
+
+    Returns
+    -------
+    level, passed, tries
+        ``level`` is None when ``max_levels`` moves did not certify; ``passed`` lists ``(a, b, μ, level)``;
+        ``tries`` lists ``(level, certified, μ tests so far)``.
     """
     edges = np.linspace(0.0, np.pi, arcs + 1)
     pending = [(a, b) for a, b in zip(edges[:-1], edges[1:])]
-    passed, tests = [], 0
-    while pending:
-        a, b = pending.pop()
-        tests += 1
-        if tests > max_tests:
-            raise IterationLimitError(f"the {what} certification used {max_tests} μ tests without covering [0, π]")
-        mu = arc_test(a, b)
-        if mu < 1:
-            passed.append((a, b, mu))
-        elif b - a > min_arc:
-            mid = 0.5 * (a + b)
-            pending += [(a, mid), (mid, b)]
-        else:
-            return False, passed, tests
-    return True, passed, tests
+    passed, tries, tests = [], [], 0
+    for _ in range(max_levels):
+        arc_test = make_test(level)
+        while pending:
+            a, b = pending.pop()
+            tests += 1
+            if tests > max_tests:
+                raise IterationLimitError(f"the {what} certification used {max_tests} μ tests without covering "
+                                          "[0, π]")
+            mu = arc_test(a, b)
+            if mu < 1:
+                passed.append((a, b, mu, level))
+            elif b - a > min_arc:
+                mid = 0.5 * (a + b)
+                pending += [(a, mid), (mid, b)]
+            else:
+                pending.append((a, b))
+                break
+        tries.append((level, not pending, tests))
+        if not pending:
+            return level, passed, tries
+        level *= step
+    return None, passed, tries
 
 
-def _certify(loop: UncertainSystem, level: float, arcs: int, min_arc: float, max_tests: int):
-    """Whether every arc of [0, π] passes the μ test at ``level``; the arcs and μ values used."""
+def _stability_test(loop: UncertainSystem):
+    """``make_test(level)``: the arc test of the module notes with Δ scaled by ``level``."""
     A, B, C, D = _m11(loop)
     n = A.shape[0]
     structure = as_structure([[-n, 0]] + loop.blocks.tolist() if n else loop.blocks.tolist())
-    scale = np.diag(np.concatenate([np.ones(n), level * np.ones(loop.n_channels)]))
 
-    def arc_test(a, b):            # a feasibility test: the D-G search stops below 1
-        R = _arc_matrix(A, B, C, D, 0.5 * (a + b), 0.5 * (b - a)) @ scale
-        return mixed_fast_upper_bound(R, structure, target=1.0)[0]
+    def make_test(level):
+        scale = np.concatenate([np.ones(n), level * np.ones(loop.n_channels)])
 
-    return _cover_arcs(arc_test, arcs, min_arc, max_tests, "stability")
+        def arc_test(a, b):            # a feasibility test: the D-G search stops below 1
+            R = _arc_matrix(A, B, C, D, 0.5 * (a + b), 0.5 * (b - a)) * scale[None, :]
+            return mixed_fast_upper_bound(R, structure, target=1.0)[0]
+
+        return arc_test
+
+    return make_test
 
 
 def parametric_stability_margin(loop: UncertainSystem, *, n_theta: int = 400, arcs: int = 8, tol: float = 2e-2,
@@ -283,15 +303,10 @@ def parametric_stability_margin(loop: UncertainSystem, *, n_theta: int = 400, ar
     names = [p.name for p in loop.parameters]
     if not np.isfinite(rho):
         rho, theta, d = np.inf, np.nan, np.zeros(len(names))
-    level, tries = (rho / (1 + tol) if np.isfinite(rho) else 1e3), []
-    for _ in range(40):
-        ok, passed, tests = _certify(loop, level, arcs, min_arc, max_tests)
-        tries.append((level, ok, tests))
-        if ok:
-            break
-        level /= 1 + tol
-    else:
-        level = 0.0
+    start = rho / (1 + tol) if np.isfinite(rho) else 1e3
+    level, passed, tries = _certified_level(_stability_test(loop), start, 1 / (1 + tol), arcs, min_arc, max_tests,
+                                            40, "stability")
+    level = 0.0 if level is None else level
     worst_norm = {name: float(rho * di) for name, di in zip(names, d)} if np.isfinite(rho) else {}
     worst = {p.name: p.nominal + p.half_width * worst_norm[p.name] for p in loop.parameters} if worst_norm else {}
     pole, verified = complex(np.nan), False
@@ -303,8 +318,7 @@ def parametric_stability_margin(loop: UncertainSystem, *, n_theta: int = 400, ar
     T = 1.0 if loop.dt is True else float(loop.dt)
     return RobustStabilityMargin(margin=float(level), margin_upper=float(rho), frequency=float(theta / T),
                                  worst_parameters=worst, worst_normalized=worst_norm, pole=pole, verified=verified,
-                                 certificate={"arcs": passed if tries and tries[-1][1] else [], "levels": tries,
-                                              "directions": n_dirs})
+                                 certificate={"arcs": passed, "levels": tries, "directions": n_dirs})
 
 
 @dataclass(frozen=True, repr=False)
@@ -324,7 +338,7 @@ class WorstCaseGain(_ReprMixin):
     verified : bool
         The sampled system at δ* has H∞ norm ``lower`` (to 1e-9 relative) by the pencil.
     certificate : dict
-        ``arcs`` certified at ``upper``, ``levels`` tried, ``evaluations`` of the search.
+        ``arcs`` certified ``(a, b, μ, level ≤ upper)``, ``levels`` tried, ``evaluations`` of the search.
     """
 
     lower: float
@@ -377,19 +391,23 @@ def _gain_search(loop: UncertainSystem, rng):
     return best, evaluations
 
 
-def _certify_gain(loop: UncertainSystem, level: float, arcs: int, min_arc: float, max_tests: int):
-    """μ < 1 on every arc for [[M_ΔΔ, M_Δw], [M_zΔ/level, M_zw/level]] over diag(sI, Δ, Δ_perf)."""
+def _gain_test(loop: UncertainSystem):
+    """``make_test(level)``: μ of [[M_ΔΔ, M_Δw], [M_zΔ/level, M_zw/level]] on an arc over diag(sI, Δ, Δ_perf)."""
     M, nc = loop.M, loop.n_channels
     A, B, C, D = (np.asarray(X, dtype=float) for X in (M.A, M.B, M.C, M.D))
     n, p, m = A.shape[0], loop.noutputs, loop.ninputs
     structure = as_structure(([[-n, 0]] if n else []) + loop.blocks.tolist() + [[m, p]])
-    rows = np.concatenate([np.ones(n + nc), np.ones(p) / level])
 
-    def arc_test(a, b):
-        R = rows[:, None] * _arc_matrix(A, B, C, D, 0.5 * (a + b), 0.5 * (b - a))
-        return mixed_fast_upper_bound(R, structure, target=1.0)[0]
+    def make_test(level):
+        rows = np.concatenate([np.ones(n + nc), np.ones(p) / level])
 
-    return _cover_arcs(arc_test, arcs, min_arc, max_tests, "gain")
+        def arc_test(a, b):
+            R = rows[:, None] * _arc_matrix(A, B, C, D, 0.5 * (a + b), 0.5 * (b - a))
+            return mixed_fast_upper_bound(R, structure, target=1.0)[0]
+
+        return arc_test
+
+    return make_test
 
 
 def worst_case_gain(loop: UncertainSystem, *, tol: float = 2e-2, arcs: int = 8, min_arc: float = 1e-3,
@@ -424,15 +442,10 @@ def worst_case_gain(loop: UncertainSystem, *, tol: float = 2e-2, arcs: int = 8, 
     if not np.isfinite(gain):
         raise AssumptionError("the uncertain system is unstable or ill posed somewhere in its box: its worst-case "
                               "gain is infinite (see parametric_stability_margin for the margin)")
-    level, tries = gain * (1 + tol), []
-    for _ in range(60):
-        ok, passed, tests = _certify_gain(loop, level, arcs, min_arc, max_tests)
-        tries.append((level, ok, tests))
-        if ok:
-            break
-        level *= 1 + tol
-    else:
-        raise IterationLimitError(f"no level up to {level:.6g} could be certified; the gain may be unbounded")
+    level, passed, tries = _certified_level(_gain_test(loop), gain * (1 + tol), 1 + tol, arcs, min_arc, max_tests,
+                                            60, "gain")
+    if level is None:
+        raise IterationLimitError(f"no level up to {tries[-1][0]:.6g} could be certified; the gain may be unbounded")
     worst_norm = {name: float(x) for name, x in zip(names, d)}
     worst = {p.name: p.nominal + p.half_width * worst_norm[p.name] for p in loop.parameters}
     again = hinf_norm_pencil(loop.sample(normalized=worst_norm)).value
