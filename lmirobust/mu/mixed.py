@@ -38,7 +38,8 @@ from .blocks import BlockStructure, _blockdiag, as_structure
 from .dg import dg_bound, transformed
 from .lower import power_iteration
 
-__all__ = ["mixed_upper_bound", "mixed_lower_bound", "real_spectral_radius"]
+__all__ = ["mixed_upper_bound", "mixed_lower_bound", "real_spectral_radius", "track_eigenvalues",
+           "bisect_real_crossing"]
 
 #: ``|Im λ| ≤ REAL_TOL·|λ|`` counts as a real eigenvalue.
 REAL_TOL = 1e-10
@@ -149,20 +150,50 @@ class _Parametrisation:
         return float(max(real.max() if real.size else 0.0, 1.0 if self.n_complex else 0.0))
 
 
+def track_eigenvalues(eigs: np.ndarray) -> np.ndarray:
+    """Eigenvalues along a path (one row per point) reordered so that each column follows one branch.
+
+    Consecutive rows are matched by the assignment of least total distance
+    (``scipy.optimize.linear_sum_assignment``).
+    """
+    tracks = np.array(eigs, dtype=complex)
+    for i in range(1, len(tracks)):
+        cost = np.abs(tracks[i - 1][:, None] - tracks[i][None, :])
+        tracks[i] = tracks[i][scipy.optimize.linear_sum_assignment(cost)[1]]
+    return tracks
+
+
+def bisect_real_crossing(eigs_at, a: float, b: float, lam_a: complex, steps: int = 50):
+    """``(t, λ)`` where the eigenvalue branch through ``lam_a`` at ``a`` meets the real axis in ``[a, b]``.
+
+    ``eigs_at(t)`` returns the eigenvalues at ``t``; the branch is followed by nearest neighbour and
+    its imaginary part must change sign between ``a`` and ``b``.
+    """
+    def near(t, target):
+        eigs = eigs_at(t)
+        return eigs[np.argmin(np.abs(eigs - target))]
+
+    fa, lam = lam_a.imag, lam_a
+    for _ in range(steps):
+        mid = 0.5 * (a + b)
+        lam = near(mid, lam)
+        if np.sign(lam.imag) == np.sign(fa):
+            a, fa = mid, lam.imag
+        else:
+            b = mid
+        if b - a < 1e-15:
+            break
+    t = 0.5 * (a + b)
+    return t, near(t, lam)
+
+
 def _segment_crossings(M, par: _Parametrisation, p0, p1, grid: int, floor: float = 0.0):
     """Points on the segment p0 → p1 where an eigenvalue of Q(p)M is real: ``[(p, λ), ...]``."""
+    def eigs_at(t):
+        return np.linalg.eigvals(par.Q(p0 + t * (p1 - p0)) @ M)
+
     ts = np.linspace(0.0, 1.0, grid)
-    tracks = []
-    previous = None
-    for t in ts:
-        eigs = np.linalg.eigvals(par.Q(p0 + t * (p1 - p0)) @ M)
-        if previous is not None:
-            cost = np.abs(previous[:, None] - eigs[None, :])
-            _, order = scipy.optimize.linear_sum_assignment(cost)
-            eigs = eigs[order]
-        tracks.append(eigs)
-        previous = eigs
-    tracks = np.array(tracks)
+    tracks = track_eigenvalues([eigs_at(t) for t in ts])
     found = []
     for j in range(tracks.shape[1]):
         im = tracks[:, j].imag
@@ -173,31 +204,10 @@ def _segment_crossings(M, par: _Parametrisation, p0, p1, grid: int, floor: float
             if abs(im[k]) <= REAL_TOL * scale[k]:
                 found.append((p0 + ts[k] * (p1 - p0), tracks[k, j].real))
             elif im[k] * im[k + 1] < 0:
-                hit = _bisect(M, par, p0, p1, ts[k], ts[k + 1], tracks[k, j])
-                if hit is not None:
-                    found.append(hit)
+                t, lam = bisect_real_crossing(eigs_at, ts[k], ts[k + 1], tracks[k, j], steps=60)
+                if abs(lam) > 0:
+                    found.append((p0 + t * (p1 - p0), lam.real))
     return found
-
-
-def _bisect(M, par, p0, p1, a, b, lam_a, steps: int = 60):
-    """Bisection on t for the eigenvalue continuing ``lam_a`` whose imaginary part changes sign in [a, b]."""
-    def eig_near(t, target):
-        eigs = np.linalg.eigvals(par.Q(p0 + t * (p1 - p0)) @ M)
-        return eigs[np.argmin(np.abs(eigs - target))]
-
-    fa, lam = lam_a.imag, lam_a
-    for _ in range(steps):
-        mid = 0.5 * (a + b)
-        lam = eig_near(mid, lam)
-        if np.sign(lam.imag) == np.sign(fa):
-            a, fa = mid, lam.imag
-        else:
-            b = mid
-        if b - a < 1e-15:
-            break
-    p = p0 + 0.5 * (a + b) * (p1 - p0)
-    lam = eig_near(0.5 * (a + b), lam)
-    return (p, lam.real) if abs(lam) > 0 else None
 
 
 def _segments(par: _Parametrisation, rng, n_segments: int):

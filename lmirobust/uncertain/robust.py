@@ -39,11 +39,11 @@ import itertools
 from dataclasses import dataclass, field
 
 import numpy as np
-import scipy.optimize
 
 from .._frequency import frequency_response
 from ..exceptions import AssumptionError, IterationLimitError
 from ..mu.blocks import as_structure
+from ..mu.mixed import bisect_real_crossing, track_eigenvalues
 from ..riccati.mixed_mu import mixed_fast_upper_bound
 from ..results import _ReprMixin
 from ..systems import spectral_radius
@@ -119,10 +119,7 @@ def _crossing_scale(A, B, C, D, Dd, thetas, responses, cutoff: float = np.inf) -
     directions) are not refined: the direction then reports ``inf`` or a larger ρ.
     """
     best, where = np.inf, np.nan
-    tracks = np.linalg.eigvals(responses @ Dd)          # one batched call over the θ grid
-    for i in range(1, len(tracks)):
-        cost = np.abs(tracks[i - 1][:, None] - tracks[i][None, :])
-        tracks[i] = tracks[i][scipy.optimize.linear_sum_assignment(cost)[1]]
+    tracks = track_eigenvalues(np.linalg.eigvals(responses @ Dd))     # one batched eigvals over the θ grid
     for edge in (0, len(thetas) - 1):                 # z = 1 and z = −1: M₁₁ is real there
         for lam in tracks[edge]:
             if abs(lam.imag) <= 1e-9 * max(abs(lam), 1e-300) and lam.real > 0 and 1 / lam.real < best:
@@ -142,27 +139,11 @@ def _crossing_scale(A, B, C, D, Dd, thetas, responses, cutoff: float = np.inf) -
     for estimate, k, j in sorted(candidates):
         if estimate * 0.95 >= min(best, cutoff):
             break
-        theta, lam = _bisect_theta(A, B, C, D, Dd, thetas[k], thetas[k + 1], tracks[k, j])
+        theta, lam = bisect_real_crossing(lambda t: np.linalg.eigvals(frequency_response(A, B, C, D, t) @ Dd),
+                                          thetas[k], thetas[k + 1], tracks[k, j], steps=36)
         if lam.real > 0 and 1 / lam.real < best:
             best, where = 1 / lam.real, theta
     return best, where
-
-
-def _bisect_theta(A, B, C, D, Dd, a, b, lam_a, steps: int = 36):
-    def eig_near(theta, target):
-        eigs = np.linalg.eigvals(frequency_response(A, B, C, D, theta) @ Dd)
-        return eigs[np.argmin(np.abs(eigs - target))]
-
-    fa, lam = lam_a.imag, lam_a
-    for _ in range(steps):
-        mid = 0.5 * (a + b)
-        lam = eig_near(mid, lam)
-        if np.sign(lam.imag) == np.sign(fa):
-            a, fa = mid, lam.imag
-        else:
-            b = mid
-    theta = 0.5 * (a + b)
-    return theta, eig_near(theta, lam)
 
 
 def _directions(k: int, rng) -> list[np.ndarray]:
