@@ -25,6 +25,7 @@ Lower bound
 from __future__ import annotations
 
 import dataclasses
+import functools
 import itertools
 
 import numpy as np
@@ -52,7 +53,7 @@ def real_spectral_radius(M: np.ndarray) -> float:
     return float(np.max(np.abs(real))) if real.size else 0.0
 
 
-def _certificate_result(M, structure, value, matrices, method, **extra) -> MuResult:
+def _certificate_result(structure, value, matrices, method, **extra) -> MuResult:
     XL, XR, Gc = matrices
     D_left = np.linalg.cholesky(XL).conj().T
     D_right = np.linalg.cholesky(XR).conj().T
@@ -71,7 +72,7 @@ def _exact(M, structure: BlockStructure) -> MuResult | None:
 
 def _fast(M, structure) -> MuResult:
     value, certificate, info = mixed_fast_upper_bound(M, structure)
-    return _certificate_result(M, structure, value, certificate, "fast", certificate=info)
+    return _certificate_result(structure, value, certificate, "fast", certificate=info)
 
 
 def _lmi(M, structure, fast: MuResult | None) -> MuResult:
@@ -90,18 +91,18 @@ def _lmi(M, structure, fast: MuResult | None) -> MuResult:
     value0, cert0, info = _compiled(structure).solve(M0 / scale, 1.0)
     XL, XR, Gc = transformed(D0L, D0R, *cert0, scale=scale)
     value = dg_bound(M, structure, XL, XR, Gc)
-    return _certificate_result(M, structure, value, (XL, XR, Gc), "lmi", solver=info["solver"],
+    return _certificate_result(structure, value, (XL, XR, Gc), "lmi", solver=info["solver"],
                                certificate={"iterations": info["iterations"], "gap": info["gap"]})
 
 
-_COMPILED: dict = {}
+@functools.lru_cache(maxsize=32)
+def _compiled_for(key: tuple) -> MixedMuLmi:
+    return MixedMuLmi(as_structure(np.array(key, dtype=int).reshape(-1, 2)))
 
 
 def _compiled(structure: BlockStructure) -> MixedMuLmi:
-    key = tuple(structure.as_array().ravel().tolist())
-    if key not in _COMPILED:
-        _COMPILED[key] = MixedMuLmi(structure)
-    return _COMPILED[key]
+    """One compiled D-G LMI per structure, reused across calls and frequencies (as the complex route)."""
+    return _compiled_for(tuple(structure.as_array().ravel().tolist()))
 
 
 def mixed_upper_bound(M: np.ndarray, structure: BlockStructure, *, method: str = "lmi", check: bool = True,

@@ -149,6 +149,13 @@ def repetitions_of(channels) -> dict:
     return out
 
 
+def delta_of(channels, values: dict | None = None, normalized: dict | None = None) -> np.ndarray:
+    """Δ = diag(δ per channel) from parameter values (name → value) or normalized ones (name → δ); 0 if absent."""
+    values, normalized = values or {}, normalized or {}
+    return np.diag([float(normalized[p.name]) if p.name in normalized else
+                    p.normalized(values[p.name]) if p.name in values else 0.0 for p in channels])
+
+
 class UncertainMatrix:
     """X(δ) = D + CΔ(I − AΔ)⁻¹B with Δ = diag(δᵢ I_{rᵢ}) (module notes).
 
@@ -218,16 +225,7 @@ class UncertainMatrix:
         ndarray
             The diagonal Δ, one entry per channel.
         """
-        values, normalized = values or {}, normalized or {}
-        d = []
-        for p in self.channels:
-            if p.name in normalized:
-                d.append(float(normalized[p.name]))
-            elif p.name in values:
-                d.append(p.normalized(values[p.name]))
-            else:
-                d.append(0.0)
-        return np.diag(d)
+        return delta_of(self.channels, values, normalized)
 
     def evaluate(self, values: dict | None = None, normalized: dict | None = None) -> np.ndarray:
         """X at the given parameter values (nominal for those not given).

@@ -25,7 +25,7 @@ import numpy as np
 from .. import _validation as V
 from ..exceptions import DimensionError, TimebaseError, UnsupportedError
 from ..systems import c2d, lft
-from .lft import _as_uncertain, block, parameters_of, repetitions_of, ureal
+from .lft import _as_uncertain, block, delta_of, parameters_of, repetitions_of, ureal
 
 __all__ = ["UncertainSystem", "uss"]
 
@@ -94,9 +94,7 @@ class UncertainSystem:
         ndarray
             The diagonal Δ of the channels.
         """
-        values, normalized = values or {}, normalized or {}
-        return np.diag([float(normalized[p.name]) if p.name in normalized else
-                        p.normalized(values[p.name]) if p.name in values else 0.0 for p in self.channels])
+        return delta_of(self.channels, values, normalized)
 
     def sample(self, values: dict | None = None, normalized: dict | None = None) -> control.StateSpace:
         """The system at given parameter values (nominal for those not given).
@@ -154,8 +152,7 @@ class UncertainSystem:
         UncertainSystem
             The closed loop; its Δ channels unchanged.
         """
-        P = control.ss(self.M.A, self.M.B, self.M.C, self.M.D, self.M.dt)
-        return UncertainSystem(lft(P, K, nmeas, ncon), self.channels)
+        return UncertainSystem(lft(self.M, K, nmeas, ncon), self.channels)
 
     def __repr__(self) -> str:
         reps = ", ".join(f"{k}×{v}" for k, v in self.repetitions.items())
