@@ -26,7 +26,7 @@ from .results import CrossCheck, NormResult, SynthesisResult, VerificationReport
 from .riccati.norms import h2_norm_gramian, hinf_norm_pencil
 from .systems import spectral_radius
 
-__all__ = ["verify", "crosscheck", "relative_gap", "NORM_TOL", "SYNTHESIS_TOL", "enforce"]
+__all__ = ["verify", "crosscheck", "relative_gap", "NORM_TOL", "SYNTHESIS_TOL", "enforce", "with_crosscheck"]
 
 #: Relative agreement required between the two routes for a norm.
 NORM_TOL = 1e-6
@@ -134,10 +134,32 @@ def _verify_synthesis(result: SynthesisResult, tol: float, crosscheck: CrossChec
             failures.append(f"Riccati residual {residual:.2e}: the equation was not solved")
         notes.append(f"largest relative Riccati residual {residual:.2e}")
     if crosscheck is not None and not crosscheck.agree:
-        failures.append("the two routes disagree: " + crosscheck.summary())
+        failures.append(_DISAGREE + crosscheck.summary())
     return VerificationReport(passed=not failures, stable=rho < 1, spectral_radius=rho, claimed=result.gamma,
                               achieved=achieved, certificate_min_eig=min_eig, residual=residual,
                               messages=tuple(failures + notes), crosscheck=crosscheck)
+
+
+_DISAGREE = "the two routes disagree: "
+
+
+def with_crosscheck(report: VerificationReport, crosscheck: CrossCheck) -> VerificationReport:
+    """``report`` with a second route's cross-check added, its disagreement failing it, the closed loop not recomputed.
+
+    Parameters
+    ----------
+    report : VerificationReport
+        The independent checks already made.
+    crosscheck : CrossCheck
+        The comparison to add.
+
+    Returns
+    -------
+    VerificationReport
+    """
+    failure = () if crosscheck.agree else (_DISAGREE + crosscheck.summary(),)
+    return dataclasses.replace(report, crosscheck=crosscheck, passed=report.passed and crosscheck.agree,
+                               messages=failure + tuple(report.messages))
 
 
 def verify(result, *, tol: float | None = None, crosscheck: CrossCheck | None = None) -> VerificationReport:

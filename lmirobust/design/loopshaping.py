@@ -28,7 +28,7 @@ from ..ncf import ncf_gamma_closed_form, ncf_plant
 from ..results import CrossCheck, LoopShapingResult, SynthesisResult, TwoDofResult
 from ..robust_stabilization import margin_on_plant, ncf_gamma_opt
 from ..systems import discretize_weight, feedback_loop, lft
-from ..verify import SYNTHESIS_TOL, enforce, relative_gap, verify
+from ..verify import SYNTHESIS_TOL, enforce, relative_gap, verify, with_crosscheck
 
 __all__ = ["ncfsyn", "lsdp_2dof", "lsdp_2dof_plant"]
 
@@ -92,7 +92,8 @@ def ncfsyn(G, W1=None, W2=None, method: str = "lmi", factor: float = 1.1, *, che
         res = hinf_syn(plant, plant.ny, plant.nu, method=method, gamma=gamma, check=False, strict=strict,
                        solver=solver)
         if (check is True and method == "lmi") or check == "full":
-            res = enforce(res, verify(res, crosscheck=_gamma_o_crosscheck(shaped, gamma_opt, solver)), strict)
+            report = with_crosscheck(res.verification, _gamma_o_crosscheck(shaped, gamma_opt, solver))
+            res = enforce(res, report, strict)
     kinf = res.controller
     K = control.ss(W1d * kinf * W2d)
     # (I − GK)⁻¹ G W1: the reference enters between K∞ and W1. Built as the loop of G·W1 with K∞·W2, so that
