@@ -197,3 +197,17 @@ def test_optimal_controller_achieves_gamma_o_with_order_n_minus_r(rng):
         assert res.certificates["modes_removed"] == r
         assert lr.ncf_margin(G, res.kinf, sign=+1) == pytest.approx(1 / res.gamma_opt, rel=1e-8)
         assert res.verification.passed and res.verification.crosscheck.agree
+
+
+def test_margin_is_invariant_under_state_coordinates(rng):
+    G = random_stable(rng, 3, 1, 1)
+    K = control.ss(control.tf([0.2, 0.05], [1, -0.3], G.dt))
+    base = lr.ncf_margin(G, K)
+    # measured: 2e-11 at condition 1e3, up to 1.3e-5 at 1e6 (the NCF filter DARE is solved in the given
+    # coordinates; a diagonal state balancing does not undo a dense T) — the tolerance says what holds
+    for cond, rel in ((1e3, 1e-9), (1e6, 1e-4)):
+        U, _, Vh = np.linalg.svd(rng.standard_normal((3, 3)))
+        T = U @ np.diag(np.logspace(0, np.log10(cond), 3)) @ Vh
+        Ti = np.linalg.inv(T)
+        G2 = control.ss(Ti @ G.A @ T, Ti @ G.B, G.C @ T, G.D, G.dt)
+        assert lr.ncf_margin(G2, K) == pytest.approx(base, rel=rel)

@@ -161,3 +161,35 @@ def test_ifac1993_lft_equals_the_transfer_function_4_1(rng):
             assert abs(_response(G.sample(values), theta) - _response(direct, theta)).max() < 1e-10
     with pytest.raises(lr.InvalidOptionError, match="unknown parameters"):
         ifac1993_uncertain({"gain": 0.1})
+
+
+def _transformed(loop, T, S):
+    """The same uncertain loop in state coordinates T and with the Δ channels scaled by S (commuting with Δ)."""
+    M = loop.M
+    n = loop.n_channels
+    Ti = np.linalg.inv(T)
+    L = np.eye(M.noutputs)
+    R = np.eye(M.ninputs)
+    L[:n, :n], R[:n, :n] = S, np.linalg.inv(S)
+    M2 = control.ss(Ti @ M.A @ T, Ti @ M.B @ R, L @ M.C @ T, L @ M.D @ R, M.dt)
+    return lr.UncertainSystem(M2, loop.channels)
+
+
+def test_margin_and_worst_case_gain_are_invariant_under_coordinates_and_channel_scalings():
+    rng = np.random.default_rng(11)
+    A0, params, terms = _family(rng, 3, 2)
+    for p in params:
+        terms[p] *= 0.3
+    loop = lr.uss(affine(A0, terms), rng.standard_normal((3, 1)), rng.standard_normal((1, 3)), 0.0).c2d(0.1)
+    base, gain = lr.robust_stability(loop), lr.worst_case_gain(loop)
+    for _ in range(2):
+        U, _, Vh = np.linalg.svd(rng.standard_normal((3, 3)))
+        T = U @ np.diag(np.logspace(0, 3, 3)) @ Vh                                  # condition 1e3
+        reps = list(loop.repetitions.values())
+        S = np.diag(np.repeat(10 ** rng.uniform(-2, 2, len(reps)), reps))         # commutes with Δ
+        other = _transformed(loop, T, S)
+        again = lr.robust_stability(other)
+        assert again.margin_upper == pytest.approx(base.margin_upper, rel=1e-7) and again.verified
+        assert base.margin_upper / 1.05 <= again.margin <= again.margin_upper
+        g = lr.worst_case_gain(other)
+        assert g.lower == pytest.approx(gain.lower, rel=1e-7) and g.upper <= g.lower * 1.05
