@@ -40,8 +40,10 @@ def _weight(W, size, dt, name):
     if Wd.ninputs != size or Wd.noutputs != size:
         raise AssumptionError(f"{name} must be square {size}x{size} (it is inverted implicitly: K = W1 K∞ W2)")
     zeros = control.zeros(Wd) if Wd.nstates else np.zeros(0)
-    if zeros.size and np.max(np.abs(zeros)) >= 1.0:
-        raise AssumptionError(f"{name} has a zero at |z| = {np.max(np.abs(zeros)):.6g} >= 1: loop-shaping weights "
+    # Zeros on the unit circle are allowed: the bilinear map sends the zeros at s = ∞ of a strictly proper
+    # weight (extra poles for roll-off) to z = −1.
+    if zeros.size and np.max(np.abs(zeros)) > 1.0 + 1e-6:    # repeated zeros at −1 move by √eps
+        raise AssumptionError(f"{name} has a zero at |z| = {np.max(np.abs(zeros)):.6g} > 1: loop-shaping weights "
                               "must be minimum phase, or the shaped plant hides an unstable cancellation")
     return Wd
 
