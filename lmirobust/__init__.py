@@ -13,6 +13,8 @@ from .analysis import h2_norm, hinf_norm
 from .delays import DelayFactorization, add_delays, delay_factorization
 from .design import (feedback_from_imc, imc_2dof, imc_fir_syn, imc_from_feedback, imc_loop, imc_ncfsyn, imc_syn,
                      lq_imf, lsdp_2dof, mixsyn, mixsyn_plant, musyn, ncfsyn, performance_weight, simulate_imc)
+from .design.control_diagnostics import (H2SeparationResult, control_diagnostic_syn, diagnostic_limits,
+                                          h2_control_diagnostic)
 from .design.moi import Inequality, MoiResult, moi
 from .exceptions import (
     AssumptionError,
@@ -35,7 +37,7 @@ from .ncf import CoprimeFactors, ncf
 from .plotting import mu_plot, sigma_plot
 from .robust_stabilization import ncf_gamma_opt, ncf_margin
 from .reduction import balred, hankel_singular_values, ncf_reduce
-from .results import (CrossCheck, ImcLoop, ImcResult, LoopMaps, LoopShapingResult, MuResult, MusynResult, MuSweep,
+from .results import (ControlDiagnosticResult, CrossCheck, ImcLoop, ImcResult, LoopMaps, LoopShapingResult, MuResult, MusynResult, MuSweep,
                       NormResult,
                       ReductionResult, RobustAnalysis, SolverInfo, SynthesisResult, TwoDofResult,
                       VerificationReport)
@@ -65,6 +67,9 @@ __all__ = [
     "ureal", "uss", "UncertainMatrix", "UncertainSystem", "worst_case_gain", "RobustStabilityMargin", "WorstCaseGain",
     # the method of inequalities (chapter 4)
     "moi", "MoiResult", "Inequality",
+    # integrated control and diagnostics (chapter 9)
+    "control_diagnostic_syn", "ControlDiagnosticResult", "h2_control_diagnostic", "H2SeparationResult",
+    "diagnostic_limits",
     # internal model control and delays
     "imc_from_feedback", "feedback_from_imc", "imc_loop", "simulate_imc", "imc_syn", "imc_fir_syn", "imc_ncfsyn",
     "imc_2dof", "lq_imf", "ImcResult", "ImcLoop", "delay_factorization", "DelayFactorization", "add_delays",

@@ -756,3 +756,43 @@ class ImcResult(SynthesisResult):
     sign: int = 1
     prefilter: Any = None
     extras: dict = field(default_factory=dict)
+
+
+@dataclass(frozen=True, repr=False)
+class ControlDiagnosticResult(SynthesisResult):
+    """A 4-DOF control/diagnostic design (thesis §9.6): ``[η; u] = K [w_c; y]``, positive feedback.
+
+    The attributes of :class:`SynthesisResult` (``gamma`` and ``verification`` are those of the
+    synthesis on the augmented plant 9.55), and:
+
+    Attributes
+    ----------
+    blocks : dict
+        ``K11`` (``w_c → η``), ``K12`` (``y → η``), ``K21`` (``w_c → u``), ``K22`` (``y → u``) of
+        ``controller``, sharing its states.
+    kinf : StateSpace
+        The synthesis controller ``[β; y] → [η; u_s]`` of the shaped plant, before the scalings.
+    shaped_plant : StateSpace
+        ``G W``.
+    shaped_controller : StateSpace
+        ``[w_c; y] → [η; u_s]`` after the steady-state scalings (``controller`` is it followed by ``W``).
+    weight : StateSpace
+        The discrete precompensator ``W``.
+    maps : dict
+        Closed-loop maps (9.5) on the shaped loop (failures at the shaped input), ``T_<out>_<in>`` with
+        ``out`` in ``yp, u, eta`` and ``in`` in ``wc, d, na, ns``, and ``Ti`` (input complementary
+        sensitivity ``K22 G (I − K22 G)⁻¹``).
+    scalings : dict
+        ``S21``, ``S12``, ``K11_correction`` and the raw ``T_ηn_a(1)``.
+    synthesis : SynthesisResult
+        The underlying :func:`~lmirobust.hinf_syn` result.
+    """
+
+    blocks: dict = field(default_factory=dict)
+    kinf: Any = None
+    shaped_plant: Any = None
+    shaped_controller: Any = None
+    weight: Any = None
+    maps: dict = field(default_factory=dict)
+    scalings: dict = field(default_factory=dict)
+    synthesis: Any = None
