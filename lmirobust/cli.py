@@ -38,6 +38,11 @@ def _demo(args) -> int:
                                          "± 10 % (an assumed box; the thesis's table is damaged in the OCR), "
                                          "bilinear LFT, margin certified on frequency arcs:", width)) + "\n")
     print("\n".join(real_parameter_rows(width)))
+    from .demo import control_diagnostic_rows
+
+    print("\n" + "\n".join(textwrap.wrap("Integrated control and diagnostics (chapter 9): the 4-DOF H∞ design of "
+                                         "the jet-engine surrogate, Ts = 0.02 s:", width)) + "\n")
+    print("\n".join(control_diagnostic_rows(width)))
     failed = [r for r in rows if not r.verified]
     print(f"\n{len(rows)} rows, {len(failed)} failed verification, {time.perf_counter() - start:.1f} s")
     if args.plots:
@@ -126,6 +131,41 @@ def _ifac93(args) -> int:
     return 0
 
 
+def _jetengine(args) -> int:
+    import json
+
+    from .casestudies import jet_engine as J
+
+    print("Jet engine (thesis §9.6.2, surrogate model): single-step 4-DOF H∞ control and diagnostics, "
+          f"Ts = {J.SAMPLE_TIME} s")
+    result = J.design(method="lmi", check=True)
+    cross = result.verification.crosscheck
+    gamma_lmi = float(cross.gamma_lmi) if cross is not None else float(result.gamma_opt)
+    gamma_riccati = float(cross.gamma_closed_form) if cross is not None else float("nan")
+    print(f"γ: LMI {gamma_lmi:.6g}, Riccati {gamma_riccati:.6g} (relative gap {cross.rel_gap:.1e}); "
+          f"thesis 4.355 for its own model")
+    specs = J.specifications(result)
+    for name, spec in specs.items():
+        print(f"  {name:<24} {spec['value']:>10.4g}  bound {spec['bound']:>8.4g}  "
+              f"{'pass' if spec['pass'] else 'FAIL'}")
+    reduction, diff = J.reduce_controller(result, args.order)
+    print(f"controller: {result.controller.nstates} states (thesis 32), reduced to {reduction.reduced.nstates} by "
+          f"coprime factors (thesis 13): largest response difference in the failure scenario {100 * diff:.2f} %")
+    if args.json:
+        payload = {"gamma_lmi": gamma_lmi, "gamma_riccati": gamma_riccati,
+                   "controller_order": int(result.controller.nstates),
+                   "reduced_order": int(reduction.reduced.nstates), "reduction_max_response_diff": diff,
+                   "specs": specs}
+        Path(args.json).write_text(json.dumps(payload, indent=1) + "\n")
+        print(f"wrote {args.json}")
+    if args.plot:
+        from .plotting import jet_engine_figures
+
+        for path in jet_engine_figures(result, reduction.reduced, Path(args.plot)):
+            print(f"wrote {path}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="lmirobust",
@@ -155,6 +195,12 @@ def build_parser() -> argparse.ArgumentParser:
     ifac.add_argument("--plot", metavar="FILE", help="write the runs' outputs and inputs to FILE (PNG)")
     ifac.add_argument("--json", metavar="FILE", help="write the rows and controllers to FILE")
     ifac.set_defaults(func=_ifac93)
+    jet = sub.add_parser("jetengine", help="integrated control and diagnostics on the jet-engine surrogate "
+                         "(thesis chapter 9): 4-DOF H∞ design by both routes, specifications, failure scenario")
+    jet.add_argument("--plot", metavar="DIR", help="write the figures (maps, failure scenario) to DIR")
+    jet.add_argument("--json", metavar="FILE", help="write γ by both routes, orders and the specifications to FILE")
+    jet.add_argument("--order", type=int, default=15, help="order of the reduced controller (default 15)")
+    jet.set_defaults(func=_jetengine)
     return parser
 
 

@@ -316,3 +316,21 @@ def real_parameter_rows(width: int = 100, percent: float = 10.0) -> list[str]:
     K = mixsyn(G.nominal, performance_weight(2.0, 1.0, 1e-4, 0.1), W2=0.1, method="riccati", check=False).controller
     result, t = _timed(parametric_stability_margin, G.lft(-K, 1, 1))
     return textwrap.wrap(result.summary() + f"; {t:.1f} s", width, subsequent_indent="  ")
+
+
+def control_diagnostic_rows(width: int = 100) -> list[str]:
+    """Lines of the 4-DOF section: the jet-engine surrogate's single-step design (§9.6.2) by both routes.
+
+    The LMI route runs the γ-iteration; ``check=True`` solves the same augmented plant (9.55) by the
+    Riccati route and compares the optimal γ.
+    """
+    from .casestudies import jet_engine as J
+
+    result, t = _timed(J.design, method="lmi", check=True)
+    cross = result.verification.crosscheck
+    specs = J.specifications(result)
+    passed = sum(spec["pass"] for spec in specs.values())
+    line = (f"γ: LMI {cross.gamma_lmi:.6g}, Riccati {cross.gamma_closed_form:.6g} (gap {cross.rel_gap:.1e}); "
+            f"4-DOF controller {result.controller.nstates} states; §9.6.2 specifications met: {passed} of "
+            f"{len(specs)} (lmirobust jetengine lists them); {t:.1f} s")
+    return textwrap.wrap(line, width, subsequent_indent="  ")

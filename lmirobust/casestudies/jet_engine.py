@@ -1,0 +1,201 @@
+r"""The jet-engine example of thesis §9.6.2: single-step 4-DOF control and diagnostics (surrogate).
+
+The thesis takes its 3-input, 3-output engine model from its reference [64] and prints only that it is
+stable, minimum phase, with poles at ``−4.8 ± ?j``, ``−10.5`` and ``−78.7`` (the imaginary part is lost in
+the OCR), sampled at ``Ts = 0.02 s``.  The model here is a **documented surrogate** with exactly those
+properties; what is assumed:
+
+* four states in real modal form, the complex pair at ``−4.8 ± 2.0j`` (the ``2.0`` is a choice);
+* input and output matrices chosen for a coupled engine (every input moves every output; DC gain
+  condition number 3.6) with one transmission zero, at ``s = −45.2`` (minimum phase);
+* the plant is discretised by ZOH at 0.02 s (weights by the bilinear map, as the thesis).
+
+The weights have the thesis's structure (step 1–4 of §9.6.2): ``W = w(s)·K_a`` with ``w(s) = (s + z)/s ·
+(p/(s + p))^k`` (integral action and extra poles) and ``K_a`` the real approximate inverse of
+``G w`` at the alignment frequency (step 2: :func:`align_gain`); ``M_o = diag(1/(τs + 1))``; the failure
+reference ``W_d = diag(1/(s/ω_d + 1))`` and a constant diagnostic weight ``W_c``.  The thesis's own
+numbers (``γ = 4.355``, 32 states reduced to 13) are for its model; the values in :data:`WEIGHTS` were
+chosen for the surrogate by a random search over the weight parameters against the §9.6.2
+specifications (``benchmarks/bench_jet_engine.py`` reruns it), and :func:`specifications` prints what they
+achieve — pass or fail — rather than asserting the thesis's figures.
+"""
+
+from __future__ import annotations
+
+import control
+import numpy as np
+
+from ..design.control_diagnostics import control_diagnostic_syn, failure_signal, nominal_maps
+from ..exceptions import InvalidOptionError
+from ..systems import c2d
+
+__all__ = ["SAMPLE_TIME", "WEIGHTS", "jet_engine_continuous", "jet_engine", "align_gain", "design_weights",
+           "design", "specifications", "failure_scenario", "reduce_controller", "SCENARIO"]
+
+SAMPLE_TIME = 0.02
+
+#: Weight parameters of the stored design (module docstring).
+WEIGHTS = {"align_frequency": 10.0, "zero": 2.0, "pole": 30.0, "extra_poles": 2, "tau": 0.1, "rho": 1.5,
+           "diagnostic_weight": 12.0, "diagnostic_bandwidth": 40.0}
+
+#: The scenario of Figs 9.15–9.16: a step command on channel 2, an abrupt failure of actuator 1, a ramp
+#: failure of actuator 3 (times in s; sizes in the units of the shaped-plant input).
+SCENARIO = {"duration": 8.0, "command_time": 0.5, "command_channel": 1, "command_size": 1.0,
+            "step_failure_time": 3.0, "step_failure_actuator": 0, "step_failure_size": 0.5,
+            "ramp_failure_time": 5.0, "ramp_failure_actuator": 2, "ramp_failure_rate": 0.25}
+
+
+def jet_engine_continuous() -> control.StateSpace:
+    """The continuous surrogate engine model, ``3 × 3``, four states (module docstring)."""
+    A = np.array([[-4.8, 2.0, 0.0, 0.0], [-2.0, -4.8, 0.0, 0.0], [0.0, 0.0, -10.5, 0.0], [0.0, 0.0, 0.0, -78.7]])
+    B = np.array([[1.0, 0.4, -0.3], [0.2, 1.2, 0.5], [0.6, -0.2, 1.0], [40.0, 30.0, -20.0]])
+    C = 4.0 * np.array([[1.0, 0.3, 0.5, 0.05], [0.2, 1.0, -0.4, 0.1], [-0.3, 0.4, 1.0, 0.08]])
+    return control.StateSpace(A, B, C, np.zeros((3, 3)))
+
+
+def jet_engine(dt: float = SAMPLE_TIME) -> control.StateSpace:
+    """The surrogate sampled by ZOH (the thesis: ``Ts = 0.02 s``)."""
+    return c2d(jet_engine_continuous(), dt)
+
+
+def align_gain(M, iterations: int = 200) -> np.ndarray:
+    """A real ``K`` with ``M K ≈ diag(e^{jθ})``: the real approximate inverse of a complex matrix (step 2).
+
+    Kouvaritakis' ALIGN, written by hand (python-control and scipy have none): alternate the least-squares
+    real ``K`` for fixed phases, ``K = Re(MᴴM)⁻¹ Re(MᴴΦ)``, and the phases ``Φ`` of ``diag(MK)``.
+    """
+    M = np.asarray(M, dtype=complex)
+    Phi = np.eye(M.shape[0], dtype=complex)
+    for _ in range(iterations):
+        K = np.linalg.solve(np.real(M.conj().T @ M), np.real(M.conj().T @ Phi))
+        d = np.diag(M @ K)
+        Phi = np.diag(d / np.abs(d))
+    return K
+
+
+def _diagonal(tf, size=3):
+    return control.ss(control.append(*(control.ss(tf),) * size))
+
+
+def design_weights(G_continuous=None, **weights) -> dict:
+    """``W``, ``Mo``, ``Wd``, ``Wc`` (continuous) for the parameters ``weights`` (defaults: :data:`WEIGHTS`)."""
+    values = {**WEIGHTS, **weights}
+    unknown = set(weights) - set(WEIGHTS)
+    if unknown:
+        raise InvalidOptionError(f"unknown weight parameters {sorted(unknown)}; known: {sorted(WEIGHTS)}")
+    G = jet_engine_continuous() if G_continuous is None else G_continuous
+    s = control.tf("s")
+    w = (s + values["zero"]) / s * (values["pole"] / (s + values["pole"])) ** int(values["extra_poles"])
+    wI = _diagonal(w)
+    jw = 1j * values["align_frequency"]
+    Ka = align_gain(np.asarray(G(jw)) @ np.asarray(wI(jw)))
+    return {"W": control.ss(wI * Ka), "Mo": _diagonal(1 / (values["tau"] * s + 1)),
+            "Wd": _diagonal(1 / (s / values["diagnostic_bandwidth"] + 1)),
+            "Wc": values["diagnostic_weight"] * np.eye(3), "rho": values["rho"], "align_gain": Ka}
+
+
+def design(method: str = "riccati", check=True, **weights):
+    """The 4-DOF design of §9.6.2 on the surrogate (:func:`~lmirobust.control_diagnostic_syn`)."""
+    w = design_weights(**weights)
+    return control_diagnostic_syn(jet_engine(), w["W"], w["Mo"], w["Wd"], w["Wc"], rho=w["rho"], method=method,
+                                  check=check)
+
+
+def _sv(sys, omega, dt):
+    return np.array([np.linalg.svd(np.atleast_2d(sys(np.exp(1j * w * dt))), compute_uv=False) for w in omega])
+
+
+def _spec(value, bound, passed):
+    return {"value": float(value), "bound": float(bound), "pass": bool(passed)}
+
+
+def specifications(result) -> dict:
+    """Every §9.6.2 specification with its measured value, bound and pass/fail.
+
+    ``steady_state_error``: largest entry of ``I − T_yp_wc(1)``; ``interaction``: largest off-diagonal
+    step response over 3 s per unit command (< 10 %); ``tracking_bandwidth``: lowest ω where
+    ``σ_min(T_yp_wc) < 1/√2`` (≥ 5 rad/s); ``Ti_rolloff_start_dB``: ``σ_max`` of the input complementary
+    sensitivity at 10 rad/s (≤ 3 dB); ``Ti_at_30_dB``: at 30 rad/s (≤ −20 dB); ``diagnostic_tracking_dB``:
+    largest distance of the singular values of ``T_ηn_a`` from 0 dB up to 10 rad/s (≤ 3 dB);
+    ``command_rejection``: ``σ_max(T_ηw_c)`` up to 10 rad/s (≤ 0.1).
+    """
+    maps, dt = result.maps, result.controller.dt
+    p = result.controller.noutputs // 2
+    Tr = maps["T_yp_wc"]
+    ss_err = np.max(np.abs(np.eye(p) - np.atleast_2d(Tr(1.0)).real))
+    t = np.arange(0.0, 3.0, dt)
+    worst = 0.0
+    for j in range(p):
+        u = np.zeros((p, t.size))
+        u[j] = 1.0
+        y = control.forced_response(Tr, T=t, U=u).outputs
+        worst = max(worst, float(np.max(np.abs(np.delete(y, j, axis=0)))))
+    omega = np.linspace(0.05, 10.0, 200)
+    low = _sv(Tr, np.linspace(0.05, np.pi / dt * 0.95, 800), dt).min(axis=1)
+    below = np.nonzero(low < 1 / np.sqrt(2))[0]
+    bandwidth = float(np.linspace(0.05, np.pi / dt * 0.95, 800)[below[0]]) if below.size else np.pi / dt
+    ti10 = 20 * np.log10(_sv(maps["Ti"], [10.0], dt).max())
+    ti30 = 20 * np.log10(_sv(maps["Ti"], [30.0], dt).max())
+    track = np.max(np.abs(20 * np.log10(_sv(maps["T_eta_na"], omega, dt))))
+    reject = _sv(maps["T_eta_wc"], omega, dt).max()
+    return {"steady_state_error": _spec(ss_err, 1e-6, ss_err <= 1e-6),
+            "interaction": _spec(worst, 0.10, worst < 0.10),
+            "tracking_bandwidth": _spec(bandwidth, 5.0, bandwidth >= 5.0),
+            "Ti_rolloff_start_dB": _spec(ti10, 3.0, ti10 <= 3.0),
+            "Ti_at_30_dB": _spec(ti30, -20.0, ti30 <= -20.0),
+            "diagnostic_tracking_dB": _spec(track, 3.0, track <= 3.0),
+            "command_rejection": _spec(reject, 0.10, reject <= 0.10)}
+
+
+def _scenario_inputs(t, p):
+    sc = SCENARIO
+    wc = np.zeros((p, t.size))
+    wc[sc["command_channel"]] = sc["command_size"] * (t >= sc["command_time"])
+    na = np.zeros((p, t.size))
+    na[sc["step_failure_actuator"]] = failure_signal(t, sc["step_failure_time"], sc["step_failure_size"])
+    na[sc["ramp_failure_actuator"]] = failure_signal(t, sc["ramp_failure_time"], 1.0, kind="ramp",
+                                                     rate=sc["ramp_failure_rate"])
+    return wc, na
+
+
+def failure_scenario(result, controller=None) -> dict:
+    """Simulate Figs 9.15–9.16 with the implemented controller (or ``controller``, e.g. a reduced one).
+
+    The failures enter at the shaped-plant input, as in (9.55): at the engine's input they are ``W n_a``,
+    which is what is injected here, so the same simulation runs any controller ``[w_c; y] → [η; u]``.
+
+    Returns
+    -------
+    dict
+        ``t``, ``w_c``, ``n_a`` (shaped-input failures), ``y_p``, ``u``, ``eta`` (arrays ``(3, len(t))``).
+    """
+    K = result.controller if controller is None else controller
+    G = jet_engine(K.dt)
+    p = G.noutputs
+    t = np.arange(0.0, SCENARIO["duration"] + K.dt / 2, K.dt)
+    wc, na = _scenario_inputs(t, p)
+    physical = control.forced_response(result.weight, T=t, U=na).outputs
+    system = nominal_maps(G, K, p)["system"]                  # [w_c; d; n_a; n_s] → [y_p; u; η]
+    U = np.vstack([wc, np.zeros((p, t.size)), np.atleast_2d(physical), np.zeros((p, t.size))])
+    out = control.forced_response(system, T=t, U=U).outputs
+    return {"t": t, "w_c": wc, "n_a": na, "y_p": out[:p], "u": out[p:2 * p], "eta": out[2 * p:]}
+
+
+def reduce_controller(result, order: int = 13):
+    """Reduce the implemented controller by its normalized coprime factors (chapter 6, ``ncf_reduce``).
+
+    Returns
+    -------
+    tuple
+        ``(ReductionResult, max_response_difference)``: the largest difference of ``y_p`` and ``η`` in
+        the failure scenario between the full and reduced controllers, relative to the largest full
+        response.
+    """
+    from ..reduction import ncf_reduce
+
+    reduction = ncf_reduce(result.controller, order)
+    full = failure_scenario(result)
+    reduced = failure_scenario(result, reduction.reduced)
+    scale = max(np.max(np.abs(full["y_p"])), np.max(np.abs(full["eta"])))
+    diff = max(np.max(np.abs(full["y_p"] - reduced["y_p"])), np.max(np.abs(full["eta"] - reduced["eta"])))
+    return reduction, float(diff / scale)
