@@ -42,7 +42,7 @@ def _weight(W, size, dt, name):
     zeros = control.zeros(Wd) if Wd.nstates else np.zeros(0)
     # Zeros on the unit circle are allowed: the bilinear map sends the zeros at s = ∞ of a strictly proper
     # weight (extra poles for roll-off) to z = −1.
-    if zeros.size and np.max(np.abs(zeros)) > 1.0 + 1e-6:    # repeated zeros at −1 move by √eps
+    if zeros.size and np.max(np.abs(zeros)) > 1.0 + 1e-4:    # a k-fold zero at −1 moves by ~eps^(1/k)
         raise AssumptionError(f"{name} has a zero at |z| = {np.max(np.abs(zeros)):.6g} > 1: loop-shaping weights "
                               "must be minimum phase, or the shaped plant hides an unstable cancellation")
     return Wd

@@ -81,7 +81,12 @@ class H2SeparationResult(_ReprMixin):
     plant: Any
 
     def summary(self) -> str:
-        """One line."""
+        """A one-line account of the comparison.
+
+        Returns
+        -------
+        str
+        """
         return (f"H2 control + diagnostics: joint cost {self.joint_cost:.10g}, independent modules "
                 f"{self.separated_cost:.10g} (gap {self.cost_gap:.2e}), controller blocks differ by "
                 f"{self.block_gap:.2e}")

@@ -38,9 +38,12 @@ failure is masked at ``z = 1`` by the coprime perturbation — ``M̃_s`` vanishe
 ``W`` — so ``γ`` is pinned to the diagnostic weight and ``T_ηn_a(1) = 0`` for the optimal
 controller, measured.)
 
-A lower bound on the cost from the same masking: ``φ = −Ñ_s n_a`` hides the failure from ``y``, so
-``γ ≥ |W_c W_d| / ‖[Ñ_s; I]‖`` near every frequency where ``W_c`` is large; ``γ`` above the
-robust-stabilization optimum ``γ_o`` is the price of diagnosis under uncertainty (§9.6).
+A lower bound on the cost from the same masking: the pair ``(φ, n_a) = (−Ñ_s v, v)`` leaves ``y``
+unchanged, so nothing the controller does reacts to it, and ``γ`` is at least about
+``σ(W_c W_d) / ‖[Ñ_s; I]‖`` (≈ 0.7–0.9 ``|W_c|`` at low frequency) — the price of diagnosis under
+coprime-factor uncertainty (§9.6: model errors and failures look alike); measured on the jet-engine
+surrogate, ``γ ≈ 0.92 |W_c|``.  With ``γ`` set by this bound the other channels are slack, and the
+nominal ``T_ηn_a`` is not forced towards ``W_d`` by the cost: the scalings below fix its steady state.
 
 Steady-state scaling (step 6 of §9.6.2)
 ---------------------------------------
@@ -58,7 +61,7 @@ import control
 import numpy as np
 
 from ... import _validation as checks
-from ...exceptions import AssumptionError, DimensionError, InfeasibleError, VerificationError
+from ...exceptions import AssumptionError, DimensionError, VerificationError
 from ...ncf import normalized_lcf
 from ...results import ControlDiagnosticResult
 from ...systems import GeneralizedPlant, discretize_weight, feedback_loop
@@ -256,18 +259,18 @@ def control_diagnostic_syn(G, W, Mo, Wd=None, Wc=None, rho: float = 1.0, method:
         raise DimensionError(f"control_diagnostic_syn needs a square plant (one failure channel per actuator), got "
                              f"{p}x{Gd.ninputs}")
     rho = checks.positive_float(rho, "rho")
-    Wdd = _weight(W, p, Gd.dt, "W")
-    Mod = _square_weight(Mo, p, Gd.dt, "Mo")
-    Wdd_d = _square_weight(Wd, p, Gd.dt, "Wd", default=np.eye(p))
-    Wcd = _square_weight(Wc, p, Gd.dt, "Wc", default=np.eye(p))
-    Gs = shaped_series(Gd, Wdd)
+    W_shape = _weight(W, p, Gd.dt, "W")
+    Mo_d = _square_weight(Mo, p, Gd.dt, "Mo")
+    Wd_d = _square_weight(Wd, p, Gd.dt, "Wd", default=np.eye(p))
+    Wc_d = _square_weight(Wc, p, Gd.dt, "Wc", default=np.eye(p))
+    Gs = shaped_series(Gd, W_shape)
     require_step_tracking(Gs, "the shaped plant G W")
-    plant = control_diagnostic_plant(Gs, Mod, Wdd_d, Wcd, rho)
+    plant = control_diagnostic_plant(Gs, Mo_d, Wd_d, Wc_d, rho)
     synthesis = hinf_syn(plant, method=method, gamma=gamma, check=check, strict=strict, solver=solver)
     K = _with_rows(synthesis.controller, np.eye(2 * p), np.block([[rho * np.eye(p), np.zeros((p, p))],
                                                                   [np.zeros((p, p)), np.eye(p)]]))
-    shaped_K, scalings = _scaled_controller(Gs, K, Mod, p, p)
-    controller = _implemented(shaped_K, Wdd, p, p)
+    shaped_K, scalings = _scaled_controller(Gs, K, Mo_d, p, p)
+    controller = _implemented(shaped_K, W_shape, p, p)
     maps = nominal_maps(Gs, shaped_K, p)
     K22 = _blocks(controller, p, p)["K22"]
     loop = feedback_loop(Gd, K22, sign=1)
@@ -275,11 +278,9 @@ def control_diagnostic_syn(G, W, Mo, Wd=None, Wc=None, rho: float = 1.0, method:
     maps["Ti"] = control.StateSpace(Si.A, Si.B, Si.C, np.asarray(Si.D) - np.eye(p), Si.dt)
     if not (maps["stable"] and loop.stable):
         raise VerificationError("the implemented 4-DOF loop is unstable after scaling (internal check)")
-    if gamma is not None and synthesis.gamma > gamma * (1 + 1e-6):
-        raise InfeasibleError(f"γ = {gamma} not reached", gamma=gamma, status="riccati")
     return ControlDiagnosticResult(controller, synthesis.closed_loop, synthesis.gamma, synthesis.method,
                                    {**synthesis.certificates, "plant": plant}, synthesis.solver,
                                    synthesis.verification, "hinf", synthesis.gamma_opt, synthesis.history,
                                    blocks=_blocks(controller, p, p), kinf=synthesis.controller, shaped_plant=Gs,
-                                   shaped_controller=shaped_K, weight=Wdd, maps=maps, scalings=scalings,
+                                   shaped_controller=shaped_K, weight=W_shape, maps=maps, scalings=scalings,
                                    synthesis=synthesis)

@@ -59,15 +59,42 @@ class DiagnosticLimits(_ReprMixin):
     step_actuator_tracking: bool
 
     def sensor_bound(self, W) -> float:
-        """Lower bound on ``‖W (I − T_ηn_s)‖∞`` for a scalar stable weight ``W`` (max of ``|W(p)|``)."""
+        """Lower bound on ``‖W (I − T_ηn_s)‖∞`` over all stabilizing controllers.
+
+        Parameters
+        ----------
+        W : scalar system or number
+            Stable SISO weight.
+
+        Returns
+        -------
+        float
+            ``max |W(p)|`` over the unstable poles (0 without any).
+        """
         return _bound(W, self.unstable_poles)
 
     def actuator_bound(self, W) -> float:
-        """Lower bound on ``‖W (I − T_ηn_a)‖∞`` for a scalar stable weight ``W`` (max of ``|W(z₀)|``)."""
+        """Lower bound on ``‖W (I − T_ηn_a)‖∞`` over all stabilizing controllers.
+
+        Parameters
+        ----------
+        W : scalar system or number
+            Stable SISO weight.
+
+        Returns
+        -------
+        float
+            ``max |W(z₀)|`` over the non-minimum-phase zeros (0 without any).
+        """
         return _bound(W, self.nmp_zeros)
 
     def summary(self) -> str:
-        """One line per limitation."""
+        """The limitations in one line.
+
+        Returns
+        -------
+        str
+        """
         poles = ", ".join(f"{p:.4g}" for p in self.unstable_poles) or "none"
         zeros = ", ".join(f"{z:.4g}" for z in self.nmp_zeros) or "none"
         return (f"unstable poles (limit sensor-failure diagnosis): {poles}; non-minimum-phase zeros (limit "
