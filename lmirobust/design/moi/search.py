@@ -87,7 +87,8 @@ class MovingBoundaries:
 
     def psi(self, phi) -> float:
         """Ψₖ of (4.11) for the scales of the current point."""
-        value = float(np.max((np.asarray(phi) - self.eps) / self.scales()))
+        with np.errstate(invalid="ignore", divide="ignore"):      # inf/inf when every trial so far failed
+            value = float(np.max((np.asarray(phi) - self.eps) / self.scales()))
         return value if np.isfinite(value) else _LARGE
 
     def accepts(self, phi) -> bool:
