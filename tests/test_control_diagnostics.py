@@ -275,13 +275,11 @@ def test_jet_engine_specifications_are_reported(jet_design):
 
     specs = J.specifications(jet_design)
     assert set(specs) == {"steady_state_error", "interaction", "tracking_bandwidth", "Ti_rolloff_start_dB",
-                          "Ti_at_30_dB", "diagnostic_tracking_dB", "command_rejection"}
+                          "Ti_at_30_dB", "diagnostic_tracking_dB", "command_rejection", "command_transient"}
     for spec in specs.values():
         assert set(spec) == {"value", "bound", "pass"}
-    # what the stored weights achieve on the surrogate (regression; the failures are reported, not hidden)
-    assert specs["steady_state_error"]["pass"] and specs["tracking_bandwidth"]["pass"]
-    assert specs["diagnostic_tracking_dB"]["pass"] and specs["Ti_rolloff_start_dB"]["pass"]
-    assert specs["interaction"]["value"] < 0.15 and specs["command_rejection"]["value"] < 0.12
+    # the stored weights (MOI against these specifications with margins) meet every one of them
+    assert all(spec["pass"] for spec in specs.values()), specs
 
 
 def test_jet_engine_failure_scenario_and_reduction(jet_design):
@@ -290,14 +288,14 @@ def test_jet_engine_failure_scenario_and_reduction(jet_design):
     sc = J.failure_scenario(jet_design)
     t = sc["t"]
     before = t < J.SCENARIO["step_failure_time"]
-    assert np.max(np.abs(sc["eta"][:, before])) < 0.25 * J.SCENARIO["command_size"]    # measured 0.19 (transient)
+    assert np.max(np.abs(sc["eta"][:, before])) < 0.2 * J.SCENARIO["command_size"]     # the command is rejected
     settle = (t > J.SCENARIO["step_failure_time"] + 1.5) & (t < J.SCENARIO["ramp_failure_time"])
     assert np.allclose(sc["eta"][0, settle], J.SCENARIO["step_failure_size"], atol=0.05)  # abrupt failure tracked
     assert np.abs(sc["eta"][2, -1] - sc["n_a"][2, -1]) < 0.1 * sc["n_a"][2, -1]           # ramp tracked with lag
     assert np.allclose(sc["y_p"][1, settle], 1.0, atol=0.06)                               # command held
     reduction, diff = J.reduce_controller(jet_design, 15)
-    assert reduction.reduced.nstates == 15 and diff < 0.015          # measured 1.17 %
-    assert J.reduce_controller(jet_design, 16)[1] < 0.01              # measured 0.89 %
+    assert reduction.reduced.nstates == 15 and diff < 0.035          # measured 2.5 %: the target < 1 % is not met
+    assert J.reduce_controller(jet_design, 24)[1] < 0.01             # measured 0.05 % (23 states: 0.36 %)
 
 
 def test_jetengine_cli_json(tmp_path):

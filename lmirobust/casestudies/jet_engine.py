@@ -7,7 +7,10 @@ properties; what is assumed:
 
 * four states in real modal form, the complex pair at ``−4.8 ± 2.0j`` (the ``2.0`` is a choice);
 * input and output matrices chosen for a coupled engine (every input moves every output; DC gain
-  condition number 3.6) with one transmission zero, at ``s = −45.2`` (minimum phase);
+  condition number 2.85) with one transmission zero, at ``s = −73.8`` (minimum phase); the fast mode
+  (−78.7, an actuator-like lag) has a small residue, so the gain rolls off above 10 rad/s (with a
+  ten times larger residue the plant is almost flat between 10 and 78 rad/s and no weight in the
+  search below reached the −20 dB roll-off of ``T_i`` at 30 rad/s: measured, best −12.5 dB);
 * the plant is discretised by ZOH at 0.02 s (weights by the bilinear map, as the thesis).
 
 The weights have the thesis's structure (step 1–4 of §9.6.2): ``W = w(s)·K_a`` with ``w(s) = (s + z)/s ·
@@ -15,9 +18,9 @@ The weights have the thesis's structure (step 1–4 of §9.6.2): ``W = w(s)·K_a
 ``G w`` at the alignment frequency (step 2: :func:`align_gain`); ``M_o = diag(1/(τs + 1))``; the failure
 reference ``W_d = diag(1/(s/ω_d + 1))`` and a constant diagnostic weight ``W_c``.  The thesis's own
 numbers (``γ = 4.355``, 32 states reduced to 13) are for its model; the values in :data:`WEIGHTS` were
-chosen for the surrogate by a random search over the weight parameters against the §9.6.2
-specifications (``benchmarks/bench_jet_engine.py`` reruns it), and :func:`specifications` prints what they
-achieve — pass or fail — rather than asserting the thesis's figures.
+found for the surrogate by the method of inequalities (:func:`tune_weights`, chapter 4) against the
+§9.6.2 specifications with margins (:data:`TUNED_SPECS`); ``python -m lmirobust.casestudies.jet_engine``
+reruns the search (≈ 4 min), and :func:`specifications` prints what the design achieves, pass or fail.
 """
 
 from __future__ import annotations
@@ -26,17 +29,28 @@ import control
 import numpy as np
 
 from ..design.control_diagnostics import control_diagnostic_syn, failure_signal, nominal_maps
+from ..design.moi.cases import REJECTED
 from ..exceptions import InvalidOptionError
 from ..systems import c2d
 
 __all__ = ["SAMPLE_TIME", "WEIGHTS", "jet_engine_continuous", "jet_engine", "align_gain", "design_weights",
-           "design", "specifications", "failure_scenario", "reduce_controller", "SCENARIO"]
+           "design", "specifications", "failure_scenario", "reduce_controller", "SCENARIO", "tune_weights",
+           "TUNED_SPECS", "TUNING_BOUNDS"]
 
 SAMPLE_TIME = 0.02
 
-#: Weight parameters of the stored design (module docstring).
-WEIGHTS = {"align_frequency": 10.0, "zero": 2.0, "pole": 30.0, "extra_poles": 2, "tau": 0.1, "rho": 1.5,
-           "diagnostic_weight": 12.0, "diagnostic_bandwidth": 40.0}
+#: Weight parameters of the stored design: the result of ``python -m lmirobust.casestudies.jet_engine``
+#: (:func:`tune_weights` from :data:`TUNING_START`, seed 0: admissible after 267 of 500 evaluations).
+WEIGHTS = {"align_frequency": 6.585228836901642, "zero": 0.5347497250371823, "pole": 11.749335365232975,
+           "extra_poles": 2, "tau": 0.057705716846520316, "rho": 0.8,
+           "diagnostic_weight": 29.614629283739866, "diagnostic_bandwidth": 23.809361882020582}
+
+#: Start of the stored search: the point earlier searches reached (a random search of 550 designs, then MOI
+#: runs without the ``command_transient`` inequality, partly on a first version of the surrogate whose fast
+#: mode had a ten times larger residue).
+TUNING_START = {"align_frequency": 6.2650243921651505, "zero": 0.7223804069047102, "pole": 7.259350336696525,
+                "extra_poles": 2, "tau": 0.07813680237999568, "rho": 0.9631282234778638,
+                "diagnostic_weight": 28.782394635515143, "diagnostic_bandwidth": 38.45766279471573}
 
 #: The scenario of Figs 9.15–9.16: a step command on channel 2, an abrupt failure of actuator 1, a ramp
 #: failure of actuator 3 (times in s; sizes in the units of the shaped-plant input).
@@ -48,7 +62,7 @@ SCENARIO = {"duration": 8.0, "command_time": 0.5, "command_channel": 1, "command
 def jet_engine_continuous() -> control.StateSpace:
     """The continuous surrogate engine model, ``3 × 3``, four states (module docstring)."""
     A = np.array([[-4.8, 2.0, 0.0, 0.0], [-2.0, -4.8, 0.0, 0.0], [0.0, 0.0, -10.5, 0.0], [0.0, 0.0, 0.0, -78.7]])
-    B = np.array([[1.0, 0.4, -0.3], [0.2, 1.2, 0.5], [0.6, -0.2, 1.0], [40.0, 30.0, -20.0]])
+    B = np.array([[1.0, 0.4, -0.3], [0.2, 1.2, 0.5], [0.6, -0.2, 1.0], [4.0, 3.0, -2.0]])
     C = 4.0 * np.array([[1.0, 0.3, 0.5, 0.05], [0.2, 1.0, -0.4, 0.1], [-0.3, 0.4, 1.0, 0.08]])
     return control.StateSpace(A, B, C, np.zeros((3, 3)))
 
@@ -117,19 +131,22 @@ def specifications(result) -> dict:
     ``σ_min(T_yp_wc) < 1/√2`` (≥ 5 rad/s); ``Ti_rolloff_start_dB``: ``σ_max`` of the input complementary
     sensitivity at 10 rad/s (≤ 3 dB); ``Ti_at_30_dB``: at 30 rad/s (≤ −20 dB); ``diagnostic_tracking_dB``:
     largest distance of the singular values of ``T_ηn_a`` from 0 dB up to 10 rad/s (≤ 3 dB);
-    ``command_rejection``: ``σ_max(T_ηw_c)`` up to 10 rad/s (≤ 0.1).
+    ``command_rejection``: ``σ_max(T_ηw_c)`` up to 10 rad/s (≤ 0.1); ``command_transient``: the largest
+    ``|η|`` after a unit step command over 3 s (≤ 0.2: my number for the thesis's "rejected with a small
+    enough amplitude", Fig. 9.16).
     """
     maps, dt = result.maps, result.controller.dt
     p = result.controller.noutputs // 2
     Tr = maps["T_yp_wc"]
     ss_err = np.max(np.abs(np.eye(p) - np.atleast_2d(Tr(1.0)).real))
     t = np.arange(0.0, 3.0, dt)
-    worst = 0.0
+    worst = leak = 0.0
     for j in range(p):
         u = np.zeros((p, t.size))
         u[j] = 1.0
         y = control.forced_response(Tr, T=t, U=u).outputs
         worst = max(worst, float(np.max(np.abs(np.delete(y, j, axis=0)))))
+        leak = max(leak, float(np.max(np.abs(control.forced_response(maps["T_eta_wc"], T=t, U=u).outputs))))
     omega = np.linspace(0.05, 10.0, 200)
     low = _sv(Tr, np.linspace(0.05, np.pi / dt * 0.95, 800), dt).min(axis=1)
     below = np.nonzero(low < 1 / np.sqrt(2))[0]
@@ -144,7 +161,8 @@ def specifications(result) -> dict:
             "Ti_rolloff_start_dB": _spec(ti10, 3.0, ti10 <= 3.0),
             "Ti_at_30_dB": _spec(ti30, -20.0, ti30 <= -20.0),
             "diagnostic_tracking_dB": _spec(track, 3.0, track <= 3.0),
-            "command_rejection": _spec(reject, 0.10, reject <= 0.10)}
+            "command_rejection": _spec(reject, 0.10, reject <= 0.10),
+            "command_transient": _spec(leak, 0.20, leak <= 0.20)}
 
 
 def _scenario_inputs(t, p):
@@ -181,6 +199,55 @@ def failure_scenario(result, controller=None) -> dict:
     return {"t": t, "w_c": wc, "n_a": na, "y_p": out[:p], "u": out[p:2 * p], "eta": out[2 * p:]}
 
 
+#: The inequalities of the weight search (φ ≤ ε): the §9.6.2 specifications that the design does not meet
+#: by construction (the steady-state error is zero by the scalings), with margins.  ``tracking_bandwidth``
+#: enters negated.
+TUNED_SPECS = {"interaction": 0.08, "tracking_bandwidth": -5.5, "Ti_rolloff_start_dB": 2.0, "Ti_at_30_dB": -21.5,
+               "diagnostic_tracking_dB": 2.5, "command_rejection": 0.08, "command_transient": 0.15}
+# (tighter than the specifications, so that the LMI route's controller, which differs from the Riccati
+# one in the last digits, meets them too)
+
+#: Search box of :func:`tune_weights` (``extra_poles`` stays at its value in :data:`WEIGHTS`).
+TUNING_BOUNDS = {"align_frequency": (3.0, 12.0), "zero": (0.3, 6.0), "pole": (5.0, 60.0), "tau": (0.03, 0.2),
+                 "rho": (0.8, 8.0), "diagnostic_weight": (1.0, 30.0), "diagnostic_bandwidth": (10.0, 80.0)}
+
+
+def _spec_values(cache, params):
+    key = tuple(sorted(params.items()))
+    if key not in cache:
+        try:
+            specs = specifications(design(method="riccati", check=False, **params))
+            cache[key] = {name: specs[name]["value"] * (-1 if name == "tracking_bandwidth" else 1)
+                          for name in TUNED_SPECS}
+        except Exception as exc:                     # noqa: BLE001 - a failed design is a rejected trial
+            if not isinstance(exc, REJECTED):
+                raise
+            cache[key] = {name: np.inf for name in TUNED_SPECS}
+    return cache[key]
+
+
+def tune_weights(start=None, max_evaluations: int = 400, seed: int = 0, progress=None):
+    """Tune the weight parameters by the method of inequalities (chapter 4) against the §9.6.2 specifications.
+
+    Each trial is a Riccati-route design (≈ 0.3 s) and its :func:`specifications`; the result's
+    parameters are what :data:`WEIGHTS` stores (``python -m lmirobust.casestudies.jet_engine --tune``).
+
+    Returns
+    -------
+    MoiResult
+    """
+    from ..design.moi import Inequality, moi
+
+    cache: dict = {}
+    start = {k: float(v) for k, v in ({**WEIGHTS, **(start or {})}).items() if k in TUNING_BOUNDS}
+    start = {k: min(max(v, TUNING_BOUNDS[k][0]), TUNING_BOUNDS[k][1]) for k, v in start.items()}
+    inequalities = [Inequality(name, (lambda p, n=name: _spec_values(cache, p)[n]), bound)
+                    for name, bound in TUNED_SPECS.items()]
+    return moi(inequalities, start, TUNING_BOUNDS, stability=lambda p: 0.0 if np.isfinite(
+        _spec_values(cache, p)["interaction"]) else np.inf, log_scale=True, max_evaluations=max_evaluations,
+        seed=seed, progress=progress)
+
+
 def reduce_controller(result, order: int = 13):
     """Reduce the implemented controller by its normalized coprime factors (chapter 6, ``ncf_reduce``).
 
@@ -199,3 +266,12 @@ def reduce_controller(result, order: int = 13):
     scale = max(np.max(np.abs(full["y_p"])), np.max(np.abs(full["eta"])))
     diff = max(np.max(np.abs(full["y_p"] - reduced["y_p"])), np.max(np.abs(full["eta"] - reduced["eta"])))
     return reduction, float(diff / scale)
+
+
+if __name__ == "__main__":                                           # pragma: no cover - a maintenance command
+    import json
+    import sys
+
+    result = tune_weights(TUNING_START, max_evaluations=int(sys.argv[1]) if len(sys.argv) > 1 else 500, progress=True)
+    print(result.report())
+    print(json.dumps({**WEIGHTS, **result.parameters}, indent=1))
