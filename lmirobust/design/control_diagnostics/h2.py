@@ -159,7 +159,8 @@ def _separated_controller(Kd, Kc):
     return control.StateSpace(*_stack_outputs(Kd, Kc))
 
 
-def _frequency_gap(K1, K2, dt, points: int = 200) -> float:
+def _frequency_gap(K1, K2, points: int = 200) -> float:
+    """Largest σ̄(K1 − K2) on the unit circle relative to the largest σ̄(K1)."""
     theta = np.linspace(1e-3, np.pi, points)
     worst, scale = 0.0, 0.0
     for th in theta:
@@ -206,7 +207,7 @@ def h2_control_diagnostic(Pc, Pd, method: str = "lmi", *, check=True, solver: st
     joint_cost = float(joint.gamma_opt or joint.gamma)
     return H2SeparationResult(joint, ctrl, diag, separated, joint_cost, float(sep_cost), module_cost,
                               abs(joint_cost - sep_cost) / sep_cost,
-                              _frequency_gap(joint.controller, separated, plant.dt), x12, plant)
+                              _frequency_gap(joint.controller, separated), x12, plant)
 
 
 def _stable(sys) -> bool:

@@ -61,9 +61,9 @@ from ...systems import GeneralizedPlant, lft, spectral_radius
 __all__ = ["failure_plant", "four_dof_plant", "check_well_posed", "nominal_maps", "failure_signal",
            "FOUR_DOF_INPUTS", "FOUR_DOF_OUTPUTS"]
 
-#: Exogenous inputs and outputs of :func:`nominal_maps`'s closed loop, in order.
-FOUR_DOF_INPUTS = ("w_c", "d", "n_a", "n_s")
-FOUR_DOF_OUTPUTS = ("y_p", "u", "eta")
+#: Exogenous inputs and outputs of :func:`nominal_maps`'s closed loop, in order (the map names use them).
+FOUR_DOF_INPUTS = ("wc", "d", "na", "ns")
+FOUR_DOF_OUTPUTS = ("yp", "u", "eta")
 
 
 def _arrays(ss):
@@ -188,8 +188,8 @@ def nominal_maps(G, K, ncommands: int) -> dict:
     closed = lft(four_dof_plant(base, q, r), Ks)       # [d; n_a; n_s; w_c] → [y_p; u; η]
     order = np.r_[np.arange(2 * p + m, 2 * p + m + q), np.arange(0, 2 * p + m)]
     system = control.StateSpace(closed.A, closed.B[:, order], closed.C, closed.D[:, order], closed.dt)
-    sizes_in = {"wc": q, "d": p, "na": m, "ns": p}
-    sizes_out = {"yp": p, "u": m, "eta": r}
+    sizes_in = dict(zip(FOUR_DOF_INPUTS, (q, p, m, p)))
+    sizes_out = dict(zip(FOUR_DOF_OUTPUTS, (p, m, r)))
     maps = {"system": system}
     col = 0
     for name_in, k in sizes_in.items():
