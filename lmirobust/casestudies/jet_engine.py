@@ -20,7 +20,7 @@ reference ``W_d = diag(1/(s/ω_d + 1))`` and a constant diagnostic weight ``W_c`
 numbers (``γ = 4.355``, 32 states reduced to 13) are for its model; the values in :data:`WEIGHTS` were
 found for the surrogate by the method of inequalities (:func:`tune_weights`, chapter 4) against the
 §9.6.2 specifications with margins (:data:`TUNED_SPECS`); ``python -m lmirobust.casestudies.jet_engine``
-reruns the search (≈ 4 min), and :func:`specifications` prints what the design achieves, pass or fail.
+reruns the search (≈ 3 min) and prints the stored values, and :func:`specifications` prints what the design achieves, pass or fail.
 """
 
 from __future__ import annotations
@@ -35,7 +35,7 @@ from ..systems import c2d
 
 __all__ = ["SAMPLE_TIME", "WEIGHTS", "jet_engine_continuous", "jet_engine", "align_gain", "design_weights",
            "design", "specifications", "failure_scenario", "reduce_controller", "SCENARIO", "tune_weights",
-           "TUNED_SPECS", "TUNING_BOUNDS"]
+           "TUNED_SPECS", "TUNING_BOUNDS", "TUNING_START"]
 
 SAMPLE_TIME = 0.02
 
