@@ -191,7 +191,7 @@ def build_parser() -> argparse.ArgumentParser:
     ifac.add_argument("--redesign", action="store_true", help="rerun MOI instead of loading the stored design "
                       "(minutes per method)")
     ifac.add_argument("--margins", action="store_true", help="compute the real-μ stability margin over the "
-                      "parameter box now (stored designs carry theirs; about 20 s per design)")
+                      "parameter box now (stored designs carry theirs; about 2 min per design, measured 127–141 s)")
     ifac.add_argument("--plot", metavar="FILE", help="write the runs' outputs and inputs to FILE (PNG)")
     ifac.add_argument("--json", metavar="FILE", help="write the rows and controllers to FILE")
     ifac.set_defaults(func=_ifac93)
