@@ -286,8 +286,12 @@ def _proven_upper_level(exact, pencil, lower: float, tol: float) -> float:
 def h2_norm_gramian(sys) -> NormResult:
     """H2 norm of a discrete system from its observability Gramian.
 
-    ``‖G‖₂ = sqrt(trace(BᵀW_oB + DᵀD))``, ``AᵀW_oA − W_o + CᵀC = 0``, solved by
-    ``scipy.linalg.solve_discrete_lyapunov``.  ``inf`` for an unstable system.
+    ``‖G‖₂ = sqrt(trace(BᵀW_oB + DᵀD)) = sqrt(‖RB‖_F² + ‖D‖_F²)`` with ``W_o = RᵀR``,
+    ``AᵀW_oA − W_o + CᵀC = 0``, the Cholesky factor by Hammarling's method
+    (:func:`lmirobust.gramians.stein_cholesky`).  ``scipy.linalg.solve_discrete_lyapunov`` (Kronecker
+    solve below 10 states) lost 1.3e-5 of the norm of a 6-state loop in state coordinates of condition
+    1e3, enough to fail the verification of a correct H2 controller; the factor keeps 4e-12.
+    ``inf`` for an unstable system.
 
     Returns
     -------
@@ -300,7 +304,10 @@ def h2_norm_gramian(sys) -> NormResult:
         return NormResult(np.inf, None, "gramian", {"reason": "unstable"}, "h2", ss)
     if A.shape[0] == 0:
         return NormResult(float(np.linalg.norm(D, "fro")), None, "gramian", {"Wo": np.zeros((0, 0))}, "h2", ss)
-    Wo = sla.solve_discrete_lyapunov(A.T, C.T @ C)
-    Wo = (Wo + Wo.T) / 2
-    value = float(np.sqrt(max(np.trace(B.T @ Wo @ B) + np.sum(D * D), 0.0)))
+    from ..gramians import stein_cholesky
+
+    R = stein_cholesky(A, C)
+    Wo = R.T @ R
+    RB = R @ B
+    value = float(np.sqrt(np.sum(RB * RB) + np.sum(D * D)))
     return NormResult(value, None, "gramian", {"Wo": Wo}, "h2", ss)
