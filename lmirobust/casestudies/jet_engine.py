@@ -20,7 +20,7 @@ reference ``W_d = diag(1/(s/ω_d + 1))`` and a constant diagnostic weight ``W_c`
 numbers (``γ = 4.355``, 32 states reduced to 13) are for its model; the values in :data:`WEIGHTS` were
 found for the surrogate by the method of inequalities (:func:`tune_weights`, chapter 4) against the
 §9.6.2 specifications with margins (:data:`TUNED_SPECS`); ``python -m lmirobust.casestudies.jet_engine``
-reruns the search (≈ 3 min) and prints the stored values, and :func:`specifications` prints what the design achieves, pass or fail.
+reruns the search (≈ 3 min) and prints the values to store; :func:`specifications` prints what the design achieves, pass or fail.
 """
 
 from __future__ import annotations
@@ -148,9 +148,9 @@ def specifications(result) -> dict:
         worst = max(worst, float(np.max(np.abs(np.delete(y, j, axis=0)))))
         leak = max(leak, float(np.max(np.abs(control.forced_response(maps["T_eta_wc"], T=t, U=u).outputs))))
     omega = np.linspace(0.05, 10.0, 200)
-    low = _sv(Tr, np.linspace(0.05, np.pi / dt * 0.95, 800), dt).min(axis=1)
-    below = np.nonzero(low < 1 / np.sqrt(2))[0]
-    bandwidth = float(np.linspace(0.05, np.pi / dt * 0.95, 800)[below[0]]) if below.size else np.pi / dt
+    grid = np.linspace(0.05, np.pi / dt * 0.95, 800)
+    below = np.nonzero(_sv(Tr, grid, dt).min(axis=1) < 1 / np.sqrt(2))[0]
+    bandwidth = float(grid[below[0]]) if below.size else np.pi / dt
     ti10 = 20 * np.log10(_sv(maps["Ti"], [10.0], dt).max())
     ti30 = 20 * np.log10(_sv(maps["Ti"], [30.0], dt).max())
     track = np.max(np.abs(20 * np.log10(_sv(maps["T_eta_na"], omega, dt))))
@@ -219,9 +219,7 @@ def _spec_values(cache, params):
             specs = specifications(design(method="riccati", check=False, **params))
             cache[key] = {name: specs[name]["value"] * (-1 if name == "tracking_bandwidth" else 1)
                           for name in TUNED_SPECS}
-        except Exception as exc:                     # noqa: BLE001 - a failed design is a rejected trial
-            if not isinstance(exc, REJECTED):
-                raise
+        except REJECTED:                              # a failed design is a rejected trial
             cache[key] = {name: np.inf for name in TUNED_SPECS}
     return cache[key]
 

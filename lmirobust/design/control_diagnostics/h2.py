@@ -155,8 +155,11 @@ def _controlled_diagnostic_plant(Pc, Pd, Kc) -> GeneralizedPlant:
 
 
 def _separated_controller(Kd, Kc):
-    """``y → [K_d y; K_c y]`` as one state-space system."""
-    return control.StateSpace(*_stack_outputs(Kd, Kc))
+    """``y → [K_d y; K_c y]``: ``diag(K_d, K_c)`` fed ``[y; y]``."""
+    ny = Kc.ninputs
+    fan_out = control.StateSpace(np.zeros((0, 0)), np.zeros((0, ny)), np.zeros((2 * ny, 0)),
+                                 np.vstack([np.eye(ny), np.eye(ny)]), Kc.dt)
+    return control.ss(control.append(Kd, Kc) * fan_out)
 
 
 def _frequency_gap(K1, K2, points: int = 200) -> float:
@@ -214,15 +217,3 @@ def _stable(sys) -> bool:
     from ...systems import spectral_radius
 
     return sys.nstates == 0 or spectral_radius(sys.A) < 1
-
-
-def _stack_outputs(top, bottom):
-    """``[top; bottom]`` of two systems with the same input, states side by side."""
-    top, bottom = control.ss(top), control.ss(bottom)
-    n1, n2 = top.nstates, bottom.nstates
-    A = np.block([[np.asarray(top.A), np.zeros((n1, n2))], [np.zeros((n2, n1)), np.asarray(bottom.A)]])
-    B = np.vstack([np.asarray(top.B), np.asarray(bottom.B)])
-    C = np.block([[np.asarray(top.C), np.zeros((top.noutputs, n2))], [np.zeros((bottom.noutputs, n1)),
-                                                                     np.asarray(bottom.C)]])
-    D = np.vstack([np.asarray(top.D), np.asarray(bottom.D)])
-    return A, B, C, D, top.dt

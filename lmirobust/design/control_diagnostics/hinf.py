@@ -164,20 +164,26 @@ def _steady(sys) -> np.ndarray:
 
 
 def _scaled_controller(Gs, K, Mo, p, m):
-    """Step 6 of §9.6.2 (module docstring): returns the scaled shaped 4-DOF controller and the scalings."""
+    """Step 6 of §9.6.2 (module docstring): the scaled shaped 4-DOF controller and the scalings.
+
+    One loop gives every steady-state gain: scaling the ``w_c`` column by ``S21`` multiplies
+    ``T_yp_wc`` and ``T_ηw_c`` by ``S21`` on the right, scaling the ``η`` row by ``S12`` multiplies
+    ``T_ηn_a`` and ``T_ηw_c`` by ``S12`` on the left, so the leak left for the static ``K11``
+    correction is ``S12 T_ηw_c(1) S21``.
+    """
     maps = nominal_maps(Gs, K, p)
     if not maps["stable"]:
         raise VerificationError(f"the 4-DOF loop on the shaped plant is unstable (spectral radius "
                                 f"{maps['spectral_radius']:.6g})")
     S21 = np.linalg.solve(_steady(maps["T_yp_wc"]), _steady(Mo))
-    K = _with_rows(K, np.eye(m + m), np.block([[S21, np.zeros((p, p))], [np.zeros((p, p)), np.eye(p)]]))
-    raw = _steady(nominal_maps(Gs, K, p)["T_eta_na"])
+    raw = _steady(maps["T_eta_na"])
     if np.linalg.cond(raw) > 1e10:
         raise AssumptionError(f"the designed diagnostic output does not see step failures (T_ηn_a(1) is singular, "
                               f"condition {np.linalg.cond(raw):.3g}): raise W_c at low frequency")
     S12 = np.linalg.inv(raw)
-    K = _with_rows(K, np.block([[S12, np.zeros((m, m))], [np.zeros((m, m)), np.eye(m)]]), np.eye(2 * p))
-    leak = _steady(nominal_maps(Gs, K, p)["T_eta_wc"])
+    leak = S12 @ _steady(maps["T_eta_wc"]) @ S21
+    K = _with_rows(K, np.block([[S12, np.zeros((m, m))], [np.zeros((m, m)), np.eye(m)]]),
+                   np.block([[S21, np.zeros((p, p))], [np.zeros((p, p)), np.eye(p)]]))
     D = np.asarray(K.D).copy()
     D[:m, :p] -= leak
     K = control.StateSpace(K.A, K.B, K.C, D, K.dt)

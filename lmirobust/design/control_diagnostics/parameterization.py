@@ -29,20 +29,10 @@ import numpy as np
 
 from ... import _validation as checks
 from ...exceptions import AssumptionError, DimensionError
-from ...riccati._dare import solve_dare
+from ...ncf import ncf
 from ...systems import spectral_radius
 
 __all__ = ["youla_4dof", "left_factors"]
-
-
-def _default_gains(A, B, C, D):
-    m, p = B.shape[1], C.shape[0]
-    control_sol = solve_dare(A, B, C.T @ C, np.eye(m) + D.T @ D, C.T @ D)
-    filter_sol = solve_dare(A.T, C.T, B @ B.T, np.eye(p) + D @ D.T, B @ D.T)
-    if not (control_sol.ok and filter_sol.ok):
-        raise AssumptionError("G has no stabilizing observer-based controller: (A, B) must be stabilizable and "
-                              "(C, A) detectable")
-    return control_sol.F, filter_sol.F.T
 
 
 def left_factors(G, L) -> tuple[control.StateSpace, control.StateSpace]:
@@ -84,9 +74,12 @@ def youla_4dof(G, ncommands: int, ndiagnostics: int, F=None, L=None):
     A, B, C, D = (np.asarray(M, dtype=float) for M in (Gs.A, Gs.B, Gs.C, Gs.D))
     n, m, p = A.shape[0], B.shape[1], C.shape[0]
     q, r = checks.count(ncommands, "ncommands"), checks.count(ndiagnostics, "ndiagnostics")
-    F0, L0 = _default_gains(A, B, C, D) if (F is None or L is None) else (None, None)
-    F = F0 if F is None else checks.real_matrix(F, "F", shape=(m, n))
-    L = L0 if L is None else checks.real_matrix(L, "L", shape=(n, p))
+    if F is None or L is None:                   # the gains of the normalized coprime factorizations
+        factors = ncf(Gs)
+        F = factors.extras["F"] if F is None else F
+        L = factors.H if L is None else L
+    F = checks.real_matrix(F, "F", shape=(m, n))
+    L = checks.real_matrix(L, "L", shape=(n, p))
     for name, M in (("A + BF", A + B @ F), ("A + LC", A + L @ C)):
         if n and spectral_radius(M) >= 1:
             raise AssumptionError(f"{name} is not Schur (spectral radius {spectral_radius(M):.6g}): F and L must "
