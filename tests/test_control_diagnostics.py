@@ -310,3 +310,60 @@ def test_jetengine_cli_json(tmp_path):
                          "reduction_max_response_diff", "specs"}
     assert abs(data["gamma_lmi"] - data["gamma_riccati"]) <= 1e-4 * data["gamma_riccati"]
     assert data["reduced_order"] <= 15
+
+
+# --- invariance: state coordinates of plant, weight and controller change nothing ---------------------------
+
+def _ill_conditioned(rng, n, cond):
+    U, _ = np.linalg.qr(rng.standard_normal((n, n)))
+    V, _ = np.linalg.qr(rng.standard_normal((n, n)))
+    return U @ np.diag(np.logspace(0, np.log10(cond), n)) @ V.T
+
+
+def _transformed(sys, T):
+    Ti = np.linalg.inv(T)
+    return control.ss(Ti @ np.asarray(sys.A) @ T, Ti @ np.asarray(sys.B), np.asarray(sys.C) @ T,
+                      np.asarray(sys.D), sys.dt)
+
+
+def test_4dof_design_is_invariant_under_state_coordinates():
+    rng = np.random.default_rng(21)
+    G, W, Mo, Wd, Wc = _small_design_problem(rng, stable=False)
+    W = control.ss(W)
+    G2 = _transformed(G, _ill_conditioned(rng, G.nstates, 1e3))
+    W2 = _transformed(W, _ill_conditioned(rng, W.nstates, 1e3))
+    optimum = lr.control_diagnostic_syn(G, W, Mo, Wd, Wc, method="riccati", check=False)
+    assert lr.control_diagnostic_syn(G2, W2, Mo, Wd, Wc, method="riccati", check=False).gamma_opt == \
+        pytest.approx(optimum.gamma_opt, rel=1e-4)                      # the γ-iteration's tolerance
+    level = 1.2 * optimum.gamma                                         # central controllers at one level
+    base = lr.control_diagnostic_syn(G, W, Mo, Wd, Wc, method="riccati", gamma=level, check=False)
+    moved = lr.control_diagnostic_syn(G2, W2, Mo, Wd, Wc, method="riccati", gamma=level, check=False)
+    for key in ("T_eta_na", "T_eta_wc", "T_yp_wc", "Ti"):
+        for theta in (0.05, 0.8, 2.5):
+            z = np.exp(1j * theta)
+            a, b = _freq(base.maps[key], z), _freq(moved.maps[key], z)
+            assert np.allclose(a, b, atol=1e-6 * max(1.0, np.abs(a).max())), key
+
+
+def test_maps_and_h2_separation_are_invariant_under_state_coordinates():
+    rng = np.random.default_rng(22)
+    G = _random_plant(rng, 3, 2, 2, stable=False)
+    J, _, _ = youla_4dof(G, 2, 2)
+    K = lr.lft(J, _random_plant(rng, 2, 4, 4), 4, 4)
+    a = nominal_maps(G, K, 2)
+    b = nominal_maps(_transformed(G, _ill_conditioned(rng, 3, 1e3)),
+                     _transformed(K, _ill_conditioned(rng, K.nstates, 1e4)), 2)
+    z = np.exp(0.9j)
+    for key in ("T_eta_na", "T_eta_wc", "T_yp_wc", "T_u_ns"):
+        assert np.allclose(_freq(a[key], z), _freq(b[key], z), atol=1e-7), key
+    Pc, Pd = _h2_problem(np.random.default_rng(3))
+    # condition 1e2: at 1e3 the control DARE of the amalgamated plant (9.26) is refused as having pencil
+    # eigenvalues on the unit circle (a typed InfeasibleError, not a wrong number; h2_syn of Pc alone passes)
+    T = _ill_conditioned(rng, Pc.nx, 1e2)
+    Ti = np.linalg.inv(T)
+    Pc2 = lr.GeneralizedPlant.from_blocks(Ti @ Pc.A @ T, Ti @ Pc.B1, Ti @ Pc.B2, Pc.C1 @ T, Pc.C2 @ T, Pc.D11,
+                                          Pc.D12, Pc.D21, Pc.D22, Pc.dt)
+    r1 = lr.h2_control_diagnostic(Pc, Pd, method="riccati", check=False)
+    r2 = lr.h2_control_diagnostic(Pc2, Pd, method="riccati", check=False)
+    assert r2.joint_cost == pytest.approx(r1.joint_cost, rel=1e-8)
+    assert r2.cost_gap < 1e-8
