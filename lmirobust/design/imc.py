@@ -241,7 +241,7 @@ def system_type(Q, Gm, sign: int = 1, *, Q1=None, tol: float = 1e-8) -> int:
     return 2 if np.max(np.abs(derivative)) <= tol * max(1.0, np.max(np.abs(C)) * np.max(np.abs(B))) else 1
 
 
-def type2_correction(Q, Gm, sign: int = 1, *, Q1=None) -> control.StateSpace:
+def type2_correction(Q, Gm, sign: int = 1, *, Q1=None, return_filter: bool = False) -> control.StateSpace:
     """``Q·C(z)`` with ``C(z) = K₀ + K₁z⁻¹`` chosen so the nominal IMC loop is Type 2 (thesis 5.12).
 
     With ``H = −sign·G_m Q`` (1-DOF; ``H = G_m Q₁`` for a prefilter ``Q1``, whose corrected
@@ -262,6 +262,8 @@ def type2_correction(Q, Gm, sign: int = 1, *, Q1=None) -> control.StateSpace:
     otherwise ``K₁`` is large and robustness suffers (measured on the delayed 2×2 process of
     notebook 06: b(G_m, K) 0.46 → 0.02 from a single near-integrator design, 0.32 → 0.14 from a
     design with a double near-integrator in W1).  Design for Type 2 first, then correct.
+
+    ``return_filter=True`` returns C(z) itself instead of the corrected controller.
 
     Raises
     ------
@@ -285,7 +287,7 @@ def type2_correction(Q, Gm, sign: int = 1, *, Q1=None) -> control.StateSpace:
     K1 = inv @ dH @ inv
     m = H1.shape[0]
     correction = control.ss(np.zeros((m, m)), np.eye(m), K1, inv - K1, H.dt)
-    return control.ss(target * correction)
+    return control.ss(target * correction) if not return_filter else correction
 
 
 def detuning_filter(time_constant: float, dt, size: int = 1) -> control.StateSpace:

@@ -61,7 +61,7 @@ def imc_2dof_plant(Gs, Mo, rho: float) -> GeneralizedPlant:
 
 
 def imc_2dof(Gm, W1, Mo, rho: float = 1.0, method: str = "lmi", gamma: float | None = None, *, check=True,
-             strict: bool = True, tracking_type: int = 1) -> ImcResult:
+             strict: bool = True, tracking_type: int = 1, W2=None) -> ImcResult:
     """2-DOF IMC controller that robustly follows the reference model M_o (thesis Theorem 5.5.1).
 
     Parameters
@@ -88,19 +88,26 @@ def imc_2dof(Gm, W1, Mo, rho: float = 1.0, method: str = "lmi", gamma: float | N
         rejected, for perturbed plants too) and on the prefilter (ramps tracked nominally).  Pair it
         with a W1 holding stable approximations of double integrators, as the thesis does, so the
         correction stays close to I and the H∞ design is barely changed.
+    W2 : system, optional
+        Stable, minimum-phase output weight (thesis Fig. 8.18: a static diagonal one).  The design
+        runs on G_s = W₂ G_m W₁ in shaped coordinates; the implemented pair is Q₂,m = W₁ Q₂ W₂ and
+        Q₁,m = W₁ Q₁ S W₂ with S = (G_s(1) Q₁(1))⁻¹, so r → y keeps unit steady-state gain:
+        W₂(1)⁻¹·I·W₂(1) = I.
 
     Returns
     -------
     ImcResult
         ``controller`` = Q₂,m (feedback IMC controller for G_m, sign +1), ``prefilter`` = Q₁,m
         (Type-1 scaled, or Type-2 corrected), ``feedback`` = K₂ = Q₂,m(I + G_m Q₂,m)⁻¹, ``gamma``, ``gamma_opt``,
-        ``extras``: ``q1_shaped``, ``q2_shaped``, ``scaling`` (S), ``shaped_plant``,
+        ``extras``: ``q1_shaped``, ``q2_shaped``, ``scaling`` (S), ``shaped_plant``, ``weights`` (W₁, W₂),
+        ``input_maps`` (F₁, F₂ with Q₁,m = W₁Q₁F₁, Q₂,m = W₁Q₂F₂: S W₂ and W₂ for Type 1, W₂C₁ and W₂C₂ with the
+        FIR corrections C of Type 2),
         ``tracking_type``, ``model_margin`` = b(G_m, K₂) (what the Type-2 correction costs in robustness).
     """
     rho = V.positive_float(rho, "rho")
     V.choice(method, "method", ("lmi", "riccati"))
     V.choice(tracking_type, "tracking_type", (1, 2))
-    G, W1s, _, Gs = _shaped(Gm, W1, None)
+    G, W1s, W2s, Gs = _shaped(Gm, W1, W2)
     Mo_d = discretize_weight(Mo, Gs.dt, name="Mo")
     p = Gs.noutputs
     gp = imc_2dof_plant(Gs, Mo_d, rho)
@@ -121,15 +128,18 @@ def imc_2dof(Gm, W1, Mo, rho: float = 1.0, method: str = "lmi", gamma: float | N
     Q1 = rho * control.StateSpace(Qboth.A, Qboth.B[:, :p], Qboth.C, Qboth.D[:, :p], Gs.dt)
     Q2 = control.StateSpace(Qboth.A, Qboth.B[:, p:], Qboth.C, Qboth.D[:, p:], Gs.dt)
     S = np.linalg.inv(static_gain(Gs) @ static_gain(Q1))
-    Q1m, Q2m = W1s * Q1 * S, W1s * Q2
+    maps = (control.ss(_static(S, Gs.dt) * W2s), W2s)               # Q₁,m = W₁Q₁F₁, Q₂,m = W₁Q₂F₂
     if tracking_type == 2:
-        Q2m = type2_correction(Q2m, G, sign=1)
-        Q1m = type2_correction(Q2m, G, Q1=W1s * Q1)
+        C2 = type2_correction(W1s * Q2 * W2s, G, sign=1, return_filter=True)
+        C1 = type2_correction(control.ss(W1s * Q2 * W2s * C2), G, Q1=W1s * Q1 * W2s, return_filter=True)
+        maps = (control.ss(W2s * C1), control.ss(W2s * C2))
+    Q1m, Q2m = control.ss(W1s * Q1 * maps[0]), control.ss(W1s * Q2 * maps[1])
     fields = {f.name: getattr(primary, f.name) for f in dataclasses.fields(primary)}
     fields["controller"] = Q2m
     K2 = feedback_from_imc(Q2m, G, 1)
     return ImcResult(**fields, feedback=K2, problem="2dof", sign=1, prefilter=Q1m,
                      extras={"q1_shaped": Q1, "q2_shaped": Q2, "scaling": S, "shaped_plant": Gs, "rho": rho,
+                             "weights": (W1s, W2s), "input_maps": maps,
                              "tracking_type": tracking_type, "model_margin": ncf_margin(G, K2, sign=+1)})
 
 
