@@ -39,6 +39,17 @@ def test_mbp_finds_a_point_of_a_known_admissible_region(scheme):
 
 
 @pytest.mark.parametrize("scheme", SCHEMES)
+def test_a_budget_smaller_than_one_iteration_keeps_the_progress_made(scheme):
+    """The simplex iteration spends up to 40q trials; a budget that ends inside it keeps its best move."""
+    names = ("a", "b", "c", "d")
+    ineqs = [Inequality("distance", lambda p: sum((p[k] - 1.17) ** 2 for k in names), 1e-8)]
+    start = dict.fromkeys(names, -3.3)
+    res = moi(ineqs, start, dict.fromkeys(names, (-5.0, 5.0)), scheme=scheme, max_evaluations=60)
+    assert res.evaluations <= 61 and not res.admissible
+    assert res.history and res.values["distance"] < 0.5 * 4 * 4.47 ** 2    # moved, and the result says where
+
+
+@pytest.mark.parametrize("scheme", SCHEMES)
 def test_an_empty_admissible_set_ends_with_a_relaxation_report(scheme):
     ineqs = [Inequality("x below -1", lambda p: p["x"], -1.0), Inequality("x above 1", lambda p: -p["x"], -1.0,
                                                                           rigid=False)]

@@ -145,9 +145,17 @@ def simplex_search(mbp: MovingBoundaries, step: float, min_step: float, rng=None
         for i in range(1, q + 1):                 # a vertex clipped onto z0 would make the simplex flat
             if np.allclose(simplex[i], z0):
                 simplex[i] = np.clip(z0 - step * _axes(q, None)[i - 1], 0.0, 1.0)
-        scipy.optimize.minimize(objective, z0, method="Nelder-Mead", bounds=[(0.0, 1.0)] * q,
-                                options={"initial_simplex": simplex, "maxfev": iteration_evaluations,
-                                         "xatol": min_step / 4, "fatol": 1e-9, "adaptive": q > 2})
+        try:
+            scipy.optimize.minimize(objective, z0, method="Nelder-Mead", bounds=[(0.0, 1.0)] * q,
+                                    options={"initial_simplex": simplex, "maxfev": iteration_evaluations,
+                                             "xatol": min_step / 4, "fatol": 1e-9, "adaptive": q > 2})
+        except SearchStop as stop:
+            # the budget ran out inside an iteration: keep its best accepted trial (without this, a budget
+            # smaller than one iteration, 40q trials, ended where it started whatever it had found)
+            if stop.reason != "admissible" and best:
+                mbp.start(best["z"], best["phi"])
+                mbp.on_move(mbp.z, mbp.phi)
+            raise
         if best:
             mbp.move(best["z"], best["phi"])
             step = max(step, 4 * float(np.max(np.abs(best["z"] - z0))), min_step)
