@@ -370,6 +370,28 @@ def test_imc_2dof_equals_lsdp_2dof_and_tracks_with_unit_gain(rng):
         assert sim["y"][0, -1] == pytest.approx(1.0, abs=tol)
 
 
+def test_imc_2dof_output_weight_is_the_design_on_the_shaped_plant(rng):
+    """W2 (Fig. 8.18): the design runs on W2 G W1; Q2,m = W1 Q2 W2, Q1,m = W1 Q1 S W2; unit r → y gain kept."""
+    from lmirobust.design.imc_2dof import imc_2dof
+
+    G, W1, Mo = _two_dof_case(rng, n=3, size=2)
+    W2 = np.diag([3.0, 0.2])
+    res = imc_2dof(G, W1, Mo, 1.0, method="riccati", W2=W2)
+    assert res.verification.passed
+    shaped = imc_2dof(control.ss(G.A, G.B, W2 @ G.C, W2 @ G.D, G.dt), W1, Mo, 1.0, method="riccati")
+    assert res.gamma_opt == pytest.approx(shaped.gamma_opt, rel=1e-6)
+    z = np.exp(1j * np.array([0.01, 0.3, 2.0]) * G.dt)
+    W1s, W2s = res.extras["weights"]
+    for zk in z:
+        q2 = control.evalfr(W1s * res.extras["q2_shaped"] * W2s, zk)
+        np.testing.assert_allclose(control.evalfr(res.controller, zk), q2, rtol=1e-8, atol=1e-12)
+    sim = imc.simulate_imc(res.controller, G, 3000, Q1=res.prefilter, sign=1, reference=[1.0, -0.5])
+    np.testing.assert_allclose(sim["y"][:, -1], [1.0, -0.5], atol=1e-8)
+    plain = imc_2dof(G, W1, Mo, 1.0, method="riccati", W2=np.eye(2))
+    none = imc_2dof(G, W1, Mo, 1.0, method="riccati")
+    assert plain.gamma_opt == pytest.approx(none.gamma_opt, rel=1e-9)
+
+
 def test_imc_2dof_type2_rejects_ramp_disturbances_and_tracks_ramps(rng):
     """§8.4: W1 with a stable approximation of double integral action, then (5.12) imposed exactly."""
     from lmirobust.design.imc_2dof import imc_2dof

@@ -88,8 +88,9 @@ def imc_2dof(Gm, W1, Mo, rho: float = 1.0, method: str = "lmi", gamma: float | N
         rejected, for perturbed plants too) and on the prefilter (ramps tracked nominally).  Pair it
         with a W1 holding stable approximations of double integrators, as the thesis does, so the
         correction stays close to I and the H∞ design is barely changed.
-    W2 : system, optional
-        Stable, minimum-phase output weight (thesis Fig. 8.18: a static diagonal one).  The design
+    W2 : system or array, optional
+        Stable, minimum-phase output weight (thesis Fig. 8.18: a static diagonal one; a scalar, vector
+        (diagonal) or matrix is a static gain).  The design
         runs on G_s = W₂ G_m W₁ in shaped coordinates; the implemented pair is Q₂,m = W₁ Q₂ W₂ and
         Q₁,m = W₁ Q₁ S W₂ with S = (G_s(1) Q₁(1))⁻¹, so r → y keeps unit steady-state gain:
         W₂(1)⁻¹·I·W₂(1) = I.

@@ -34,7 +34,7 @@ import numpy as np
 
 from .. import _validation as V
 from .._frequency import not_stable
-from ..exceptions import AssumptionError, InfeasibleError
+from ..exceptions import AssumptionError, DimensionError, InfeasibleError
 from ..ncf import ncf
 from ..results import CrossCheck, ImcResult, SynthesisResult
 from ..riccati.hinf import _full_information
@@ -56,11 +56,25 @@ def _gamma_o(factors) -> float:
     return float(np.sqrt(1.0 + max(lam, 0.0)))
 
 
+def _weight_or_gain(W, size: int, dt, name: str):
+    """A weight as a discrete system: ``None`` → I, a scalar → scalar·I, a vector → diag, a matrix → static gain."""
+    if W is None:
+        return _static(np.eye(size), dt)
+    if np.isscalar(W) or isinstance(W, (list, tuple, np.ndarray)):
+        D = np.asarray(W, dtype=float)
+        D = D * np.eye(size) if D.ndim == 0 else (np.diag(D) if D.ndim == 1 else D)
+        if D.shape[0 if name == "W1" else 1] != size:
+            raise DimensionError(f"{name} is {D.shape[0]}×{D.shape[1]}; the plant side it weights has {size} channels "
+                                 f"(W1: {size} rows, W2: {size} columns)")
+        return _static(D, dt)
+    return V.discrete_system(W, name)
+
+
 def _shaped(Gm, W1, W2):
     G = stable_model(Gm)
     dt = G.dt
-    W1s = _static(np.eye(G.ninputs), dt) if W1 is None else V.discrete_system(W1, "W1")
-    W2s = _static(np.eye(G.noutputs), dt) if W2 is None else V.discrete_system(W2, "W2")
+    W1s = _weight_or_gain(W1, G.ninputs, dt, "W1")
+    W2s = _weight_or_gain(W2, G.noutputs, dt, "W2")
     for W, name in ((W1s, "W1"), (W2s, "W2")):
         if W.nstates and not_stable(W.A):
             raise AssumptionError(f"{name} has poles on or outside the unit circle: the IMC scheme needs a stable shaped "
