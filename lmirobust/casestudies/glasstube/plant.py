@@ -36,10 +36,10 @@ time T = 2 s (25 samples = 50 s, §8.2.2).
 **What is the surrogate's own choice** (stored in ``data/surrogate.json``, written by
 ``python -m lmirobust.casestudies.glasstube.make_surrogate``): the element dynamics (time
 constants, damping, zeros), the noise colour, the input scaling, and the bank of perturbed
-models G_pj (§8.4, 8.10): five per measure drawn with gains ±12 %, time constants ±15 %,
-damping ±15 % around the true process, and one more, a "slightly different operating point" as
-in the July 1992 re-identification (§8.3: the MP column 20 % weaker, the dynamics 15 % slower,
-the OD output one sample later).
+models G_pj (§8.4, 8.10): five per measure drawn uniformly with gains ±5 %, time constants,
+natural frequencies, damping and zeros ±10 % around the true process, and one more, a "slightly
+different operating point" as in the July 1992 re-identification (§8.3: the MP column 10 %
+weaker, the dynamics 10 % slower, the OD output one sample later).
 """
 
 from __future__ import annotations
