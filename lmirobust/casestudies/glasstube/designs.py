@@ -1,0 +1,418 @@
+"""2-DOF IMC designs of the glass-tube process (thesis §8.4–8.5, Fig. 8.18), their loops and their MOI.
+
+**The controller** (Fig. 8.18): Q = [Q₁ Q₂] from :func:`lmirobust.design.imc_2dof.imc_2dof` on the
+shaped model G_s = W₂ G_d W₁, cascaded with the weights, u = Q₁,m r + Q₂,m d̂ with
+d̂ = y − G̃ u (positive IMC sign, as in imc_2dof).  The weights have the thesis's structure, in
+the units of the identification data (§7.4: unit-variance signals, :func:`scalings`):
+
+* Type 1: W₁ = D_u·diag(w₁ᵢ/((s + 10⁻⁶)(s + w₂ᵢ))) (a stable near-integrator and an extra pole),
+  W₂ = diag(w_WT, w_OD)·D_y⁻¹ (static);
+* Type 2: W₁ = D_u·diag(w₁ᵢ(s + zᵢ)/((s + 10⁻⁶)²(s + w₂ᵢ))) (a double near-integrator, the zero
+  moderating it), W₂ = diag(w_WT, w_OD)(s + 0.1)/(s + 1)·D_y⁻¹ (the lag–lead of §8.5.1) and the
+  exact Type-2 FIR correction of imc_2dof (``tracking_type=2``);
+* M_o = diag(1/(τs + 1)) by zero-order hold, the weights by the bilinear map (§8.4 step 4).
+
+**Delays — the two schemes of §8.4.**  G = D_out·G₀·D_in with D_in = diag(z⁻¹, 1) (MP one sample
+later) and D_out the output delays (:mod:`.plant`).  The design model is always G_d = G₀D_in
+(the "model without delays" plus the one-sample MP shift, which no output block can express;
+without it the WT→OD interaction is 270 % even on the nominal process, measured) and the
+internal model is G̃ = D_out G_d = G.
+
+* ``"output_delay"`` (Fig. 8.18, measures 1–2): M_o as it is; the output-delay block D_out is
+  added to the internal model only.
+* ``"factorized"`` (measure 3, §8.2.2): the reference model is M_o·G₊D_out⁻¹, where G₊ =
+  diag(z^{−τⱼ}) is the delay factorization (8.3–8.4) of the whole G: the best response any
+  controller can give is G₊ (8.7).  Because D_out is diagonal and inner and commutes with the
+  diagonal M_o, ‖ρ(G Q₁ − M_oG₊)‖ = ‖ρ(G_d Q₁ − M_oG₊D_out⁻¹)‖: the model-matching part of the
+  factorized design on G is exactly this design on G_d, at a ninth of the states.
+
+**The MOI** (§8.4 steps 1–5, (8.8)–(8.10)): the functionals φ₁…φ₁₀ of (8.12)–(8.21)
+(:mod:`.specs`), each the worst over the bank (the true process and G_p1…G_p6, all with their
+delays), against the §8.2.3 bounds; a design that leaves any bank model unstable is refused.
+Two inequalities are added that the thesis checked only afterwards (Table 8.5): the closed-loop
+noise standard deviations of WT and OD at most 95 % of open loop — without them the search
+finds designs whose OD→WT coupling carries the OD noise (nine times the WT noise) into WT and
+raises its standard deviation (measured: +13 %).  And two that §8.3 reports as the point of the
+new design: its interaction (WT step on OD, OD step on WT) at most 90 % of the LQ-IMF baseline's
+(:mod:`.comparison`) on every perturbed model — the §8.2.3 bound on the WT-step
+interaction, 0.08 mm (40 % of the step), is looser than the baseline (40–75 % perturbed, 7 %
+nominal, measured), and designs inside it can couple more than the controller they replace.
+Trials use the Riccati route (≈ 0.5 s a design); the stored designs are rebuilt from their
+parameters.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+import json
+import warnings
+from pathlib import Path
+
+import control
+import numpy as np
+
+from ...delays import add_delays, delay_factorization
+from ...design.imc import imc_loop
+from ... import _validation as V
+from ...design.imc_2dof import imc_2dof
+from ...exceptions import InvalidOptionError, LmiRobustError
+from ...systems import discretize_weight
+from . import plant, specs
+
+__all__ = ["GlassTubeDesign", "PARAMETERS", "BOUNDS", "SCHEME", "START", "design", "stored_parameters", "scalings",
+           "weights", "evaluate", "evaluate_model", "step_responses", "tune", "DESIGNS"]
+
+DESIGNS = Path(__file__).with_name("data") / "designs.json"
+#: Scheme per measure (§8.4: the output-delay block for measures 1–2, the factorization for 3).
+SCHEME = {1: "output_delay", 2: "output_delay", 3: "factorized"}
+#: Design parameters per type (names as in Fig. 8.18's w¹…w^k; W1 gains/poles/zeros by input).
+PARAMETERS = {1: ("w1_mp", "w1_ds", "w2_mp", "w2_ds", "w_wt", "w_od", "tau", "rho"),
+              2: ("w1_mp", "w1_ds", "w2_mp", "w2_ds", "z_mp", "z_ds", "w_wt", "w_od", "tau", "rho")}
+#: Search box (log-scaled): the weights stable and minimum phase by construction (§8.4 step 3).
+BOUNDS = {"w1_mp": (1e-3, 1.0), "w1_ds": (1e-3, 1.0), "w2_mp": (0.05, 5.0), "w2_ds": (0.05, 5.0),
+          "z_mp": (1e-3, 0.3), "z_ds": (1e-3, 0.3), "w_wt": (0.1, 100.0), "w_od": (0.1, 100.0),
+          "tau": (5.0, 80.0), "rho": (0.5, 30.0)}
+#: The thesis's final weights (§8.5.1–8.5.3, read from the OCR) as MOI start points; ρ is not printed (1).
+START = {
+    (1, 1): {"w1_mp": 1.5, "w1_ds": 0.5, "w2_mp": 20.0, "w2_ds": 30.0, "w_wt": 15.0, "w_od": 1.5, "tau": 16.0,
+             "rho": 1.0},
+    (1, 2): {"w1_mp": 1.5, "w1_ds": 0.5, "w2_mp": 20.0, "w2_ds": 30.0, "z_mp": 1e-2, "z_ds": 1e-2, "w_wt": 15.0,
+             "w_od": 1.5, "tau": 25.0, "rho": 1.0},
+    (2, 1): {"w1_mp": 3.5, "w1_ds": 0.58, "w2_mp": 20.0, "w2_ds": 45.0, "w_wt": 13.0, "w_od": 1.077, "tau": 20.0,
+             "rho": 1.0},
+    (2, 2): {"w1_mp": 3.5, "w1_ds": 0.58, "w2_mp": 20.0, "w2_ds": 43.0, "z_mp": 1e-2, "z_ds": 1e-2, "w_wt": 13.0,
+             "w_od": 1.077, "tau": 33.0, "rho": 1.0},
+    (3, 1): {"w1_mp": 13.0, "w1_ds": 0.62, "w2_mp": 20.0, "w2_ds": 45.0, "w_wt": 7.0, "w_od": 1.072, "tau": 40.0,
+             "rho": 1.0},
+    (3, 2): {"w1_mp": 18.0, "w1_ds": 0.62, "w2_mp": 20.0, "w2_ds": 45.0, "z_mp": 1e-2, "z_ds": 1e-2, "w_wt": 7.0,
+             "w_od": 1.072, "tau": 58.0, "rho": 1.0},
+}
+#: Simulation horizon of the step functionals (minutes), well past every rise time and the slowest mode.
+HORIZON_MIN = {1: 30.0, 2: 40.0, 3: 60.0}
+NEAR_INTEGRATOR = 1e-6
+#: Two more inequalities of the search: closed- over open-loop noise standard deviation (Table 8.5), WT and OD.
+NOISE_NAMES = ("wt_noise_ratio", "od_noise_ratio")
+NOISE_BOUND = 0.95
+#: Two more: the 2-DOF design's interaction over the LQ-IMF baseline's (§8.3), worst over the perturbed models.
+INTERACTION_NAMES = ("wt_interaction_ratio", "od_interaction_ratio")
+INTERACTION_BOUND = 0.9
+
+
+@dataclasses.dataclass(frozen=True)
+class GlassTubeDesign:
+    """One 2-DOF IMC design of the glass-tube process.
+
+    Attributes
+    ----------
+    measure, tracking_type : int
+    scheme : str
+        ``"output_delay"`` or ``"factorized"``.
+    parameters : dict
+    result : ImcResult
+        ``controller`` = Q₂,m, ``prefilter`` = Q₁,m (for the design model G_d).
+    internal_model : StateSpace
+        G̃ = D_out G_d, the model inside the IMC loop.
+    reference_model : StateSpace
+        The discrete reference model the design followed (M_o, or M_o G₊D_out⁻¹).
+    """
+
+    measure: int
+    tracking_type: int
+    scheme: str
+    parameters: dict
+    result: object
+    internal_model: control.StateSpace
+    reference_model: control.StateSpace
+
+    @property
+    def order(self) -> int:
+        """States of the implemented controller [r; y] → u (:meth:`feedback_controller`)."""
+        return self.feedback_controller().nstates
+
+    def loop(self, Gp=None):
+        """The IMC loop with plant ``Gp`` (default: the true process with its delays).
+
+        Returns
+        -------
+        ImcLoop
+        """
+        Gp = plant.process(self.measure) if Gp is None else Gp
+        return imc_loop(self.result.controller, self.internal_model, Gp, self.result.prefilter, sign=1)
+
+    def feedback_controller(self) -> control.StateSpace:
+        """The implemented 2-DOF IMC controller as one system [r; y] → u.
+
+        [Q₁,m Q₂,m] = W₁·Q·diag(ρF₁, F₂) shares the states of Q (and of W₁) between its two inputs;
+        with e = y − G̃u and G̃ strictly proper (x̃⁺ = Ãx̃ + B̃u, G̃u = C̃x̃):
+        u = C_P x_P + D_r r + D_e(y − C̃x̃), x_P⁺ = A_P x_P + B_r r + B_e(y − C̃x̃), x̃⁺ = Ãx̃ + B̃u.
+
+        Returns
+        -------
+        StateSpace
+            Inputs [r; y], outputs u; the states of the pair and of G̃.
+        """
+        P = _pair(self.result)
+        Gm = self.internal_model
+        p, m = Gm.noutputs, Gm.ninputs
+        if np.any(Gm.D):
+            raise LmiRobustError("the internal model must be strictly proper (a ZOH model with delays is)")
+        Ap, Bp, Cp, Dp = (np.asarray(M, float) for M in (P.A, P.B, P.C, P.D))
+        Am, Bm, Cm = (np.asarray(M, float) for M in (Gm.A, Gm.B, Gm.C))
+        Br, Be, Dr, De = Bp[:, :p], Bp[:, p:], Dp[:, :p], Dp[:, p:]
+        nP = Ap.shape[0]
+        A = np.block([[Ap, -Be @ Cm], [Bm @ Cp, Am - Bm @ De @ Cm]])
+        B = np.block([[Br, Be], [Bm @ Dr, Bm @ De]])
+        C = np.hstack([Cp, -De @ Cm])
+        return control.ss(A, B, C, np.hstack([Dr, De]), Gm.dt)
+
+
+def _pair(result) -> control.StateSpace:
+    """[Q₁,m  Q₂,m] = W₁·Q·diag(ρF₁, F₂) as one system [r; d̂] → u, on the shared states of Q and W₁."""
+    ex = result.extras
+    q1, q2 = ex["q1_shaped"], ex["q2_shaped"]                       # q1 = ρ·Q[:, :p] on Q's states
+    W1, _ = ex["weights"]
+    F1, F2 = ex["input_maps"]
+    Q = control.ss(q1.A, np.hstack([q1.B, q2.B]), q1.C, np.hstack([q1.D, q2.D]), q1.dt)
+    return control.ss(W1 * Q * control.append(F1, F2))
+
+
+def scalings(measure: int) -> tuple:
+    """(D_u, D_y): the scaling of the thesis's unit-variance data (§7.4) — the input scaling a and the output
+    standard deviations a slow binary input gives, √Σⱼ(Gᵢⱼ(1)aⱼ)² (that of :func:`.plant.condition_number`)."""
+    Du = plant.input_scaling()
+    K = plant.static_gain(plant.process(measure, delays=False))
+    return Du, np.linalg.norm(K * Du[None, :], axis=1)
+
+
+def weights(measure: int, parameters: dict, tracking_type: int = 1) -> tuple:
+    """(W₁, W₂, M_o), discrete, in physical units (the module text gives the structure).
+
+    Returns
+    -------
+    tuple of StateSpace
+    """
+    dt = plant.SAMPLE_TIME
+    s = control.tf("s")
+    p = parameters
+    eps = NEAR_INTEGRATOR
+    Du, Dy = scalings(measure)
+    if tracking_type == 1:
+        w1 = [p[f"w1_{c}"] / ((s + eps) * (s + p[f"w2_{c}"])) for c in ("mp", "ds")]
+        w2 = [p["w_wt"] + 0 * s, p["w_od"] + 0 * s]
+    else:
+        w1 = [p[f"w1_{c}"] * (s + p[f"z_{c}"]) / ((s + eps) ** 2 * (s + p[f"w2_{c}"])) for c in ("mp", "ds")]
+        w2 = [p["w_wt"] * (s + 0.1) / (s + 1), p["w_od"] * (s + 0.1) / (s + 1)]
+    W1 = _gain(np.diag(Du), dt) * _diagonal(w1, dt)
+    W2 = _diagonal(w2, dt) * _gain(np.diag(1.0 / Dy), dt)
+    lag = control.ss(control.c2d(control.tf(1, [p["tau"], 1]), dt, "zoh"))
+    return W1, W2, control.append(lag, lag)
+
+
+def _gain(D, dt) -> control.StateSpace:
+    return control.ss(np.zeros((0, 0)), np.zeros((0, D.shape[1])), np.zeros((D.shape[0], 0)), D, dt)
+
+
+def _diagonal(entries, dt) -> control.StateSpace:
+    parts = []
+    for e in entries:
+        e = control.tf(e)
+        if len(e.den[0][0]) == 1:
+            parts.append(_gain(np.array([[e.num[0][0][-1] / e.den[0][0][0]]]), dt))
+        else:
+            parts.append(discretize_weight(control.ss(e), dt, allow_integrators=False))
+    return control.append(*parts)
+
+
+def design_model(measure: int) -> control.StateSpace:
+    """G_d = G₀·diag(z⁻¹, 1): the process without its output delays."""
+    return add_delays(plant.process(measure, delays=False), [1, 0], None)
+
+
+def reference_model(measure: int, Mo, scheme: str) -> control.StateSpace:
+    """M_o (output-delay scheme) or M_o·G₊D_out⁻¹ (factorized, see the module text)."""
+    if scheme == "output_delay":
+        return Mo
+    extra = delay_factorization(plant.process(measure)).delays - _output_delays(measure)
+    return add_delays(Mo, None, [int(k) for k in extra])
+
+
+def _output_delays(measure: int) -> np.ndarray:
+    return np.asarray(plant.element_parameters(measure)["output_delay"], dtype=int)
+
+
+def design(measure: int, tracking_type: int = 1, parameters: dict | None = None, *, method: str = "riccati",
+           check: bool = False, scheme: str | None = None, suboptimality: float = 1.05) -> GlassTubeDesign:
+    """One 2-DOF IMC design (the stored parameters by default).
+
+    Parameters
+    ----------
+    measure : {1, 2, 3}
+    tracking_type : {1, 2}
+    parameters : dict, optional
+        Weight parameters (:data:`PARAMETERS`); default :func:`stored_parameters`.
+    method : {"riccati", "lmi"}
+    check : bool
+        Cross-check the optimal γ by the other route (imc_2dof's ``check``).
+    scheme : {"output_delay", "factorized"}, optional
+        Default :data:`SCHEME`.
+    suboptimality : float
+        The controller is computed at this multiple of the optimal γ: at γ_opt itself the Riccati
+        solution is singular and the near-integrators (poles 1 − 2·10⁻⁶) leave the achieved norm 1e-4 above the
+        claimed one, which the verification rightly refuses.
+
+    Returns
+    -------
+    GlassTubeDesign
+    """
+    measure = plant._measure(measure)
+    V.choice(tracking_type, "tracking_type", (1, 2))
+    parameters = stored_parameters(measure, tracking_type) if parameters is None else dict(parameters)
+    missing = set(PARAMETERS[tracking_type]) - set(parameters)
+    if missing:
+        raise InvalidOptionError(f"parameters of a Type-{tracking_type} design miss {sorted(missing)} "
+                                 f"(all of {PARAMETERS[tracking_type]})")
+    scheme = SCHEME[measure] if scheme is None else V.choice(scheme, "scheme", ("output_delay", "factorized"))
+    W1, W2, Mo = weights(measure, parameters, tracking_type)
+    Gd = design_model(measure)
+    M = reference_model(measure, Mo, scheme)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        optimum = imc_2dof(Gd, W1, M, rho=parameters["rho"], method="riccati", check=False, strict=False, W2=W2)
+    result = imc_2dof(Gd, W1, M, rho=parameters["rho"], method=method, check=check, W2=W2,
+                      gamma=suboptimality * optimum.gamma, tracking_type=tracking_type)
+    result.extras["gamma_opt"] = optimum.gamma
+    internal = add_delays(Gd, None, list(_output_delays(measure)))
+    return GlassTubeDesign(measure, tracking_type, scheme, parameters, result, internal, M)
+
+
+def step_responses(loop, measure: int):
+    """(t, [(y, u) for the WT step, (y, u) for the OD step]) of an IMC loop (the steps of §8.2.3)."""
+    n = int(round(60.0 * HORIZON_MIN[measure] / plant.SAMPLE_TIME)) + 1
+    t = np.arange(n) * plant.SAMPLE_TIME
+    Y = control.step_response(loop.reference_to_output, T=t).outputs
+    U = control.step_response(loop.reference_to_input, T=t).outputs
+    out = []
+    for k, step in enumerate(specs.STEPS):
+        j = int(np.argmax(step))
+        out.append((Y[:, j, :] * step[j], U[:, j, :] * step[j]))
+    return t, out
+
+
+def evaluate(d: GlassTubeDesign, models: dict | None = None, executor=None) -> dict:
+    """Stability, functionals and interaction of a design on each model of the bank.
+
+    Parameters
+    ----------
+    d : GlassTubeDesign
+    models : dict, optional
+        name → plant; default the true process and the bank (:func:`bank`).
+    executor : concurrent.futures.Executor, optional
+        Evaluates the models in parallel (``executor.map``); the rows equal the serial ones.
+
+    Returns
+    -------
+    dict
+        name → {"stable", "spectral_radius", "values", "violated" (name → (value, bound)), "specs_met",
+        "interaction_pct"}.
+    """
+    models = bank(d.measure) if models is None else models
+    names, plants = list(models), list(models.values())
+    rows = (executor.map(evaluate_model, [d] * len(plants), plants) if executor is not None
+            else map(evaluate_model, [d] * len(plants), plants))
+    return dict(zip(names, rows))
+
+
+def evaluate_model(d: GlassTubeDesign, Gp) -> dict:
+    """One row of :func:`evaluate` (a module-level function, so that process pools can run it)."""
+    loop = d.loop(Gp)
+    row = {"stable": bool(loop.stable), "spectral_radius": float(loop.spectral_radius)}
+    if not loop.stable:
+        return {**row, "values": None, "violated": None, "specs_met": False, "interaction_pct": None}
+    t, responses = step_responses(loop, d.measure)
+    values = specs.functionals(t, responses, d.measure)
+    violated = specs.met(values, d.measure)
+    return {**row, "values": values, "violated": violated, "specs_met": not violated,
+            "interaction_pct": list(specs.interaction_pct(values))}
+
+
+def bank(measure: int) -> dict:
+    """The true process and the perturbed models, all with their delays (the plants of (8.10))."""
+    return {"true": plant.process(measure), **plant.model_bank(measure)}
+
+
+def stored_parameters(measure: int, tracking_type: int = 1) -> dict:
+    """The MOI result stored in ``data/designs.json`` (the thesis's start point when none is stored)."""
+    key = f"{measure}-{tracking_type}"
+    if DESIGNS.exists():
+        stored = json.loads(DESIGNS.read_text())
+        if key in stored:
+            return dict(stored[key]["parameters"])
+    return dict(START[(measure, tracking_type)])
+
+
+def tune(measure: int, tracking_type: int = 1, start: dict | None = None, max_evaluations: int = 150, seed=None,
+         progress=None, scheme: str = "simplex", step: float = 0.1, executor=None):
+    """The MOI of §8.4 over the weight parameters: every φ of (8.12)–(8.21), worst over the bank.
+
+    ``executor`` (any ``concurrent.futures.Executor``) evaluates the bank models of a trial in
+    parallel; the search and its result are those of the serial run.
+
+    Returns
+    -------
+    MoiResult
+    """
+    from ...design.moi import Inequality, moi
+
+    names = PARAMETERS[tracking_type]
+    start = {k: float(v) for k, v in (start or stored_parameters(measure, tracking_type)).items() if k in names}
+    box = {k: BOUNDS[k] for k in names}
+    start = {k: min(max(v, box[k][0]), box[k][1]) for k, v in start.items()}
+    cache: dict = {}
+
+    def worst(p):
+        key = tuple(round(p[k], 12) for k in names)
+        if key not in cache:
+            cache[key] = _worst(measure, tracking_type, p, executor)
+        return cache[key]
+
+    bounds = {**{k: b + specs.TOLERANCE for k, b in specs.bounds(measure).items()},
+              **dict.fromkeys(NOISE_NAMES, NOISE_BOUND), **dict.fromkeys(INTERACTION_NAMES, INTERACTION_BOUND)}
+    inequalities = [Inequality(name, (lambda p, n=name: worst(p)[n]), bound) for name, bound in bounds.items()]
+    return moi(inequalities, start, box, stability=lambda p: worst(p)["unstable"], log_scale=True,
+               max_evaluations=max_evaluations, seed=seed, progress=progress, scheme=scheme, step=step)
+
+
+def _worst(measure, tracking_type, p, executor=None) -> dict:
+    """Worst value of each functional over the bank, the noise and interaction ratios, the unstable bank loops."""
+    from .performance import noise_ratios
+
+    names = specs.NAMES + NOISE_NAMES + INTERACTION_NAMES
+    try:
+        d = design(measure, tracking_type, p)
+        rows = evaluate(d, executor=executor)
+    except LmiRobustError:
+        return {**{k: np.inf for k in names}, "unstable": np.inf}
+    unstable = sum(not r["stable"] for r in rows.values())
+    if unstable:
+        return {**{k: np.inf for k in names}, "unstable": float(unstable)}
+    worst = {k: max(r["values"][k] for r in rows.values()) for k in specs.NAMES}
+    baseline = _baseline_interaction(measure)
+    ratios = [max(rows[n]["interaction_pct"][k] / baseline[n][k] for n in baseline) for k in range(2)]
+    return {**worst, **dict(zip(NOISE_NAMES, noise_ratios(d))), **dict(zip(INTERACTION_NAMES, ratios)),
+            "unstable": 0.0}
+
+
+@functools.lru_cache(maxsize=None)
+def _baseline_interaction(measure: int) -> dict:
+    """Per-cent interaction (WT step, OD step) of the LQ-IMF baseline on each perturbed model."""
+    from .comparison import baseline, baseline_loop
+
+    lq = baseline(measure)
+    out = {}
+    for name, Gp in plant.model_bank(measure).items():
+        loop = baseline_loop(lq, measure, Gp)
+        if loop.stable:
+            t, responses = step_responses(loop, measure)
+            out[name] = specs.interaction_pct(specs.functionals(t, responses, measure))
+    return out

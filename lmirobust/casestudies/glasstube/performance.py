@@ -1,0 +1,145 @@
+"""Tables 8.4 and 8.5: controller reduction and noise suppression of the glass-tube designs.
+
+**Reduction (Table 8.4).**  The implemented controller K: [r; y] → u (the IMC pair with the internal
+model, :meth:`GlassTubeDesign.feedback_controller`) is reduced by its normalized coprime factors
+(:func:`lmirobust.ncf_reduce`, chapter 6; K has the near-integrators of W₁, poles 1 − 2·10⁻⁶, so
+plain balanced truncation would have to keep them apart first), and the reduced K_r is closed
+around the true process with its delays.  Reported: the largest difference of the output and input
+step responses of §8.2.3 relative to the step, the H∞ error of the factors against the a-priori
+bound (6.78).
+
+**Noise (Table 8.5).**  The free-run output noise n = H e (:func:`.plant.noise_model`) enters at
+the output; in closed loop y = S n with S the IMC loop's sensitivity (disturbance → output), so
+the closed-loop standard deviations are the row norms of S H in H2 — exact, from one discrete
+Lyapunov equation — and, as the thesis did, the standard deviation of a simulated free-run record
+(seeded, 45 min as in §7.4) fed through S.
+"""
+
+from __future__ import annotations
+
+import control
+import numpy as np
+
+from ...gramians import stein_cholesky
+from ...reduction import ncf_reduce
+from . import plant, specs
+from .designs import HORIZON_MIN
+
+__all__ = ["closed_loop", "reduce", "noise_suppression", "noise_ratios", "free_run", "trend_response",
+           "TREND_SLOPE"]
+
+#: Slow trend of Figs 8.26–8.28 (mm per minute, WT and OD): one open-loop noise σ a minute.
+TREND_SLOPE = plant.OPEN_LOOP_NOISE
+
+
+def closed_loop(K, Gp) -> control.StateSpace:
+    """r → [y; u] of u = K[r; y], y = G_p u (G_p strictly proper)."""
+    p, m = Gp.noutputs, Gp.ninputs
+    Ak, Bk, Ck, Dk = (np.asarray(M, float) for M in (K.A, K.B, K.C, K.D))
+    Ag, Bg, Cg = (np.asarray(M, float) for M in (Gp.A, Gp.B, Gp.C))
+    Br, By, Dr, Dy = Bk[:, :p], Bk[:, p:], Dk[:, :p], Dk[:, p:]
+    A = np.block([[Ag + Bg @ Dy @ Cg, Bg @ Ck], [By @ Cg, Ak]])
+    B = np.vstack([Bg @ Dr, Br])
+    C = np.block([[Cg, np.zeros((p, Ak.shape[0]))], [Dy @ Cg, Ck]])
+    D = np.vstack([np.zeros((p, p)), Dr])
+    return control.ss(A, B, C, D, Gp.dt)
+
+
+def _steps(sys, measure):
+    n = int(round(60.0 * HORIZON_MIN[measure] / plant.SAMPLE_TIME)) + 1
+    t = np.arange(n) * plant.SAMPLE_TIME
+    R = control.step_response(sys, T=t).outputs
+    return np.stack([R[:, j, :] * specs.STEPS[j][j] for j in range(2)])    # (step, output, time)
+
+
+def reduce(design, order: int = 15) -> dict:
+    """Reduce the implemented controller to ``order`` states and compare the loops on the true process.
+
+    Returns
+    -------
+    dict
+        ``full_order``, ``reduced_order``, ``reduction`` (ReductionResult), ``reduced`` (K_r),
+        ``max_step_diff`` (largest |Δy| over the step size, both steps), ``max_input_diff`` (same for u,
+        relative to the largest input), ``stable`` (the reduced loop).
+    """
+    K = design.feedback_controller()
+    reduction = ncf_reduce(K, order)
+    Gp = plant.process(design.measure)
+    full, red = closed_loop(K, Gp), closed_loop(reduction.reduced, Gp)
+    stable = bool(np.max(np.abs(np.linalg.eigvals(red.A)), initial=0.0) < 1)
+    out = {"full_order": K.nstates, "reduced_order": reduction.reduced.nstates, "reduction": reduction,
+           "reduced": reduction.reduced, "stable": stable}
+    if not stable:
+        return {**out, "max_step_diff": np.inf, "max_input_diff": np.inf}
+    a, b = _steps(full, design.measure), _steps(red, design.measure)
+    sizes = np.array([specs.STEPS[0][0], specs.STEPS[1][1]])[:, None, None]
+    dy = np.max(np.abs(a[:, :2] - b[:, :2]) / sizes)
+    du = np.max(np.abs(a[:, 2:] - b[:, 2:])) / np.max(np.abs(a[:, 2:]))
+    return {**out, "max_step_diff": float(dy), "max_input_diff": float(du)}
+
+
+def _output_std(sys) -> np.ndarray:
+    """Standard deviation of each output of ``sys`` driven by unit white noise (H2 row norms)."""
+    A, B, C, D = (np.asarray(M, float) for M in (sys.A, sys.B, sys.C, sys.D))
+    R = stein_cholesky(A.T, B.T)              # controllability Gramian P = RᵀR (Hammarling)
+    CL = C @ R.T
+    return np.sqrt(np.sum(CL ** 2, axis=1) + np.sum(D ** 2, axis=1))
+
+
+def noise_ratios(design) -> tuple:
+    """Closed- over open-loop noise standard deviation of WT and OD (exact, on the true process)."""
+    H = plant.noise_model(design.measure)
+    S = design.loop().disturbance_to_output
+    return tuple(float(x) for x in _output_std(control.ss(S * H)) / _output_std(H))
+
+
+def free_run(measure: int, samples: int = 1350, seed: int = 0) -> np.ndarray:
+    """A free-run output-noise record n (2 × samples) of the surrogate (45 min at T = 2 s by default)."""
+    H = plant.noise_model(measure)
+    rng = np.random.default_rng(seed)
+    e = rng.standard_normal((H.ninputs, samples + 500))
+    n = control.forced_response(H, T=np.arange(samples + 500) * H.dt, U=e).outputs
+    return n[:, 500:]
+
+
+def noise_suppression(design, seed: int = 0) -> dict:
+    """Table 8.5 for one design: open- and closed-loop standard deviations (mm) and the improvement (%).
+
+    Returns
+    -------
+    dict
+        ``wt_open``, ``wt_closed``, ``od_open``, ``od_closed`` (exact, H2), ``improvement_pct`` (WT, OD),
+        ``record``: the same four from a simulated free-run record through S.
+    """
+    H = plant.noise_model(design.measure)
+    S = design.loop().disturbance_to_output
+    opened, closed = _output_std(H), _output_std(control.ss(S * H))
+    n = free_run(design.measure, seed=seed)
+    t = np.arange(n.shape[1]) * H.dt
+    y = control.forced_response(S, T=t, U=n).outputs
+    record = {"wt_open": float(np.std(n[0])), "wt_closed": float(np.std(y[0][200:])),
+              "od_open": float(np.std(n[1])), "od_closed": float(np.std(y[1][200:]))}
+    return {"wt_open": float(opened[0]), "wt_closed": float(closed[0]), "od_open": float(opened[1]),
+            "od_closed": float(closed[1]), "improvement_pct": tuple(float(x) for x in 100 * (1 - closed / opened)),
+            "record": record}
+
+
+def trend_response(design, minutes: float | None = None) -> dict:
+    """Figs 8.26–8.28: the outputs under a ramp output disturbance d(t) = :data:`TREND_SLOPE`·t, closed loop.
+
+    The IMC loop's disturbance-to-output map S (true process) filters the ramp.  A Type-1 loop leaves
+    an offset proportional to the slope; a Type-2 loop (the FIR correction of imc_2dof) drives it to
+    zero on the process its internal model matches.
+
+    Returns
+    -------
+    dict
+        ``t`` (s), ``open`` (the ramp, 2 × N), ``closed`` (2 × N), ``final_error`` (|y| at the end, mm),
+        ``minutes``.
+    """
+    minutes = 3 * HORIZON_MIN[design.measure] if minutes is None else float(minutes)
+    S = design.loop().disturbance_to_output
+    t = np.arange(int(60 * minutes / plant.SAMPLE_TIME) + 1) * plant.SAMPLE_TIME
+    ramp = TREND_SLOPE[:, None] * (t / 60.0)[None, :]
+    y = control.forced_response(S, T=t, U=ramp).outputs
+    return {"t": t, "open": ramp, "closed": y, "final_error": np.abs(y[:, -1]), "minutes": minutes}
