@@ -3,23 +3,25 @@
 Experiments (§7.4.2), all seeded:
 
 * **staircase** — each input in turn through stairs of several levels above and below nominal,
-  each held 6 min; the steady-state value of every stair against its input level, a first-order
+  each held 6 min (12 min for measure 3); the steady-state value of every stair against its input level, a first-order
   polynomial fit (Fig. 7.4): slope = static gain (Table 7.2), residual = departure from linearity;
 * **free run** — no input, 45 min: output-noise standard deviations and autocorrelations;
 * **white noise** — independent random binary sequences on both inputs (PRBNS; two shifts of one
   maximum-length sequence would be correlated at some lag), 1500 samples
   at T = 2 s: the first 700 for estimation, the rest for validation (§7.4).
 
-The raw records are simulated ten times faster (0.2 s, the thesis's oversampling 10) through the
+The experiment amplitudes are :func:`amplitudes` (a large signal-to-noise ratio, which the dead
+times need).  The raw records are simulated ten times faster (0.2 s, the thesis's oversampling 10) through the
 continuous elements (ZOH at 0.2 s, delays in 0.2-s samples — exactly the 2-s model at the 2-s
 instants since the inputs are held for 2 s), with the coloured process noise of
 :func:`.plant.noise_model`, white sensor noise, occasional spikes and a slow drift, so that every
-pre-processing step (§7.4.1) has something to do: **peak shaving** (a Hampel filter: samples more
-than 5 scaled median absolute deviations from a running median replaced by it), **trend
-removal** (``scipy.signal.detrend``), **decimation** (``scipy.signal.decimate``, 8th-order
-Butterworth, zero phase), **delay estimation** (the input–output cross-correlations, and the first
-significant input coefficient of a long ARX model, by hand: no registry package estimates dead
-times; :func:`estimate_delays`), **delay correction** (outputs advanced, inputs delayed) and **scaling** to unit
+pre-processing step (§7.4.1) has something to do: **peak shaving** (isolated spikes that miss the
+linear extrapolations from both sides, :func:`peak_shave`), **trend removal**
+(``scipy.signal.detrend``), **decimation** (``scipy.signal.decimate``, 8th-order Butterworth, zero
+phase; the dead times are read from the unfiltered subsampled record, see :func:`preprocess`),
+**delay estimation** (the input–output cross-correlations, and the first significant input
+coefficient of a long ARX model, by hand: no registry package estimates dead times;
+:func:`estimate_delays`), **delay correction** (outputs advanced, inputs delayed) and **scaling** to unit
 standard deviation.
 
 Estimation: N4SID from ``sippy-unipi`` (the optional extra ``ident``).  Chosen over ``nfoursid``
@@ -27,9 +29,11 @@ because it also has MOESP/CVA, the ARX/ARMAX/BJ prediction-error family the thes
 approach combines with the subspace step (§7.3.4), and no pandas dependency; it is kept at arm's
 length (imported inside functions) because it calls ``sys.exit`` on bad options.  The order comes
 from the singular values of the block-Hankel projection (Fig. 7.8, sippy's ``SVD_weighted``): the
-largest order whose singular value is above the noise floor.  As in §7.3.1 (the minimal-polynomial
-step "fixes the static gains to the reference values"), the final model's static gain is set to the
-staircase gains by a constant input transformation; the raw N4SID gains are reported too.
+knee where they join the noise floor (:func:`select_order`).  The deterministic model keeps the
+stable modes of N4SID's A (:func:`_stable_part`) and refits B by output-error least squares with
+its static gain fixed to the staircase gains (:func:`_refit_input_matrix`) — as in §7.3.1, where
+the minimal-polynomial step "fixes the static gains to the reference values"; the raw N4SID model
+is reported too.
 
 Validation: normalised one-step prediction errors (Kalman predictor of the identified innovation
 model) on estimation and validation data (Table 7.4), residual autocorrelation and input
@@ -43,6 +47,7 @@ import dataclasses
 
 import control
 import numpy as np
+import scipy.linalg
 import scipy.signal
 
 from ...delays import add_delays
@@ -301,9 +306,10 @@ class IdentificationResult:
     ----------
     measure : int
     model : StateSpace
-        The identified process with its delays (static gain set to the staircase gains).
+        The identified process with its delays: N4SID's stable modes, B refitted by output error with
+        the static gain fixed to the staircase gains.
     raw_model : StateSpace
-        The N4SID model with its delays, before the gain correction.
+        The N4SID model (its A, B, C) with its delays.
     innovation : tuple
         (A, B, C, D, K) of the identified innovation model on the delay-corrected, scaled data.
     order : int
@@ -379,15 +385,69 @@ def identify(measure: int = 1, seed: int = 0, order: int | None = None) -> Ident
     sv = hankel_singular_values(us[:, est], ys[:, est])
     n = select_order(sv) if order is None else int(order)
     A, B, C, D, K = _n4sid(ys[:, est] / scale_y[:, None], us[:, est] / scale_u[:, None], n)
-    G = control.ss(A, B / scale_u[None, :], C * scale_y[:, None], np.zeros((2, 2)), plant.SAMPLE_TIME)
-    raw = add_delays(G, in_delay, out_delay)
-    correction = np.linalg.solve(plant.static_gain(G), stair["gains"])
-    model = add_delays(control.ss(G * control.ss([], [], [], correction, plant.SAMPLE_TIME)), in_delay, out_delay)
+    raw = add_delays(control.ss(A, B / scale_u[None, :], C * scale_y[:, None], np.zeros((2, 2)), plant.SAMPLE_TIME),
+                     in_delay, out_delay)
+    As, Cs = _stable_part(A, C)
+    scaled_gain = stair["gains"] * scale_u[None, :] / scale_y[:, None]
+    B_oe = _refit_input_matrix(As, Cs, us[:, est] / scale_u[:, None], ys[:, est] / scale_y[:, None], scaled_gain)
+    G = control.ss(As, B_oe / scale_u[None, :], Cs * scale_y[:, None], np.zeros((2, 2)), plant.SAMPLE_TIME)
+    model = add_delays(G, in_delay, out_delay)
     innovation = (A, B, C, D, K, scale_u, scale_y)
     validation = validate(innovation, us, ys, est)
     return IdentificationResult(measure=measure, model=model, raw_model=raw, innovation=innovation, order=n,
                                 delays_s=delays["seconds"], staircase=stair, noise_std=free.std(axis=1),
                                 singular_values=sv, validation=validation)
+
+
+def _stable_part(A, C):
+    """(A₁₁, C Q₁): the modes of A inside the unit circle (ordered real Schur form, ``scipy.linalg.schur``).
+
+    N4SID's innovation model needs only A − KC stable; at the knee order it can use a mode outside the
+    circle to whiten the prediction error (measured: |λ| = 1.63 on measure 3).  The process is stable
+    (the staircase settles), so its deterministic model keeps the stable modes; forcing a stable A inside
+    N4SID instead (sippy's ``SS_A_stability``) multiplied the prediction errors by 10–30 (measured).
+    """
+    T, Z, k = scipy.linalg.schur(A, output="real", sort="iuc")
+    return T[:k, :k], C @ Z[:, :k]
+
+
+def _refit_input_matrix(A, C, u, y, gain=None):
+    """B of the deterministic model by output-error least squares, with N4SID's A and C (and a free x₀).
+
+    y(t) = C Aᵗ x₀ + Σ_k C A^{t−1−k} B u(k) is linear in (B, x₀), and so is the static gain
+    C(I − A)⁻¹B: with ``gain`` the fit is constrained to it (the staircase gains, §7.3.1), solved in the
+    null space of the constraint (``scipy.linalg.null_space``).  N4SID's innovation model shares its A
+    between the process and the noise, and its B follows the one-step prediction error: the slow drift
+    modes of the noise (poles 0.98–0.99) then carry part of the input response (measured on measure 1:
+    WT/DS at 82 % of its gain after 400 s, the true process at 100 %).  The simulation error gives
+    those modes only what the input response needs.  Correcting the gain afterwards by a constant input
+    transformation instead mixes the MP and DS columns, whose dynamics differ (measured on measure 3:
+    step responses 20–34 % off).  Written by hand: sippy re-estimates B only by the prediction error.
+    """
+    n, (m, N) = A.shape[0], u.shape
+    p = C.shape[0]
+    Z = np.zeros((m, n, n))                      # Z_j(t): the states' response to u_j through B = I
+    F = np.eye(n)                                # Aᵗ
+    rows = np.zeros((N, p, m * n + n))
+    for t in range(N):
+        rows[t, :, :m * n] = np.hstack([C @ Z[j] for j in range(m)])
+        rows[t, :, m * n:] = C @ F
+        Z = np.einsum("ab,jbc->jac", A, Z) + np.eye(n)[None] * u[:, t][:, None, None]
+        F = A @ F
+    Phi, target = rows.reshape(N * p, -1), y.T.reshape(-1)
+    if gain is None:
+        theta, *_ = np.linalg.lstsq(Phi, target, rcond=None)
+    else:
+        H = C @ np.linalg.inv(np.eye(n) - A)
+        M = np.zeros((p * m, m * n + n))
+        for i in range(p):
+            for j in range(m):
+                M[i * m + j, j * n:(j + 1) * n] = H[i]
+        particular, *_ = np.linalg.lstsq(M, np.asarray(gain, dtype=float).reshape(-1), rcond=None)
+        basis = scipy.linalg.null_space(M)
+        z, *_ = np.linalg.lstsq(Phi @ basis, target - Phi @ particular, rcond=None)
+        theta = particular + basis @ z
+    return theta[:m * n].reshape(m, n).T
 
 
 def _n4sid(y, u, n):
@@ -454,7 +514,7 @@ def _spectral(innovation, u, y, nperseg: int = 256) -> dict:
             _, Suy = scipy.signal.csd(u[j], y[i], fs=1 / plant.SAMPLE_TIME, nperseg=nperseg)
             est[i, j] = np.abs(Suy[keep] / Suu[keep])
     resp = control.frequency_response(G, w)
-    mod[:] = np.abs(resp.fresp)
+    mod[:] = np.abs(np.asarray(resp.frdata))
     return {"omega": w, "estimate": est, "model": mod}
 
 
