@@ -416,6 +416,17 @@ def test_imc_2dof_type2_rejects_ramp_disturbances_and_tracks_ramps(rng):
         assert abs(tracking["y"][0, -1] - ramp[0, -1]) < 1e-6 and abs(rejection["y"][0, -1]) < 1e-6
     lag = imc.simulate_imc(type1.controller, G, steps, Q1=type1.prefilter, sign=1, reference=ramp)
     assert abs(lag["y"][0, -1] - ramp[0, -1]) > 1e-2                 # Type 1 only: a constant ramp error
+    # Type-2 feedback with the Type-1 prefilter: ramp disturbances rejected, steps without the Type-2 overshoot
+    mixed = imc_2dof(G, W1, Mo, 1.0, method="riccati", tracking_type=2, prefilter_type=1)
+    assert imc.system_type(mixed.controller, G, sign=1) == 2
+    args = dict(Gp=perturbed, Q1=mixed.prefilter, sign=1)
+    assert abs(imc.simulate_imc(mixed.controller, G, steps, disturbance=ramp, **args)["y"][0, -1]) < 1e-6
+    step = imc.simulate_imc(mixed.controller, G, steps, Q1=mixed.prefilter, sign=1, reference=[1.0])
+    full = imc.simulate_imc(type2.controller, G, steps, Q1=type2.prefilter, sign=1, reference=[1.0])
+    assert step["y"][0, -1] == pytest.approx(1.0, abs=1e-9)
+    assert np.max(step["y"]) < np.max(full["y"])                    # a Type-2 reference path must overshoot more
+    with pytest.raises(lr.InvalidOptionError, match="prefilter_type"):
+        imc_2dof(G, W1, Mo, 1.0, method="riccati", tracking_type=1, prefilter_type=2)
     with pytest.raises(lr.InvalidOptionError):
         imc_2dof(G, W1, Mo, 1.0, method="riccati", tracking_type=3)
 

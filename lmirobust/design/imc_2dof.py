@@ -29,7 +29,7 @@ import control
 import numpy as np
 
 from .. import _validation as V
-from ..exceptions import InfeasibleError
+from ..exceptions import InfeasibleError, InvalidOptionError
 from ..results import CrossCheck, ImcResult, SynthesisResult
 from ..robust_stabilization import ncf_margin
 from ..riccati.hinf import _full_information
@@ -61,7 +61,7 @@ def imc_2dof_plant(Gs, Mo, rho: float) -> GeneralizedPlant:
 
 
 def imc_2dof(Gm, W1, Mo, rho: float = 1.0, method: str = "lmi", gamma: float | None = None, *, check=True,
-             strict: bool = True, tracking_type: int = 1, W2=None) -> ImcResult:
+             strict: bool = True, tracking_type: int = 1, W2=None, prefilter_type: int | None = None) -> ImcResult:
     """2-DOF IMC controller that robustly follows the reference model M_o (thesis Theorem 5.5.1).
 
     Parameters
@@ -88,6 +88,12 @@ def imc_2dof(Gm, W1, Mo, rho: float = 1.0, method: str = "lmi", gamma: float | N
         rejected, for perturbed plants too) and on the prefilter (ramps tracked nominally).  Pair it
         with a W1 holding stable approximations of double integrators, as the thesis does, so the
         correction stays close to I and the H∞ design is barely changed.
+    prefilter_type : {1, 2}, optional
+        The type of the reference path alone (default ``tracking_type``).  ``tracking_type=2,
+        prefilter_type=1`` rejects ramp disturbances (Type-2 feedback) while the prefilter keeps its
+        static Type-1 scaling: a Type-2 reference path has ∫(r − y)dt = 0 for a step, so its step
+        response must overshoot by as much area as it lags (measured on the glass tube: 50 % OD
+        overshoot), and nominal r → y = G_m Q₁,m does not depend on Q₂,m.
     W2 : system or array, optional
         Stable, minimum-phase output weight (thesis Fig. 8.18: a static diagonal one; a scalar, vector
         (diagonal) or matrix is a static gain).  The design
@@ -108,6 +114,10 @@ def imc_2dof(Gm, W1, Mo, rho: float = 1.0, method: str = "lmi", gamma: float | N
     rho = V.positive_float(rho, "rho")
     V.choice(method, "method", ("lmi", "riccati"))
     V.choice(tracking_type, "tracking_type", (1, 2))
+    prefilter_type = tracking_type if prefilter_type is None else V.choice(prefilter_type, "prefilter_type", (1, 2))
+    if prefilter_type > tracking_type:
+        raise InvalidOptionError("prefilter_type=2 needs tracking_type=2 (the prefilter's correction is built on the "
+                                 "Type-2 feedback)")
     G, W1s, W2s, Gs = _shaped(Gm, W1, W2)
     Mo_d = discretize_weight(Mo, Gs.dt, name="Mo")
     p = Gs.noutputs
@@ -132,8 +142,11 @@ def imc_2dof(Gm, W1, Mo, rho: float = 1.0, method: str = "lmi", gamma: float | N
     maps = (control.ss(_static(S, Gs.dt) * W2s), W2s)               # Q₁,m = W₁Q₁F₁, Q₂,m = W₁Q₂F₂
     if tracking_type == 2:
         C2 = type2_correction(W1s * Q2 * W2s, G, sign=1, return_filter=True)
-        C1 = type2_correction(control.ss(W1s * Q2 * W2s * C2), G, Q1=W1s * Q1 * W2s, return_filter=True)
-        maps = (control.ss(W2s * C1), control.ss(W2s * C2))
+        F1 = maps[0]
+        if prefilter_type == 2:
+            C1 = type2_correction(control.ss(W1s * Q2 * W2s * C2), G, Q1=W1s * Q1 * W2s, return_filter=True)
+            F1 = control.ss(W2s * C1)
+        maps = (F1, control.ss(W2s * C2))
     Q1m, Q2m = control.ss(W1s * Q1 * maps[0]), control.ss(W1s * Q2 * maps[1])
     fields = {f.name: getattr(primary, f.name) for f in dataclasses.fields(primary)}
     fields["controller"] = Q2m
@@ -141,7 +154,7 @@ def imc_2dof(Gm, W1, Mo, rho: float = 1.0, method: str = "lmi", gamma: float | N
     return ImcResult(**fields, feedback=K2, problem="2dof", sign=1, prefilter=Q1m,
                      extras={"q1_shaped": Q1, "q2_shaped": Q2, "scaling": S, "shaped_plant": Gs, "rho": rho,
                              "weights": (W1s, W2s), "input_maps": maps,
-                             "tracking_type": tracking_type, "model_margin": ncf_margin(G, K2, sign=+1)})
+                             "tracking_type": tracking_type, "prefilter_type": prefilter_type, "model_margin": ncf_margin(G, K2, sign=+1)})
 
 
 def _riccati(gp: GeneralizedPlant, Gs, rho, gamma) -> SynthesisResult:
