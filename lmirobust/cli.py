@@ -166,6 +166,23 @@ def _jetengine(args) -> int:
     return 0
 
 
+def _glasstube(args) -> int:
+    import json
+
+    from .casestudies.glasstube.study import run_study, write_figures
+
+    study = run_study(args.measure, args.type, identify=args.identify, seed=args.seed)
+    print("\n".join(study.report()))
+    print(study)
+    if args.json:
+        Path(args.json).write_text(json.dumps(study.to_json(), indent=1) + "\n")
+        print(f"wrote {args.json}")
+    if args.plot:
+        for path in write_figures(study, Path(args.plot)):
+            print(f"wrote {path}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="lmirobust",
@@ -201,6 +218,17 @@ def build_parser() -> argparse.ArgumentParser:
     jet.add_argument("--json", metavar="FILE", help="write γ by both routes, orders and the specifications to FILE")
     jet.add_argument("--order", type=int, default=15, help="order of the reduced controller (default 15)")
     jet.set_defaults(func=_jetengine)
+    glass = sub.add_parser("glasstube", help="the glass-tube process (thesis chapters 7–8, surrogate): stored "
+                           "2-DOF IMC design on the model bank, LQ-IMF comparison, Tables 7.4, 8.4, 8.5")
+    glass.add_argument("--measure", type=int, choices=(1, 2, 3), default=1, help="tube measure (default 1)")
+    glass.add_argument("--type", type=int, choices=(1, 2), default=1, help="Type 1 or Type 2 (slow-trend) design")
+    glass.add_argument("--identify", action="store_true", help="also run the identification pipeline of chapter 7 "
+                       "(Table 7.4)")
+    glass.add_argument("--seed", type=int, default=0, help="seed of the free-run record and the experiments")
+    glass.add_argument("--plot", metavar="DIR", help="write the step, sigma and trend figures to DIR")
+    glass.add_argument("--json", metavar="FILE", help="write the study (bank, orders, noise, reduced controller "
+                       "[r; y] → u) to FILE")
+    glass.set_defaults(func=_glasstube)
     return parser
 
 

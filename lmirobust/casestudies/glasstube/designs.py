@@ -7,13 +7,16 @@ the units of the identification data (§7.4: unit-variance signals, :func:`scali
 
 * Type 1: W₁ = D_u·diag(w₁ᵢ/((s + 10⁻⁶)(s + w₂ᵢ))) (a stable near-integrator and an extra pole),
   W₂ = diag(w_WT, w_OD)·D_y⁻¹ (static);
-* Type 2: W₁ = D_u·diag(w₁ᵢ(s + zᵢ)/((s + 10⁻⁶)²(s + w₂ᵢ))) (a double near-integrator, the zero
+* Type 2: W₁ = D_u·diag(w₁ᵢ(s + zᵢ)/((s + 10⁻⁴)²(s + w₂ᵢ))) (a double near-integrator, the zero
   moderating it), W₂ = diag(w_WT, w_OD)(s + 0.1)/(s + 1)·D_y⁻¹ (the lag–lead of §8.5.1) and the
-  exact Type-2 FIR correction of imc_2dof (``tracking_type=2``);
+  exact Type-2 FIR correction of imc_2dof on the feedback only (``tracking_type=2,
+  prefilter_type=1``): slow trends are *disturbances* here (§8.2.3 objective 3, Figs 8.26–8.28);
+  a Type-2 reference path would make every product-changeover step overshoot (its step error
+  integrates to zero; measured: 50 % on OD, against the bound's 0 %);
 * M_o = diag(1/(τs + 1)) by zero-order hold, the weights by the bilinear map (§8.4 step 4).
 
 **Delays — the two schemes of §8.4.**  G = D_out·G₀·D_in with D_in = diag(z⁻¹, 1) (MP one sample
-later) and D_out the output delays (:mod:`.plant`).  The design model is always G_d = G₀D_in
+later) and D_out the output delays (:mod:`~lmirobust.casestudies.glasstube.plant`).  The design model is always G_d = G₀D_in
 (the "model without delays" plus the one-sample MP shift, which no output block can express;
 without it the WT→OD interaction is 270 % even on the nominal process, measured) and the
 internal model is G̃ = D_out G_d = G.
@@ -27,18 +30,21 @@ internal model is G̃ = D_out G_d = G.
   factorized design on G is exactly this design on G_d, at a ninth of the states.
 
 **The MOI** (§8.4 steps 1–5, (8.8)–(8.10)): the functionals φ₁…φ₁₀ of (8.12)–(8.21)
-(:mod:`.specs`), each the worst over the bank (the true process and G_p1…G_p6, all with their
+(:mod:`~lmirobust.casestudies.glasstube.specs`), each the worst over the bank (the true process and G_p1…G_p6, all with their
 delays), against the §8.2.3 bounds; a design that leaves any bank model unstable is refused.
 Two inequalities are added that the thesis checked only afterwards (Table 8.5): the closed-loop
 noise standard deviations of WT and OD at most 95 % of open loop — without them the search
 finds designs whose OD→WT coupling carries the OD noise (nine times the WT noise) into WT and
 raises its standard deviation (measured: +13 %).  And two that §8.3 reports as the point of the
 new design: its interaction (WT step on OD, OD step on WT) at most 90 % of the LQ-IMF baseline's
-(:mod:`.comparison`) on every perturbed model — the §8.2.3 bound on the WT-step
+(:mod:`~lmirobust.casestudies.glasstube.comparison`) on every perturbed model — the §8.2.3 bound on the WT-step
 interaction, 0.08 mm (40 % of the step), is looser than the baseline (40–75 % perturbed, 7 %
 nominal, measured), and designs inside it can couple more than the controller they replace.
 Trials use the Riccati route (≈ 0.5 s a design); the stored designs are rebuilt from their
-parameters.
+parameters and verified by the independent recomputation of the closed-loop norm.  **No LMI
+cross-check**: on these shaped plants (near-integrators at z = 1 − 2·10⁻⁶, gains from 10⁻³ to 10²)
+clarabel fails on the projected H∞ LMI after 10 minutes (measured, measure 1 Type 1, ``check=True``),
+with the library's typed ``SolverError``.
 """
 
 from __future__ import annotations
@@ -90,7 +96,11 @@ START = {
 }
 #: Simulation horizon of the step functionals (minutes), well past every rise time and the slowest mode.
 HORIZON_MIN = {1: 30.0, 2: 40.0, 3: 60.0}
-NEAR_INTEGRATOR = 1e-6
+#: Near-integrator poles (rad/s) of W₁ by type.  Type 2's double pole at 10⁻⁶ (z = 1 − 2·10⁻⁶, twice) is
+#: beyond the Riccati route: it claimed γ = 147 for a loop whose norm is 3376, which the verification
+#: refused (measured on measure 1); at 10⁻⁴ it verifies, and the FIR correction makes the loop exactly
+#: Type 2 whatever the pole.
+NEAR_INTEGRATOR = {1: 1e-6, 2: 1e-4}
 #: Two more inequalities of the search: closed- over open-loop noise standard deviation (Table 8.5), WT and OD.
 NOISE_NAMES = ("wt_noise_ratio", "od_noise_ratio")
 NOISE_BOUND = 0.95
@@ -179,7 +189,7 @@ def _pair(result) -> control.StateSpace:
 
 def scalings(measure: int) -> tuple:
     """(D_u, D_y): the scaling of the thesis's unit-variance data (§7.4) — the input scaling a and the output
-    standard deviations a slow binary input gives, √Σⱼ(Gᵢⱼ(1)aⱼ)² (that of :func:`.plant.condition_number`)."""
+    standard deviations a slow binary input gives, √Σⱼ(Gᵢⱼ(1)aⱼ)² (that of :func:`~lmirobust.casestudies.glasstube.plant.condition_number`)."""
     Du = plant.input_scaling()
     K = plant.static_gain(plant.process(measure, delays=False))
     return Du, np.linalg.norm(K * Du[None, :], axis=1)
@@ -195,7 +205,7 @@ def weights(measure: int, parameters: dict, tracking_type: int = 1) -> tuple:
     dt = plant.SAMPLE_TIME
     s = control.tf("s")
     p = parameters
-    eps = NEAR_INTEGRATOR
+    eps = NEAR_INTEGRATOR[tracking_type]
     Du, Dy = scalings(measure)
     if tracking_type == 1:
         w1 = [p[f"w1_{c}"] / ((s + eps) * (s + p[f"w2_{c}"])) for c in ("mp", "ds")]
@@ -280,7 +290,7 @@ def design(measure: int, tracking_type: int = 1, parameters: dict | None = None,
         warnings.simplefilter("ignore")
         optimum = imc_2dof(Gd, W1, M, rho=parameters["rho"], method="riccati", check=False, strict=False, W2=W2)
     result = imc_2dof(Gd, W1, M, rho=parameters["rho"], method=method, check=check, W2=W2,
-                      gamma=suboptimality * optimum.gamma, tracking_type=tracking_type)
+                      gamma=suboptimality * optimum.gamma, tracking_type=tracking_type, prefilter_type=1)
     result.extras["gamma_opt"] = optimum.gamma
     internal = add_delays(Gd, None, list(_output_delays(measure)))
     return GlassTubeDesign(measure, tracking_type, scheme, parameters, result, internal, M)

@@ -14,7 +14,7 @@ The experiment amplitudes are :func:`amplitudes` (a large signal-to-noise ratio,
 times need).  The raw records are simulated ten times faster (0.2 s, the thesis's oversampling 10) through the
 continuous elements (ZOH at 0.2 s, delays in 0.2-s samples — exactly the 2-s model at the 2-s
 instants since the inputs are held for 2 s), with the coloured process noise of
-:func:`.plant.noise_model`, white sensor noise, occasional spikes and a slow drift, so that every
+:func:`~lmirobust.casestudies.glasstube.plant.noise_model`, white sensor noise, occasional spikes and a slow drift, so that every
 pre-processing step (§7.4.1) has something to do: **peak shaving** (isolated spikes that miss the
 linear extrapolations from both sides, :func:`peak_shave`), **trend removal**
 (``scipy.signal.detrend``), **decimation** (``scipy.signal.decimate``, 8th-order Butterworth, zero
@@ -108,8 +108,8 @@ def amplitudes(measure: int) -> np.ndarray:
     dead times need a large signal-to-noise ratio (measured: at 10 or 20 noise standard deviations no
     coefficient of WT/MP is 5 standard errors from zero); the surrogate is linear, so the size of the
     move costs nothing here that it would cost on the real process.  MP is scaled so both inputs move each output about equally: the MP/DS ratio is
-    the geometric mean over the outputs of |G_i,DS(1)|/|G_i,MP(1)|.  With equal amplitudes, or with
-    the thesis's data-scaling ratio (:func:`.plant.input_scaling`), the weak MP channel of measures
+    the geometric mean over the outputs of ∣G_i,DS(1)∣/∣G_i,MP(1)∣.  With equal amplitudes, or with
+    the thesis's data-scaling ratio (:func:`~lmirobust.casestudies.glasstube.plant.input_scaling`), the weak MP channel of measures
     2–3 explains under 1 % of the output variance and its dead time cannot be resolved (measured: no
     ARX coefficient above 2 standard errors for WT/MP on measure 2).
     """
@@ -249,8 +249,8 @@ def estimate_delays(u: np.ndarray, y: np.ndarray, max_lag: int = 40, na: int = 4
     Returns
     -------
     dict
-        ``samples`` (2×2), ``seconds`` (the Table 8.3 convention θ = (samples + 1)·T, see :mod:`.plant`),
-        ``t_values`` (pair → |b|/σ_b over lags), ``cross_correlation`` (pair → array), ``band`` (99 %).
+        ``samples`` (2×2), ``seconds`` (the Table 8.3 convention θ = (samples + 1)·T, see :mod:`~lmirobust.casestudies.glasstube.plant`),
+        ``t_values`` (pair → ∣b∣/σ_b over lags), ``cross_correlation`` (pair → array), ``band`` (99 %).
     """
     lags = np.arange(max_lag + 1)
     xc = {(i, j): _cross_correlation(u[j], y[i], lags) for i in range(2) for j in range(2)}
@@ -403,7 +403,7 @@ def _stable_part(A, C):
     """(A₁₁, C Q₁): the modes of A inside the unit circle (ordered real Schur form, ``scipy.linalg.schur``).
 
     N4SID's innovation model needs only A − KC stable; at the knee order it can use a mode outside the
-    circle to whiten the prediction error (measured: |λ| = 1.63 on measure 3).  The process is stable
+    circle to whiten the prediction error (measured: ∣λ∣ = 1.63 on measure 3).  The process is stable
     (the staircase settles), so its deterministic model keeps the stable modes; forcing a stable A inside
     N4SID instead (sippy's ``SS_A_stability``) multiplied the prediction errors by 10–30 (measured).
     """
@@ -481,7 +481,7 @@ def validate(innovation, u, y, est: slice) -> dict:
         output), ``whiteness`` (share of the residual autocorrelation lags 1…25 inside the 99 % band, per output),
         ``independence`` (same for the residual–input cross-correlations), ``band`` (±2.58/√N), the
         correlations themselves (``autocorrelation`` 2 × 25, ``cross_correlation`` 2 × 2 × 26), ``spectral`` (model and Welch
-        estimates of |G_ij| over frequency).
+        estimates of ∣G_ij∣ over frequency).
     """
     pred = _predict(innovation, u, y)
     err = y - pred

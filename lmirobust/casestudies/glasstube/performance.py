@@ -8,7 +8,7 @@ around the true process with its delays.  Reported: the largest difference of th
 step responses of §8.2.3 relative to the step, the H∞ error of the factors against the a-priori
 bound (6.78).
 
-**Noise (Table 8.5).**  The free-run output noise n = H e (:func:`.plant.noise_model`) enters at
+**Noise (Table 8.5).**  The free-run output noise n = H e (:func:`~lmirobust.casestudies.glasstube.plant.noise_model`) enters at
 the output; in closed loop y = S n with S the IMC loop's sensitivity (disturbance → output), so
 the closed-loop standard deviations are the row norms of S H in H2 — exact, from one discrete
 Lyapunov equation — and, as the thesis did, the standard deviation of a simulated free-run record
@@ -59,7 +59,7 @@ def reduce(design, order: int = 15) -> dict:
     -------
     dict
         ``full_order``, ``reduced_order``, ``reduction`` (ReductionResult), ``reduced`` (K_r),
-        ``max_step_diff`` (largest |Δy| over the step size, both steps), ``max_input_diff`` (same for u,
+        ``max_step_diff`` (largest ∣Δy∣ over the step size, both steps), ``max_input_diff`` (same for u,
         relative to the largest input), ``stable`` (the reduced loop).
     """
     K = design.feedback_controller()
@@ -134,7 +134,7 @@ def trend_response(design, minutes: float | None = None) -> dict:
     Returns
     -------
     dict
-        ``t`` (s), ``open`` (the ramp, 2 × N), ``closed`` (2 × N), ``final_error`` (|y| at the end, mm),
+        ``t`` (s), ``open`` (the ramp, 2 × N), ``closed`` (2 × N), ``final_error`` (∣y∣ at the end, mm),
         ``minutes``.
     """
     minutes = 3 * HORIZON_MIN[design.measure] if minutes is None else float(minutes)

@@ -10,8 +10,8 @@ and 2.60 min / 70 / 13 for measure 3).  Read here as
 =====  ==============================================  ==============================================
 over   φ₁ = max y₁ ≤ 0.2 (no overshoot)                φ₆ = max y₂ ≤ 1.0
 rise   φ₂ = −min_{t ≥ t_r} y₁ ≤ −0.18                  φ₇ = −min_{t ≥ t_r} y₂ ≤ −0.90
-inter  φ₃ = max |y₂| ≤ 0.08                            φ₈ = max |y₁| ≤ 0.1
-input  φ₄, φ₅ = max |u₁|, max |u₂| ≤ 20 / 30 / 70      φ₉, φ₁₀ ≤ 2 / 3 / 13
+inter  φ₃ = max ∣y₂∣ ≤ 0.08                            φ₈ = max ∣y₁∣ ≤ 0.1
+input  φ₄, φ₅ = max ∣u₁∣, max ∣u₂∣ ≤ 20 / 30 / 70      φ₉, φ₁₀ ≤ 2 / 3 / 13
 =====  ==============================================  ==============================================
 
 Why: the columns follow the functionals (8.12)–(8.21) (overshoot, rise, interaction, the two
@@ -22,7 +22,7 @@ elsewhere): read as 0.1 (10 % of the OD step; the thesis calls that interaction 
 counts as met within :data:`TOLERANCE` (0.1 µm, far below the sensors' resolution): the overshoot
 bound equals the final value, which a converging response reaches to rounding.  Rise times are in minutes (t_r = 1.10, 1.80, 2.50 for WT and
 1.10, 1.80, 2.60 for OD), consistent with the reference models of §8.5 (τ = 16, 20, 40 s plus the
-delays: 90 % after 47, 64 and 144 s).  Interaction in per cent (§8.3) is max |y_other| over the
+delays: 90 % after 47, 64 and 144 s).  Interaction in per cent (§8.3) is max ∣y_other∣ over the
 step size of the stepped output.
 """
 
@@ -36,7 +36,7 @@ TOLERANCE = 1e-4
 STEPS = (np.array([0.2, 0.0]), np.array([0.0, 1.0]))
 #: t_r in minutes: (WT, OD).
 RISE_TIME_MIN = {1: (1.10, 1.10), 2: (1.80, 1.80), 3: (2.50, 2.60)}
-#: max |u| for the (WT step, OD step).
+#: max ∣u∣ for the (WT step, OD step).
 INPUT_BOUND = {1: (20.0, 2.0), 2: (30.0, 3.0), 3: (70.0, 13.0)}
 NAMES = ("wt_overshoot", "wt_rise", "wt_to_od", "wt_u_mp", "wt_u_ds",
          "od_overshoot", "od_rise", "od_to_wt", "od_u_mp", "od_u_ds")

@@ -1,0 +1,96 @@
+"""Regenerate the stored MOI designs of the glass-tube study (``data/designs.json``).
+
+Run:  python -m lmirobust.casestudies.glasstube.regenerate [--cases 1-1 3-2 ...] [--jobs 2] [--evaluations 250]
+
+Each case ``measure-type`` is tuned by :func:`lmirobust.casestudies.glasstube.designs.tune` from
+its start point: the stored design when there is one (a continuation), else :data:`HAND_START`
+(Type 2 from the stored Type-1 design of the measure plus the zeros).  The file is updated, not
+replaced, so cases can be regenerated one at a time; ``--jobs`` runs cases in parallel processes.
+Measured: 1.5–3 s a trial (a Riccati design and 14 step responses on the 7 bank models), so a
+250-trial case takes 6–12 min.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import multiprocessing
+import os
+import time
+from concurrent.futures import ProcessPoolExecutor, as_completed
+
+from .designs import DESIGNS, PARAMETERS, tune
+
+#: Start points found by hand on the surrogate (the thesis's final weights, :data:`~lmirobust.casestudies.glasstube.designs.START`, are
+#: for its own models and data scaling: on the surrogate they give OD rises of 50 %, measured).  W₁'s
+#: gains and poles, W₂ and ρ by one-at-a-time sensitivity, τ from the rise-time bound of each measure.
+HAND_START = {
+    1: {"w1_mp": 0.025, "w1_ds": 0.025, "w2_mp": 0.5, "w2_ds": 0.5, "w_wt": 1.0, "w_od": 10.0, "tau": 12.0,
+        "rho": 10.0},
+    2: {"w1_mp": 0.025, "w1_ds": 0.025, "w2_mp": 0.5, "w2_ds": 0.5, "w_wt": 1.0, "w_od": 10.0, "tau": 17.0,
+        "rho": 10.0},
+    3: {"w1_mp": 0.5, "w1_ds": 0.025, "w2_mp": 0.5, "w2_ds": 0.5, "w_wt": 3.0, "w_od": 10.0, "tau": 30.0,
+        "rho": 10.0},
+}
+TYPE2_ZEROS = {"z_mp": 0.01, "z_ds": 0.01}
+CASES = tuple(f"{m}-{t}" for t in (1, 2) for m in (1, 2, 3))
+
+
+def _stored() -> dict:
+    return json.loads(DESIGNS.read_text()) if DESIGNS.exists() else {}
+
+
+def start_point(measure: int, tracking_type: int) -> dict:
+    """The start of a case: the stored design, else the hand start (Type 2: from the stored Type 1)."""
+    stored = _stored()
+    key = f"{measure}-{tracking_type}"
+    if key in stored:
+        return dict(stored[key]["parameters"])
+    base = stored.get(f"{measure}-1", {}).get("parameters", HAND_START[measure])
+    p = dict(base)
+    if tracking_type == 2:
+        p.update(TYPE2_ZEROS)
+    return {k: p[k] for k in PARAMETERS[tracking_type]}
+
+
+def design_case(case: str, evaluations: int) -> dict:
+    """Tune one case and return its record."""
+    measure, tracking_type = (int(x) for x in case.split("-"))
+    t0 = time.perf_counter()
+    result = tune(measure, tracking_type, start=start_point(measure, tracking_type), max_evaluations=evaluations,
+                  progress=False)
+    record = {"parameters": result.parameters, "values": result.values, "bounds": result.bounds,
+              "admissible": result.admissible, "evaluations": result.evaluations, "scheme": result.scheme,
+              "stop_reason": result.stop_reason, "relaxation": [str(r) for r in result.relaxation],
+              "seconds": round(time.perf_counter() - t0, 1)}
+    print(f"{case}: {result!r} in {record['seconds']:.0f} s", flush=True)
+    return record
+
+
+def _save(case: str, record: dict) -> None:
+    stored = _stored()
+    stored[case] = record
+    partial = DESIGNS.with_suffix(".json.partial")
+    partial.write_text(json.dumps(stored, indent=1, sort_keys=True) + "\n")
+    os.replace(partial, DESIGNS)
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--cases", nargs="+", default=list(CASES), help="measure-type pairs (default all six)")
+    parser.add_argument("--jobs", type=int, default=1)
+    parser.add_argument("--evaluations", type=int, default=250)
+    args = parser.parse_args(argv)
+    os.environ["OPENBLAS_NUM_THREADS"] = os.environ["OMP_NUM_THREADS"] = "1"
+    # Type 2 starts from the stored Type 1 of its measure: run the Type-1 cases first
+    ordered = sorted(args.cases, key=lambda c: c.split("-")[1])
+    for tracking_type in ("1", "2"):
+        batch = [c for c in ordered if c.endswith(tracking_type)]
+        with ProcessPoolExecutor(args.jobs, mp_context=multiprocessing.get_context("spawn")) as pool:
+            futures = {pool.submit(design_case, c, args.evaluations): c for c in batch}
+            for future in as_completed(futures):
+                _save(futures[future], future.result())
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,306 @@
+"""The whole glass-tube study of one measure and type: the rows of Tables 7.4, 8.4, 8.5 and §8.3.
+
+:func:`run_study` rebuilds the stored design (:func:`~lmirobust.casestudies.glasstube.designs.design`, Riccati route, verified by the
+independent closed-loop recomputation; the LMI route does not solve these problems, see
+:mod:`~lmirobust.casestudies.glasstube.designs`), evaluates it on the bank (stability, the §8.2.3 bounds,
+interaction), runs the LQ-IMF baseline of §8.3 on the same bank, reduces the implemented controller
+to the smallest order ≤ 20 whose step responses differ by less than 1 % of the step
+(Table 8.4), computes the noise suppression (Table 8.5) and the slow-trend response (Figs 8.26–8.28),
+and with ``identify=True`` runs the identification pipeline of chapter 7 (Table 7.4).
+:meth:`GlassTubeStudy.to_json` writes the layout of the CLI's ``--json``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from ...exceptions import LmiRobustError
+from . import plant
+from .comparison import interaction_table
+from .designs import design, evaluate
+from .performance import noise_suppression, reduce, trend_response
+
+__all__ = ["GlassTubeStudy", "run_study", "THESIS_TABLE_8_4", "THESIS_TABLE_8_5", "THESIS_TABLE_7_4",
+           "REDUCTION_ORDERS", "REDUCTION_TOLERANCE"]
+
+#: Table 8.4 of the thesis: (type 1 full, type 1 reduced, type 2 full, type 2 reduced) per measure.
+THESIS_TABLE_8_4 = {1: (58, 15, 66, 20), 2: (64, 15, 72, 20), 3: (108, 18, 116, 20)}
+#: Table 8.5: closed-loop WT, OD standard deviations (mm) and improvements (%), measures 1 and 3.
+THESIS_TABLE_8_5 = {1: (0.0041, 0.0177, 29, 65), 3: (0.0056, 0.0309, 3, 39)}
+#: Table 7.4 (the thesis's measure): normalised prediction-error σ, (estimation, validation) for WT and OD.
+THESIS_TABLE_7_4 = {"WT": (0.1820, 0.1795), "OD": (0.1896, 0.2069)}
+#: Orders tried for the reduced controller, smallest first (Table 8.4's low orders are 15–20).
+REDUCTION_ORDERS = (15, 18, 20)
+#: Largest step-response difference (fraction of the step) of an "indistinguishable" reduced controller.
+REDUCTION_TOLERANCE = 0.01
+
+
+@dataclasses.dataclass(frozen=True)
+class GlassTubeStudy:
+    """The study of one measure and type (see :func:`run_study`).
+
+    Attributes
+    ----------
+    measure, tracking_type : int
+    condition_number : float
+        Of the scaled static gain (Table 8.2).
+    delays_s : ndarray
+        2×2 delays in seconds (Table 8.3; rows WT, OD; columns MP, DS).
+    design : GlassTubeDesign
+    bank : dict
+        :func:`~lmirobust.casestudies.glasstube.designs.evaluate` of the design: model name → stability, functionals, violated bounds.
+    interaction : dict
+        :func:`~lmirobust.casestudies.glasstube.comparison.interaction_table`: model name → per-cent interaction of both controllers.
+    reduction : dict
+        :func:`~lmirobust.casestudies.glasstube.performance.reduce` at the chosen order.
+    noise : dict
+        :func:`~lmirobust.casestudies.glasstube.performance.noise_suppression`.
+    trend : dict
+        :func:`~lmirobust.casestudies.glasstube.performance.trend_response`.
+    identification : IdentificationResult or None
+    """
+
+    measure: int
+    tracking_type: int
+    condition_number: float
+    delays_s: np.ndarray
+    design: object
+    bank: dict
+    interaction: dict
+    reduction: dict
+    noise: dict
+    trend: dict
+    identification: object = None
+
+    def __repr__(self) -> str:
+        stable = sum(r["stable"] for r in self.bank.values())
+        met = sum(r["specs_met"] for r in self.bank.values())
+        return (f"GlassTubeStudy(measure={self.measure}, type={self.tracking_type}, stable {stable}/{len(self.bank)}, "
+                f"specs met {met}/{len(self.bank)}, order {self.reduction['full_order']}→"
+                f"{self.reduction['reduced_order']}, noise WT {self.noise['improvement_pct'][0]:.0f} % "
+                f"OD {self.noise['improvement_pct'][1]:.0f} %)")
+
+    def to_json(self) -> dict:
+        """The ``--json`` layout of ``lmirobust glasstube`` (read by tests outside this repo)."""
+        K, red = self.reduction["reduced"], self.reduction["reduction"]
+        bank = [{"model": name, "stable": row["stable"], "specs_met": row["specs_met"],
+                 "interaction_pct": row["interaction_pct"],
+                 "violated": {k: {"value": v[0], "bound": v[1]} for k, v in (row["violated"] or {}).items()}}
+                for name, row in self.bank.items()]
+        lq = [list(self.interaction[name]["lq_imf"]) if self.interaction[name]["lq_imf"] is not None else None
+              for name in self.bank]
+        noise = {k: self.noise[k] for k in ("wt_open", "wt_closed", "od_open", "od_closed")}
+        return {"measure": self.measure, "type": self.tracking_type, "condition_number": self.condition_number,
+                "delays_s": np.asarray(self.delays_s, dtype=float).tolist(),
+                "controller_order": int(self.reduction["full_order"]),
+                "reduced_order": int(self.reduction["reduced_order"]),
+                "reduction_max_step_diff": float(self.reduction["max_step_diff"]),
+                "reduction_hinf_error": None if red is None else float(red.error),
+                "reduction_error_bound": None if red is None else float(red.error_bound),
+                "bank": bank, "lq_imf_interaction_pct": lq, "noise": noise,
+                "parameters": dict(self.design.parameters), "scheme": self.design.scheme,
+                "gamma": float(self.design.result.gamma),
+                "reduced_controller": {"A": np.asarray(K.A).tolist(), "B": np.asarray(K.B).tolist(),
+                                       "C": np.asarray(K.C).tolist(), "D": np.asarray(K.D).tolist(),
+                                       "dt": float(K.dt)}}
+
+    def report(self) -> list:
+        """The printed rows: Tables 8.2–8.5 and §8.3 beside the thesis's values (Table 7.4 with identification)."""
+        m, ty = self.measure, self.tracking_type
+        lines = [f"Glass tube, measure {m}, Type {ty} ({self.design.scheme} scheme), surrogate process: "
+                 f"condition number {self.condition_number:.3f} (Table 8.2: {plant.TABLE_8_2_CONDITION[m]}), "
+                 f"delays (s) WT {self.delays_s[0].tolist()} OD {self.delays_s[1].tolist()} (Table 8.3)"]
+        if self.identification is not None:
+            lines += _identification_rows(self.identification)
+        lines.append(f"{'model':<6} {'stable':>6} {'specs':>6} {'WT→OD %':>8} {'OD→WT %':>8} "
+                     f"{'LQ-IMF WT→OD %':>15} {'OD→WT %':>8}  violated bounds (value > bound)")
+        for name, row in self.bank.items():
+            lq = self.interaction[name]["lq_imf"]
+            imc = row["interaction_pct"] or (np.nan, np.nan)
+            lq_text = f"{lq[0]:>15.1f} {lq[1]:>8.1f}" if lq is not None else f"{'unstable':>15} {'':>8}"
+            violated = ", ".join(f"{k} {v:.4g} > {b:.4g}" for k, (v, b) in (row["violated"] or {}).items())
+            lines.append(f"{name:<6} {str(row['stable']):>6} {str(row['specs_met']):>6} {imc[0]:>8.1f} "
+                         f"{imc[1]:>8.1f} {lq_text}  {violated or '-'}")
+        t84 = THESIS_TABLE_8_4[m][2 * (ty - 1):2 * ty]
+        r = self.reduction
+        if r["reduction"] is None:
+            lines.append(f"Table 8.4: controller order {r['full_order']} (thesis {t84[0]} → {t84[1]}); not reduced: "
+                         f"{r['failure']}")
+        else:
+            lines.append(f"Table 8.4: controller order {r['full_order']} → {r['reduced_order']} (thesis {t84[0]} → "
+                         f"{t84[1]}); largest step-response difference {100 * r['max_step_diff']:.3f} % of the step"
+                         f"{'' if r['max_step_diff'] < REDUCTION_TOLERANCE else ' (above the 1 % target)'}, "
+                         f"H∞ error of the factors {r['reduction'].error:.3g} ≤ bound {r['reduction'].error_bound:.3g}")
+        n = self.noise
+        thesis = THESIS_TABLE_8_5.get(m)
+        ref = (f" (thesis {thesis[0]} / {thesis[1]} mm, {thesis[2]} / {thesis[3]} %)" if thesis else "")
+        lines.append(f"Table 8.5: noise σ WT {n['wt_open']:.4f} → {n['wt_closed']:.4f} mm, OD {n['od_open']:.4f} → "
+                     f"{n['od_closed']:.4f} mm; improvement {n['improvement_pct'][0]:.0f} % / "
+                     f"{n['improvement_pct'][1]:.0f} %{ref}")
+        tr = self.trend
+        lines.append(f"Slow trend (ramp output disturbance, Figs 8.26–8.28): error after {tr['minutes']:.0f} min "
+                     f"WT {tr['final_error'][0]:.2e}, OD {tr['final_error'][1]:.2e} mm "
+                     f"(Type {ty}: {'offset ∝ slope' if ty == 1 else 'tends to zero'})")
+        return lines
+
+
+def _identification_rows(ident) -> list:
+    v = ident.validation["table_7_4"]
+    K = plant.static_gain(plant.process(ident.measure, delays=False))
+    gain_err = 100 * np.max(np.abs(ident.staircase["gains"] / K - 1))
+    return [f"Table 7.4 (identified model, order {ident.order}): normalised prediction-error σ WT "
+            f"{v['estimation'][0]:.4f} / {v['validation'][0]:.4f}, OD {v['estimation'][1]:.4f} / "
+            f"{v['validation'][1]:.4f} (estimation / validation; thesis 0.1820 / 0.1795, 0.1896 / 0.2069 at its "
+            f"own signal-to-noise ratio); staircase gains within {gain_err:.1f} %; delays "
+            f"{ident.delays_s.tolist()} s"]
+
+
+def _reduce(d) -> dict:
+    """The smallest order of :data:`REDUCTION_ORDERS` that keeps the responses within the tolerance.
+
+    Otherwise the best order tried (the caller reports its difference).  When the coprime factors do not
+    exist at all (a typed ``AssumptionError`` from :func:`lmirobust.ncf_reduce`), the full controller is
+    kept and ``failure`` says why.
+    """
+    best, failure = None, None
+    for order in REDUCTION_ORDERS:
+        try:
+            r = reduce(d, order)
+        except LmiRobustError as exc:
+            failure = str(exc)
+            continue
+        if r["stable"] and r["max_step_diff"] < REDUCTION_TOLERANCE:
+            return r
+        if best is None or r["max_step_diff"] < best["max_step_diff"]:
+            best = r
+    if best is not None:
+        return best
+    K = d.feedback_controller()
+    return {"full_order": K.nstates, "reduced_order": K.nstates, "reduction": None, "reduced": K, "stable": True,
+            "max_step_diff": 0.0, "max_input_diff": 0.0, "failure": failure}
+
+
+def run_study(measure: int, tracking_type: int = 1, *, parameters: dict | None = None, identify: bool = False,
+              seed: int = 0) -> GlassTubeStudy:
+    """Run the study of one measure and type on the stored design.
+
+    Parameters
+    ----------
+    measure : {1, 2, 3}
+    tracking_type : {1, 2}
+    parameters : dict, optional
+        Weight parameters; default the stored MOI design (:func:`~lmirobust.casestudies.glasstube.designs.stored_parameters`).
+    identify : bool
+        Also run the identification pipeline of chapter 7 (about 3–10 s).
+    seed : int
+        Seeds the free-run record and the identification experiments.
+
+    Returns
+    -------
+    GlassTubeStudy
+    """
+    d = design(measure, tracking_type, parameters, method="riccati")
+    bank = evaluate(d)
+    ident = None
+    if identify:
+        from .identification import identify as run_identification
+        ident = run_identification(measure, seed=seed)
+    K = plant.static_gain(plant.process(measure, delays=False))
+    return GlassTubeStudy(measure=measure, tracking_type=tracking_type,
+                          condition_number=float(plant.condition_number(K)),
+                          delays_s=plant.delay_samples_matrix(measure) * plant.SAMPLE_TIME, design=d, bank=bank,
+                          interaction=interaction_table(d), reduction=_reduce(d),
+                          noise=noise_suppression(d, seed=seed), trend=trend_response(d), identification=ident)
+
+
+def step_figure(study: GlassTubeStudy):
+    """Fig. 8.19–8.24 style: the two step responses (outputs and inputs) on every bank model."""
+    import matplotlib.pyplot as plt
+
+    from .designs import bank as bank_models, step_responses
+
+    fig, axes = plt.subplots(2, 2, figsize=(10, 6), sharex=True)
+    for name, Gp in bank_models(study.measure).items():
+        loop = study.design.loop(Gp)
+        if not loop.stable:
+            continue
+        t, responses = step_responses(loop, study.measure)
+        for k, (y, u) in enumerate(responses):
+            axes[0, k].plot(t / 60, y.T, lw=0.8, color="C0" if name == "true" else "0.6")
+            axes[1, k].plot(t / 60, u.T, lw=0.8, color="C1" if name == "true" else "0.7")
+    for k, title in enumerate(("WT step 0.2 mm", "OD step 1.0 mm")):
+        axes[0, k].set_title(title)
+        axes[1, k].set_xlabel("t (min)")
+    axes[0, 0].set_ylabel("WT, OD (mm)")
+    axes[1, 0].set_ylabel("MP, DS")
+    fig.suptitle(f"Measure {study.measure}, Type {study.tracking_type}: steps on the bank (true process coloured)")
+    fig.tight_layout()
+    return fig
+
+
+def sigma_figure(study: GlassTubeStudy):
+    """Figs 8.15–8.17: σ of S and T of both controllers and the robust-stability bounds (nominal model)."""
+    import matplotlib.pyplot as plt
+
+    from .comparison import baseline, baseline_loop, robustness_bounds, sigma_curves
+
+    omega = np.logspace(-4, np.log10(np.pi / plant.SAMPLE_TIME), 300)
+    lq = baseline(study.measure)
+    fig, axes = plt.subplots(1, 3, figsize=(13, 4))
+    for label, loop, style in (("2-DOF IMC", study.design.loop(), "-"),
+                               ("LQ-IMF", baseline_loop(lq, study.measure), "--")):
+        curves = sigma_curves(loop, omega)
+        for ax, key in zip(axes[:2], ("S", "T")):
+            ax.loglog(omega, curves[key][:, 0], style, label=f"{label} σ̄")
+            ax.loglog(omega, curves[key][:, 1], style, lw=0.7, label=f"{label} σ̲")
+    for ax, key in zip(axes[:2], ("S", "T")):
+        ax.set_title(f"{key} (output)")
+        ax.set_xlabel("ω (rad/s)")
+        ax.legend(fontsize=7)
+    bounds = robustness_bounds(study.design.result.controller, study.design.internal_model, omega)
+    axes[2].loglog(omega, bounds["additive"], label="additive 1/σ̄(Q₂)")
+    axes[2].loglog(omega, bounds["multiplicative"], label="multiplicative 1/σ̄(G̃Q₂)")
+    axes[2].set_title("robust-stability bounds (Fig. 8.17)")
+    axes[2].set_xlabel("ω (rad/s)")
+    axes[2].legend(fontsize=7)
+    fig.tight_layout()
+    return fig
+
+
+def trend_figure(study: GlassTubeStudy):
+    """Figs 8.26–8.28: the outputs under a slow ramp disturbance, open and closed loop."""
+    import matplotlib.pyplot as plt
+
+    tr = study.trend
+    fig, axes = plt.subplots(1, 2, figsize=(10, 3.5))
+    for k, name in enumerate(("WT", "OD")):
+        axes[k].plot(tr["t"] / 60, tr["open"][k], "k--", lw=0.8, label="open loop")
+        axes[k].plot(tr["t"] / 60, tr["closed"][k], label=f"Type {study.tracking_type}")
+        axes[k].set_title(f"{name}: ramp disturbance")
+        axes[k].set_xlabel("t (min)")
+        axes[k].legend(fontsize=8)
+    fig.tight_layout()
+    return fig
+
+
+def write_figures(study: GlassTubeStudy, folder) -> list:
+    """Write the step, sigma and trend figures as PNG files into ``folder``; returns the paths."""
+    from pathlib import Path
+
+    import matplotlib
+    import matplotlib.pyplot as plt
+
+    matplotlib.use("Agg")
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    paths = []
+    for name, make in (("steps", step_figure), ("sigma", sigma_figure), ("trend", trend_figure)):
+        fig = make(study)
+        path = folder / f"glasstube-m{study.measure}-type{study.tracking_type}-{name}.png"
+        fig.savefig(path, dpi=110)
+        plt.close(fig)
+        paths.append(path)
+    return paths
+
