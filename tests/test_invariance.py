@@ -12,7 +12,7 @@ recover what the data no longer hold.)
 import control
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
 import lmirobust as lr
@@ -73,6 +73,15 @@ def test_hinf_norm_with_b_and_c_twelve_decades_apart():
     assert res.value == pytest.approx(ref, rel=1e-9)
 
 
+def test_h2_norm_of_a_scaled_lightly_damped_realization():
+    # CI failure of stop 22: a pole at |λ| = 0.999 in coordinates Q·diag(2^k) of condition 2.6e5 returned
+    # 48.364246 without error; a 50-digit Kronecker solve of the Stein equation (mpmath) gives
+    # 48.36418929960 for both realizations (they agree to 2e-13)
+    _, G, G2, _ = systems_of((5, 6, 1, 2, 1e-3, 18.0, 1.0), min_margin=1e-3)
+    for H in (G, G2):
+        assert lr.h2_norm(H).value == pytest.approx(48.364189299605, rel=1e-11)
+
+
 # --- property tests -------------------------------------------------------------------------------
 
 cases = st.tuples(st.integers(0, 2**32 - 1), st.integers(2, 8), st.integers(1, 2), st.integers(1, 2),
@@ -108,11 +117,12 @@ def test_hinf_norm_is_invariant_and_certified(case):
 
 @settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(cases)
+@example((5, 6, 1, 2, 1e-3, 18.0, 1.0))
 def test_h2_norm_and_hankel_values_are_invariant(case):
     rng, G, G2, move = systems_of(case, min_margin=1e-3)
-    # 1e-6: a pole margin of 1e-3 and a transformation of condition 1e3 cost the Gramian up to 4e-7 relative
-    # (measured with hypothesis 6.175: 1.3e-8 and 4.0e-7 on two cases; 1e-8 was the bound before; to investigate)
-    assert lr.h2_norm(G2).value == pytest.approx(lr.h2_norm(G).value, rel=1e-6)
+    # the Gramian is solved on the balanced realization: 1.6e-12 worst over 300 draws (6.7 % before,
+    # 1.2e-6 on the CI failure of stop 22, case (5, 6, 1, 2, 1e-3, 18.0, 1.0), kept below)
+    assert lr.h2_norm(G2).value == pytest.approx(lr.h2_norm(G).value, rel=1e-10)
     hsv, hsv2 = lr.hankel_singular_values(G), lr.hankel_singular_values(G2)
     assert np.allclose(hsv2, hsv, rtol=1e-6, atol=1e-9 * hsv[0])
     # Hankel values graded over 10 decades: each to 1e-12·σ₁ (|Δσᵢ| ≤ ‖G − G₂‖∞ ≈ 1e-16)

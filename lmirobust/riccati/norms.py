@@ -291,6 +291,11 @@ def h2_norm_gramian(sys) -> NormResult:
     (:func:`lmirobust.gramians.stein_cholesky`).  ``scipy.linalg.solve_discrete_lyapunov`` (Kronecker
     solve below 10 states) lost 1.3e-5 of the norm of a 6-state loop in state coordinates of condition
     1e3, enough to fail the verification of a correct H2 controller; the factor keeps 4e-12.
+    The equation is solved on the realization scaled by :func:`balanced_matrices` (an exact
+    power-of-2 diagonal similarity): the Schur form's backward error ``eps·‖A‖`` is otherwise
+    amplified by the state scaling, 1.2e-6 of the norm lost for a pole at ``|λ| = 0.999`` in
+    coordinates ``Q·diag(2^k)`` of condition 2.6e5 (measured against a 50-digit Kronecker solve,
+    which gives the same norm to 2e-13 in both coordinates); balanced, the loss is 1e-12.
     ``inf`` for an unstable system.
 
     Returns
@@ -306,8 +311,9 @@ def h2_norm_gramian(sys) -> NormResult:
         return NormResult(float(np.linalg.norm(D, "fro")), None, "gramian", {"Wo": np.zeros((0, 0))}, "h2", ss)
     from ..gramians import stein_cholesky
 
-    R = stein_cholesky(A, C)
-    Wo = R.T @ R
-    RB = R @ B
+    Ab, Bb, Cb, _, t = balanced_matrices(A, B, C, D)
+    R = stein_cholesky(Ab, Cb)
+    Wo = (R.T @ R) / np.outer(t, t)           # back to the given coordinates: W_o = T⁻ᵀ W_b T⁻¹, T = diag(t)
+    RB = R @ Bb
     value = float(np.sqrt(np.sum(RB * RB) + np.sum(D * D)))
     return NormResult(value, None, "gramian", {"Wo": Wo}, "h2", ss)
