@@ -1,8 +1,17 @@
 """Shared fixtures and generators of test systems."""
 
-import control
-import numpy as np
-import pytest
+import os
+
+# One BLAS thread per test process: pytest-xdist starts its workers (one per core) after this conftest has
+# run in the controlling process, so they inherit the setting before numpy loads, and so do the notebook
+# kernels and example scripts they start.  Two-thread OpenBLAS in every process made notebook 08 run
+# 4× slower under two workers (measured).
+for _variable in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_variable, "1")
+
+import control  # noqa: E402
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
 
 
 def random_stable(rng, n, m, p, radius=(0.1, 0.95), dt=0.1, feedthrough=True):

@@ -21,7 +21,7 @@ def test_demo_rows_all_verify():
 def test_demo_command_writes_plots(tmp_path, capsys, monkeypatch):
     """``lmirobust demo --plots DIR``: the table, the plots, the width.
 
-    The later sections (reduction, D-K, real parameters, the jet engine: 6 min together, measured) are
+    The later sections (reduction, D-K, real parameters, the jet engine: about 1.5 min together) are
     replaced by one line here; CI runs the whole demo as the README's first command and each section
     has its own tests (test_reduction, test_musyn, test_uncertain, test_control_diagnostics).
     """
@@ -32,7 +32,9 @@ def test_demo_command_writes_plots(tmp_path, capsys, monkeypatch):
     assert main(["demo", "--plots", str(tmp_path)]) == 0
     out = capsys.readouterr().out
     assert "0 failed verification" in out and "IFAC 1993" in out
-    assert max(len(line) for line in out.splitlines()) <= 100      # the default --width
+    # the default --width; "wrote <path>" lines carry the (unwrappable) temporary path
+    long_lines = [line for line in out.splitlines() if len(line) > 100 and not line.startswith("wrote ")]
+    assert not long_lines, long_lines
     pngs = sorted(tmp_path.glob("*.png"))
     assert len(pngs) >= 4 and all(p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" for p in pngs)
     assert (tmp_path / "sigma-ifac-1993-4-1-zoh.png") in pngs                # named after the plant

@@ -19,6 +19,9 @@ from lmirobust.casestudies.glasstube import identification as I
 from lmirobust.casestudies.glasstube.study import REDUCTION_TOLERANCE, run_study
 from lmirobust.exceptions import AssumptionError
 
+# the studies and identifications are module fixtures: one worker computes them once (pytest-xdist, --dist loadgroup)
+pytestmark = pytest.mark.xdist_group("glasstube")
+
 CASES = [(m, t) for t in (1, 2) for m in (1, 2, 3)]
 #: Stored designs whose interaction is not below the LQ-IMF baseline on every perturbed model (the MOI's
 #: relaxation report in data/designs.json says by how much); the closing note of stop 22 lists them.

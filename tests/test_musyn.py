@@ -10,6 +10,9 @@ import lmirobust as lr
 from lmirobust.casestudies import distillation_robust_performance
 from lmirobust.design.dfit import fit_magnitude, step_up
 
+# the D-K distillation design is a module fixture: one worker computes it once (pytest-xdist, --dist loadgroup)
+pytestmark = pytest.mark.xdist_group("musyn")
+
 
 def test_step_up_gives_roots_inside_the_circle(rng):
     for _ in range(50):
