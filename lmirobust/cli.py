@@ -42,7 +42,7 @@ def _demo(args) -> int:
 
     print("\n" + "\n".join(textwrap.wrap("Integrated control and diagnostics (chapter 9): the 4-DOF H∞ design of "
                                          "the jet-engine surrogate, Ts = 0.02 s:", width)) + "\n")
-    print("\n".join(control_diagnostic_rows(width)))
+    print("\n".join(control_diagnostic_rows(width, both_routes=args.full)))
     failed = [r for r in rows if not r.verified]
     print(f"\n{len(rows)} rows, {len(failed)} failed verification, {time.perf_counter() - start:.1f} s")
     if args.plots:
@@ -138,12 +138,16 @@ def _jetengine(args) -> int:
 
     print("Jet engine (thesis §9.6.2, surrogate model): single-step 4-DOF H∞ control and diagnostics, "
           f"Ts = {J.SAMPLE_TIME} s")
-    result = J.design(method="lmi", check=True)
-    cross = result.verification.crosscheck
-    gamma_lmi = float(cross.gamma_lmi) if cross is not None else float(result.gamma_opt)
-    gamma_riccati = float(cross.gamma_closed_form) if cross is not None else float("nan")
-    print(f"γ: LMI {gamma_lmi:.6g}, Riccati {gamma_riccati:.6g} (relative gap {cross.rel_gap:.1e}); "
-          f"thesis 4.355 for its own model")
+    if args.method == "lmi":
+        result = J.design(method="lmi", check=True)
+        cross = result.verification.crosscheck
+        gamma_lmi, gamma_riccati = float(cross.gamma_lmi), float(cross.gamma_closed_form)
+        print(f"γ: LMI {gamma_lmi:.6g}, Riccati {gamma_riccati:.6g} (relative gap {cross.rel_gap:.1e}); "
+              f"thesis 4.355 for its own model")
+    else:
+        result = J.design(method="riccati", check=False)
+        gamma_lmi, gamma_riccati = None, float(result.gamma_opt)
+        print(f"γ: Riccati {gamma_riccati:.6g} (LMI route not run: --method riccati); thesis 4.355 for its own model")
     specs = J.specifications(result)
     for name, spec in specs.items():
         print(f"  {name:<24} {spec['value']:>10.4g}  bound {spec['bound']:>8.4g}  "
@@ -195,6 +199,8 @@ def build_parser() -> argparse.ArgumentParser:
                       "one sigma-<plant>.png per demo plant")
     demo.add_argument("--width", type=int, default=100, metavar="N",
                       help="widest line of the tables (default 100; the system names are shortened to fit)")
+    demo.add_argument("--full", action="store_true",
+                      help="also run the jet-engine 4-DOF design by the LMI route (adds 2-5 min)")
     demo.set_defaults(func=_demo)
     from .casestudies.ifac1993.designs import METHODS
     ifac = sub.add_parser("ifac93", help="the IFAC 1993 benchmark (thesis chapter 4): MOI designs, time-varying "
@@ -217,6 +223,9 @@ def build_parser() -> argparse.ArgumentParser:
     jet.add_argument("--plot", metavar="DIR", help="write the figures (maps, failure scenario) to DIR")
     jet.add_argument("--json", metavar="FILE", help="write γ by both routes, orders and the specifications to FILE")
     jet.add_argument("--order", type=int, default=15, help="order of the reduced controller (default 15)")
+    jet.add_argument("--method", choices=("lmi", "riccati"), default="lmi",
+                     help="lmi (default): the LMI γ-iteration cross-checked by the Riccati route (2-5 min); "
+                          "riccati: the Riccati route alone (seconds; gamma_lmi is null in the JSON)")
     jet.set_defaults(func=_jetengine)
     glass = sub.add_parser("glasstube", help="the glass-tube process (thesis chapters 7–8, surrogate): stored "
                            "2-DOF IMC design on the model bank, LQ-IMF comparison, Tables 7.4, 8.4, 8.5")

@@ -318,19 +318,29 @@ def real_parameter_rows(width: int = 100, percent: float = 10.0) -> list[str]:
     return textwrap.wrap(result.summary() + f"; {t:.1f} s", width, subsequent_indent="  ")
 
 
-def control_diagnostic_rows(width: int = 100) -> list[str]:
-    """Lines of the 4-DOF section: the jet-engine surrogate's single-step design (§9.6.2) by both routes.
+def control_diagnostic_rows(width: int = 100, both_routes: bool = False) -> list[str]:
+    """Lines of the 4-DOF section: the jet-engine surrogate's single-step design (§9.6.2).
 
-    The LMI route runs the γ-iteration; ``check=True`` solves the same augmented plant (9.55) by the
-    Riccati route and compares the optimal γ.
+    ``both_routes=True`` (``lmirobust demo --full``): the LMI route runs the γ-iteration and
+    ``check=True`` solves the same augmented plant (9.55) by the Riccati route and compares the
+    optimal γ (four clarabel solves of about 300 interior-point iterations on the 28-state plant,
+    2–5 min: the rest of the demo takes about 1.5 min).  Otherwise the Riccati route designs it, its
+    closed loop verified independently (pencil H∞ norm, stability), and the line says how to run the
+    LMI route; the 4-DOF routes are compared on random plants in the tests and notebook 09.
     """
     from .casestudies import jet_engine as J
 
-    result, t = _timed(J.design, method="lmi", check=True)
-    cross = result.verification.crosscheck
+    if both_routes:
+        result, t = _timed(J.design, method="lmi", check=True)
+        cross = result.verification.crosscheck
+        routes = (f"γ: LMI {cross.gamma_lmi:.6g}, Riccati {cross.gamma_closed_form:.6g} "
+                  f"(gap {cross.rel_gap:.1e})")
+    else:
+        result, t = _timed(J.design, method="riccati", check=False)
+        routes = (f"γ: Riccati {result.gamma_opt:.6g}, closed loop verified: {result.verification.passed} "
+                  "(LMI route: lmirobust demo --full or lmirobust jetengine, 2–5 min)")
     specs = J.specifications(result)
     passed = sum(spec["pass"] for spec in specs.values())
-    line = (f"γ: LMI {cross.gamma_lmi:.6g}, Riccati {cross.gamma_closed_form:.6g} (gap {cross.rel_gap:.1e}); "
-            f"4-DOF controller {result.controller.nstates} states; §9.6.2 specifications met: {passed} of "
-            f"{len(specs)} (lmirobust jetengine lists them); {t:.1f} s")
+    line = (f"{routes}; 4-DOF controller {result.controller.nstates} states; §9.6.2 specifications met: {passed} "
+            f"of {len(specs)} (lmirobust jetengine lists them); {t:.1f} s")
     return textwrap.wrap(line, width, subsequent_indent="  ")

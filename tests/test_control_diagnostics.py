@@ -298,7 +298,13 @@ def test_jet_engine_failure_scenario_and_reduction(jet_design):
     assert J.reduce_controller(jet_design, 24)[1] < 0.01             # measured 0.05 % (23 states: 0.36 %)
 
 
+JET_JSON_KEYS = {"gamma_lmi", "gamma_riccati", "controller_order", "reduced_order", "reduction_max_response_diff",
+                 "specs"}
+
+
+@pytest.mark.slow
 def test_jetengine_cli_json(tmp_path):
+    """The default command: both routes (the LMI γ-iteration takes 2-5 min; ``lmirobust demo`` runs the same design)."""
     import json
 
     from lmirobust import cli
@@ -306,10 +312,32 @@ def test_jetengine_cli_json(tmp_path):
     out = tmp_path / "jet.json"
     assert cli.main(["jetengine", "--json", str(out)]) == 0
     data = json.loads(out.read_text())
-    assert set(data) == {"gamma_lmi", "gamma_riccati", "controller_order", "reduced_order",
-                         "reduction_max_response_diff", "specs"}
+    assert set(data) == JET_JSON_KEYS
     assert abs(data["gamma_lmi"] - data["gamma_riccati"]) <= 1e-4 * data["gamma_riccati"]
     assert data["reduced_order"] <= 15
+
+
+def test_jetengine_cli_json_by_the_riccati_route(tmp_path, jet_design):
+    import json
+
+    from lmirobust import cli
+    from lmirobust.casestudies import jet_engine as J
+
+    out = tmp_path / "jet.json"
+    assert cli.main(["jetengine", "--method", "riccati", "--json", str(out)]) == 0
+    data = json.loads(out.read_text())
+    assert set(data) == JET_JSON_KEYS and data["gamma_lmi"] is None
+    assert data["gamma_riccati"] == pytest.approx(jet_design.gamma_opt, rel=1e-12)
+    assert data["controller_order"] == jet_design.controller.nstates and data["reduced_order"] <= 15
+    assert data["specs"] == J.specifications(jet_design)
+
+
+def test_demo_row_of_the_jet_engine(jet_design):
+    from lmirobust.demo import control_diagnostic_rows
+
+    text = " ".join(" ".join(control_diagnostic_rows(100)).split())
+    assert f"γ: Riccati {jet_design.gamma_opt:.6g}, closed loop verified: True" in text
+    assert "specifications met: 8 of 8" in text and "lmirobust demo --full" in text
 
 
 # --- invariance: state coordinates of plant, weight and controller change nothing ---------------------------
