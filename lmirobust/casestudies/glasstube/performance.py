@@ -20,7 +20,7 @@ from __future__ import annotations
 import control
 import numpy as np
 
-from ...gramians import stein_cholesky
+from ...analysis import h2_norm
 from ...reduction import ncf_reduce
 from . import plant, specs
 from .designs import HORIZON_MIN
@@ -79,11 +79,8 @@ def reduce(design, order: int = 15) -> dict:
 
 
 def _output_std(sys) -> np.ndarray:
-    """Standard deviation of each output of ``sys`` driven by unit white noise (H2 row norms)."""
-    A, B, C, D = (np.asarray(M, float) for M in (sys.A, sys.B, sys.C, sys.D))
-    R = stein_cholesky(A.T, B.T)              # controllability Gramian P = RᵀR (Hammarling)
-    CL = C @ R.T
-    return np.sqrt(np.sum(CL ** 2, axis=1) + np.sum(D ** 2, axis=1))
+    """Standard deviation of each output of ``sys`` driven by unit white noise: the H2 norm of its row."""
+    return np.array([h2_norm(sys[i, :]).value for i in range(sys.noutputs)])
 
 
 def noise_ratios(design) -> tuple:
