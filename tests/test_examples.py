@@ -8,9 +8,18 @@ from pathlib import Path
 import pytest
 
 EXAMPLES = sorted((Path(__file__).resolve().parents[1] / "examples").glob("*.py"))
+#: Examples whose computation a notebook the tests execute repeats call for call (run with ``-m slow``):
+#: mu_distillation.py is notebook 04's H∞ design, μ analysis and 4 D-K steps at T = 0.1 min (39 s);
+#: glasstube_study.py is ``run_study(1, 1, identify=True)``, whose identification and study notebook 10 and
+#: test_glasstube_study run (21 s).
+REPEATED_BY_A_NOTEBOOK = {"mu_distillation.py", "glasstube_study.py"}
 
 
-@pytest.mark.parametrize("path", EXAMPLES, ids=[p.name for p in EXAMPLES])
+def _marked(path):
+    return pytest.param(path, marks=pytest.mark.slow) if path.name in REPEATED_BY_A_NOTEBOOK else path
+
+
+@pytest.mark.parametrize("path", [_marked(p) for p in EXAMPLES], ids=[p.name for p in EXAMPLES])
 def test_example_runs_quietly(path):
     out = subprocess.run([sys.executable, "-W", "error::lmirobust.exceptions.LmiRobustWarning", str(path)],
                          capture_output=True, text=True, timeout=600, cwd=path.parent,

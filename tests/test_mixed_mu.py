@@ -110,9 +110,12 @@ def _random_structure(rng):
     return blocks
 
 
-def test_lower_never_above_upper_on_random_mixed_structures(rng):
+@pytest.mark.parametrize("batch", range(4))
+def test_lower_never_above_upper_on_random_mixed_structures(batch):
+    """200 random mixed structures in four batches of 50 (parallel workers share them out)."""
+    rng = np.random.default_rng(20261213 + batch)
     checked = 0
-    while checked < 200:
+    while checked < 50:
         blocks = _random_structure(rng)
         structure = as_structure(blocks)
         M = rng.standard_normal((structure.m_rows, structure.m_cols)) \
