@@ -293,9 +293,10 @@ def h2_norm_gramian(sys) -> NormResult:
     1e3, enough to fail the verification of a correct H2 controller; the factor keeps 4e-12.
     The equation is solved on the realization scaled by :func:`balanced_matrices` (an exact
     power-of-2 diagonal similarity): the Schur form's backward error ``eps·‖A‖`` is otherwise
-    amplified by the state scaling, 1.2e-6 of the norm lost for a pole at ``|λ| = 0.999`` in
-    coordinates ``Q·diag(2^k)`` of condition 2.6e5 (measured against a 50-digit Kronecker solve,
-    which gives the same norm to 2e-13 in both coordinates); balanced, the loss is 1e-12.
+    amplified by the state scaling.  Unbalanced, a pole at ``|λ| = 0.999`` in coordinates
+    ``Q·diag(2^k)`` of condition 2.6e5 lost 1.2e-6 of the norm (against a 50-digit Kronecker solve,
+    which gives the same norm to 2e-13 in both coordinates), and 300 random draws of condition up to
+    1e8 lost up to 6.7 %; balanced, the worst of the same draws is 1.6e-12 (tests/test_invariance.py).
     ``inf`` for an unstable system.
 
     Returns
