@@ -221,6 +221,12 @@ def _hinf_lmi(gp, gamma, solver):
         if gamma is None:
             raise
         best = next(hinf_output_feedback(design, None, solver=solver)).gamma_lmi
+        if gamma >= best:
+            # measured on the jet-engine plant (28 states): infeasible at 1e-4 above the LMI optimum
+            raise SolverError(f"the synthesis LMIs at γ = {gamma:.10g} were reported infeasible, but the LMI "
+                              f"minimisation reaches γ = {best:.10g} below it: the SDP solver is inaccurate this "
+                              f"close to the optimum (relative margin {gamma / best - 1:.1e}); ask for a larger γ "
+                              "or use method='riccati'") from exc
         raise InfeasibleError(f"γ = {gamma:.10g} is below the optimum (the synthesis LMIs are infeasible); the "
                               f"smallest achievable γ is about {best:.8g}", gamma=gamma, status=exc.status) from exc
     hint = ""

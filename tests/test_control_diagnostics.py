@@ -332,6 +332,23 @@ def test_jetengine_cli_json_by_the_riccati_route(tmp_path, jet_design):
     assert data["specs"] == J.specifications(jet_design)
 
 
+@pytest.mark.slow
+def test_lmi_route_never_calls_a_level_above_the_optimum_infeasible(jet_design):
+    """At γ 1e-4 above the Riccati optimum clarabel called the jet-engine LMIs infeasible (measured, 2 min).
+
+    The level is achievable (the Riccati controller verifies there), so the error must be a solver failure
+    that says so, not ``InfeasibleError`` claiming γ below the optimum.
+    """
+    from lmirobust.casestudies import jet_engine as J
+
+    w = J.design_weights()
+    try:
+        lr.control_diagnostic_syn(J.jet_engine(), w["W"], w["Mo"], w["Wd"], w["Wc"], rho=w["rho"], method="lmi",
+                                  gamma=jet_design.gamma_opt * (1 + 1e-4), check=False)
+    except lr.SolverError as exc:
+        assert "inaccurate this close to the optimum" in str(exc)
+
+
 def test_demo_row_of_the_jet_engine(jet_design):
     from lmirobust.demo import control_diagnostic_rows
 
