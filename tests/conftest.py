@@ -40,3 +40,15 @@ from hypothesis import settings  # noqa: E402
 # Reproducible property tests: the same examples on every machine and every run.
 settings.register_profile("lmirobust", derandomize=True, deadline=None)
 settings.load_profile("lmirobust")
+
+
+#: Tests of a minute or more under two workers (measured): run first, so that the workers finish together
+#: instead of one of them running a notebook alone at the end.
+LONG_RUNNING = ("test_notebooks.py::test_notebook_executes", "test_mixed_mu.py::test_lower_never_above_upper",
+                "test_docs.py::", "test_uncertain.py::test_stability_margin_against_a_dense_grid",
+                "test_invariance.py::test_mu_bounds_are_invariant", "test_invariance.py::test_hinf_norm_is_invariant",
+                "test_examples.py::")
+
+
+def pytest_collection_modifyitems(config, items):
+    items.sort(key=lambda item: not any(key in item.nodeid for key in LONG_RUNNING))

@@ -7,9 +7,18 @@ import pytest
 from nbclient import NotebookClient
 
 NOTEBOOKS = sorted((Path(__file__).resolve().parents[1] / "docs" / "notebooks").glob("*.ipynb"))
+#: Notebooks whose execution is left to ``-m slow``: 08 spends 100 of its 110 s (serial) on three parametric
+#: margins, the first of which is the real-parameter row of ``lmirobust demo`` call for call (CI runs the
+#: demo); tests/test_uncertain.py checks the routine against brute force on 10 plants.  Its stored outputs
+#: are still checked below.
+EXECUTED_ONLY_WITH_SLOW = {"08-real-parameters.ipynb"}
 
 
-@pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.name for p in NOTEBOOKS])
+def _marked(path):
+    return pytest.param(path, marks=pytest.mark.slow) if path.name in EXECUTED_ONLY_WITH_SLOW else path
+
+
+@pytest.mark.parametrize("path", [_marked(p) for p in NOTEBOOKS], ids=[p.name for p in NOTEBOOKS])
 def test_notebook_executes(path):
     nb = nbformat.read(path, as_version=4)
     NotebookClient(nb, timeout=600, kernel_name="python3", resources={"metadata": {"path": str(path.parent)}}).execute()
