@@ -4,8 +4,8 @@ import os
 
 # One BLAS thread per test process: pytest-xdist starts its workers (one per core) after this conftest has
 # run in the controlling process, so they inherit the setting before numpy loads, and so do the notebook
-# kernels and example scripts they start.  Two-thread OpenBLAS in every process made notebook 08 run
-# 4× slower under two workers (measured).
+# kernels and example scripts they start.  With two-thread OpenBLAS in every process, notebook 08 took
+# 418 s under two workers, against 160 s with one thread and 109 s serially (measured).
 for _variable in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_variable, "1")
 

@@ -334,7 +334,7 @@ def test_jetengine_cli_json_by_the_riccati_route(tmp_path, jet_design):
 
 @pytest.mark.slow
 def test_lmi_route_never_calls_a_level_above_the_optimum_infeasible(jet_design):
-    """At γ 1e-4 above the Riccati optimum clarabel called the jet-engine LMIs infeasible (measured, 2 min).
+    """At γ 1e-4 above the Riccati optimum clarabel called the jet-engine LMIs infeasible (measured; 4-5 min).
 
     The level is achievable (the Riccati controller verifies there), so the error must be a solver failure
     that says so, not ``InfeasibleError`` claiming γ below the optimum.

@@ -7,7 +7,7 @@ import pytest
 from nbclient import NotebookClient
 
 NOTEBOOKS = sorted((Path(__file__).resolve().parents[1] / "docs" / "notebooks").glob("*.ipynb"))
-#: Notebooks whose execution is left to ``-m slow``: 08 spends 100 of its 110 s (serial) on three parametric
+#: Notebooks whose execution is left to ``-m slow``: 08 (110 s serial) spends most of it on three parametric
 #: margins, the first of which is the real-parameter row of ``lmirobust demo`` call for call (CI runs the
 #: demo); tests/test_uncertain.py checks the routine against brute force on 10 plants.  Its stored outputs
 #: are still checked below.
