@@ -26,10 +26,9 @@ CASES = [(m, t) for t in (1, 2) for m in (1, 2, 3)]
 #: Stored designs whose interaction is not below the LQ-IMF baseline on every perturbed model (the MOI's
 #: relaxation report in data/designs.json says by how much); the closing note of stop 22 lists them.
 KNOWN_INTERACTION_SHORTFALLS = {(2, 1): ("OD step",), (2, 2): ("OD step",)}     # measured: 1.22, 1.23 × baseline
-#: Stored designs whose controller is not reduced to ≤ 20 states within 1 % of the step (issue 15 stays open on
-#: it): the implemented controllers carry the internal model's output delays (20 states on measure 2, 48 on
-#: measure 3).  Value: the largest step difference measured at the best order tried; None: no coprime factors.
-KNOWN_REDUCTION_SHORTFALLS = {(2, 1): 0.05, (3, 1): 14.0, (3, 2): 3.2, (2, 2): None}
+#: Stored designs whose IMC controller is not reduced to ≤ 20 states within 1 % of the step (issue 15 stays open
+#: on it).  Value: the bound on the largest step difference measured at the best order tried (1.7 %).
+KNOWN_REDUCTION_SHORTFALLS = {(3, 1): 0.02}
 #: Stored designs whose closed-loop noise is not below open loop (reported likewise).
 KNOWN_NOISE_SHORTFALLS = {(3, 2): ("WT",)}                    # measured: 1.015 × open loop
 
@@ -233,7 +232,10 @@ def test_cli_json_layout(tmp_path, studies, monkeypatch):
     assert all(set(row) >= {"stable", "specs_met", "interaction_pct"} for row in data["bank"])
     K = data["reduced_controller"]
     Kr = control.ss(np.array(K["A"]), np.array(K["B"]), np.array(K["C"]), np.array(K["D"]), K["dt"])
-    assert Kr.nstates == data["reduced_order"] <= 20 and Kr.ninputs == 4 and Kr.noutputs == 2
+    assert Kr.nstates == data["reduced_order"] + data["internal_model_order"] and Kr.ninputs == 4 and Kr.noutputs == 2
+    K = data["reduced_imc_controller"]
+    Kimc = control.ss(K["A"], K["B"], K["C"], K["D"], K["dt"])
+    assert Kimc.nstates == data["reduced_order"] <= 20 and Kimc.ninputs == 4 and Kimc.noutputs == 2
 
 
 def test_bad_measure_and_type():

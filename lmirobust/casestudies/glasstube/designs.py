@@ -67,7 +67,7 @@ from ...systems import discretize_weight
 from . import plant, specs
 
 __all__ = ["GlassTubeDesign", "PARAMETERS", "BOUNDS", "SCHEME", "START", "design", "stored_parameters", "scalings",
-           "weights", "evaluate", "evaluate_model", "step_responses", "tune", "DESIGNS"]
+           "weights", "evaluate", "evaluate_model", "step_responses", "tune", "DESIGNS", "implemented_controller"]
 
 DESIGNS = Path(__file__).with_name("data") / "designs.json"
 #: Scheme per measure (§8.4: the output-delay block for measures 1–2, the factorization for 3).
@@ -137,7 +137,7 @@ class GlassTubeDesign:
 
     @property
     def order(self) -> int:
-        """States of the implemented controller [r; y] → u (:meth:`feedback_controller`)."""
+        """States of the implemented controller [r; y] → u (:meth:`feedback_controller`): IMC controller + G̃."""
         return self.feedback_controller().nstates
 
     def loop(self, Gp=None):
@@ -150,31 +150,51 @@ class GlassTubeDesign:
         Gp = plant.process(self.measure) if Gp is None else Gp
         return imc_loop(self.result.controller, self.internal_model, Gp, self.result.prefilter, sign=1)
 
-    def feedback_controller(self) -> control.StateSpace:
-        """The implemented 2-DOF IMC controller as one system [r; y] → u.
+    def imc_controller(self) -> control.StateSpace:
+        """The 2-DOF IMC controller [Q₁,m Q₂,m]: [r; d̂] → u (the thesis's "IMC controller" of Table 8.4)."""
+        return _pair(self.result)
 
-        [Q₁,m Q₂,m] = W₁·Q·diag(ρF₁, F₂) shares the states of Q (and of W₁) between its two inputs;
-        with e = y − G̃u and G̃ strictly proper (x̃⁺ = Ãx̃ + B̃u, G̃u = C̃x̃):
-        u = C_P x_P + D_r r + D_e(y − C̃x̃), x_P⁺ = A_P x_P + B_r r + B_e(y − C̃x̃), x̃⁺ = Ãx̃ + B̃u.
+    def feedback_controller(self) -> control.StateSpace:
+        """The implemented 2-DOF IMC controller as one system [r; y] → u (:func:`implemented_controller`).
 
         Returns
         -------
         StateSpace
-            Inputs [r; y], outputs u; the states of the pair and of G̃.
+            Inputs [r; y], outputs u; the states of the IMC controller and of G̃.
         """
-        P = _pair(self.result)
-        Gm = self.internal_model
-        p, m = Gm.noutputs, Gm.ninputs
-        if np.any(Gm.D):
-            raise LmiRobustError("the internal model must be strictly proper (a ZOH model with delays is)")
-        Ap, Bp, Cp, Dp = (np.asarray(M, float) for M in (P.A, P.B, P.C, P.D))
-        Am, Bm, Cm = (np.asarray(M, float) for M in (Gm.A, Gm.B, Gm.C))
-        Br, Be, Dr, De = Bp[:, :p], Bp[:, p:], Dp[:, :p], Dp[:, p:]
-        nP = Ap.shape[0]
-        A = np.block([[Ap, -Be @ Cm], [Bm @ Cp, Am - Bm @ De @ Cm]])
-        B = np.block([[Br, Be], [Bm @ Dr, Bm @ De]])
-        C = np.hstack([Cp, -De @ Cm])
-        return control.ss(A, B, C, np.hstack([Dr, De]), Gm.dt)
+        return implemented_controller(self.imc_controller(), self.internal_model)
+
+
+def implemented_controller(pair, internal_model) -> control.StateSpace:
+    """The IMC structure of Fig. 8.18 as one system [r; y] → u, for any IMC controller ``pair`` = [Q₁,m Q₂,m].
+
+    [Q₁,m Q₂,m] shares its states between its two inputs; with d̂ = y − G̃u and G̃ strictly proper
+    (x̃⁺ = Ãx̃ + B̃u, G̃u = C̃x̃): u = C_P x_P + D_r r + D_e(y − C̃x̃), x_P⁺ = A_P x_P + B_r r + B_e(y − C̃x̃),
+    x̃⁺ = Ãx̃ + B̃u.
+
+    Parameters
+    ----------
+    pair : StateSpace
+        [r; d̂] → u.
+    internal_model : StateSpace
+        G̃, strictly proper.
+
+    Returns
+    -------
+    StateSpace
+        Inputs [r; y], outputs u; the states of ``pair`` and of G̃.
+    """
+    P, Gm = pair, internal_model
+    p = Gm.noutputs
+    if np.any(Gm.D):
+        raise LmiRobustError("the internal model must be strictly proper (a ZOH model with delays is)")
+    Ap, Bp, Cp, Dp = (np.asarray(M, float) for M in (P.A, P.B, P.C, P.D))
+    Am, Bm, Cm = (np.asarray(M, float) for M in (Gm.A, Gm.B, Gm.C))
+    Br, Be, Dr, De = Bp[:, :p], Bp[:, p:], Dp[:, :p], Dp[:, p:]
+    A = np.block([[Ap, -Be @ Cm], [Bm @ Cp, Am - Bm @ De @ Cm]])
+    B = np.block([[Br, Be], [Bm @ Dr, Bm @ De]])
+    C = np.hstack([Cp, -De @ Cm])
+    return control.ss(A, B, C, np.hstack([Dr, De]), Gm.dt)
 
 
 def _pair(result) -> control.StateSpace:

@@ -1,12 +1,20 @@
 """Tables 8.4 and 8.5: controller reduction and noise suppression of the glass-tube designs.
 
-**Reduction (Table 8.4).**  The implemented controller K: [r; y] → u (the IMC pair with the internal
-model, :meth:`GlassTubeDesign.feedback_controller`) is reduced by its normalized coprime factors
-(:func:`lmirobust.ncf_reduce`, chapter 6; K has the near-integrators of W₁, poles 1 − 2·10⁻⁶, so
-plain balanced truncation would have to keep them apart first), and the reduced K_r is closed
-around the true process with its delays.  Reported: the largest difference of the output and input
-step responses of §8.2.3 relative to the step, the H∞ error of the factors against the a-priori
-bound (6.78).
+**Reduction (Table 8.4).**  What is reduced is the IMC controller [Q₁,m Q₂,m]: [r; d̂] → u
+(:meth:`GlassTubeDesign.imc_controller`); the internal model G̃ stays as it is in the IMC structure of
+Fig. 8.18 (:func:`~lmirobust.casestudies.glasstube.designs.implemented_controller`), because it is
+the plant model — the delays of Table 8.3 among it — and not controller dynamics.  That is also
+how the thesis counts: its high orders (58 for measure 1, Type 1) are those of the IMC controller
+(57 here; 72 with G̃), and its measure-3 low order 18 is below the 42 states of that measure's G̃
+alone.  The IMC controller is stable (its near-integrators from W₁ have poles at 1 − 2·10⁻⁶), so it
+is reduced by balanced singular perturbation (:func:`lmirobust.balred`, chapter 6), which keeps its
+gain at z = 1 — the steady state of the loop.  Measured on the stored designs at 20 states: 0.01 %
+(measure 1) to 1.7 % (measure 3, Type 1) of the step, where reducing the whole implemented
+controller by its coprime factors (:func:`lmirobust.ncf_reduce`, the earlier route) gave 4 % to 14×
+the step on measures 2–3.  The reduced K_r = (reduced IMC controller, G̃) is closed around the
+true process with its delays.  Reported: the largest difference of the output and input step
+responses of §8.2.3 relative to the step, and the H∞ error of the reduction against the bound
+2Σσ_tail.
 
 **Noise (Table 8.5).**  The free-run output noise n = H e (:func:`~lmirobust.casestudies.glasstube.plant.noise_model`) enters at
 the output; in closed loop y = S n with S the IMC loop's sensitivity (disturbance → output), so
@@ -21,9 +29,9 @@ import control
 import numpy as np
 
 from ...analysis import h2_norm
-from ...reduction import ncf_reduce
+from ...reduction import balred
 from . import plant, specs
-from .designs import HORIZON_MIN
+from .designs import HORIZON_MIN, implemented_controller
 
 __all__ = ["closed_loop", "reduce", "noise_suppression", "noise_ratios", "free_run", "trend_response",
            "TREND_SLOPE"]
@@ -53,22 +61,26 @@ def _steps(sys, measure):
 
 
 def reduce(design, order: int = 15) -> dict:
-    """Reduce the implemented controller to ``order`` states and compare the loops on the true process.
+    """Reduce the IMC controller to ``order`` states and compare the loops on the true process (module notes).
 
     Returns
     -------
     dict
-        ``full_order``, ``reduced_order``, ``reduction`` (ReductionResult), ``reduced`` (K_r),
-        ``max_step_diff`` (largest ∣Δy∣ over the step size, both steps), ``max_input_diff`` (same for u,
-        relative to the largest input), ``stable`` (the reduced loop).
+        ``full_order`` and ``reduced_order`` (of the IMC controller, as Table 8.4), ``internal_model_order``,
+        ``reduction`` (ReductionResult of the IMC controller), ``reduced_imc`` (its reduction
+        [r; d̂] → u), ``reduced`` (K_r: [r; y] → u with the internal model), ``max_step_diff``
+        (largest ∣Δy∣ over the step size, both steps), ``max_input_diff`` (same for u, relative to the
+        largest input), ``stable`` (the reduced loop).
     """
-    K = design.feedback_controller()
-    reduction = ncf_reduce(K, order)
+    K, imc = design.feedback_controller(), design.imc_controller()
+    reduction = balred(imc, order)
+    Kr = implemented_controller(reduction.reduced, design.internal_model)
     Gp = plant.process(design.measure)
-    full, red = closed_loop(K, Gp), closed_loop(reduction.reduced, Gp)
+    full, red = closed_loop(K, Gp), closed_loop(Kr, Gp)
     stable = bool(np.max(np.abs(np.linalg.eigvals(red.A)), initial=0.0) < 1)
-    out = {"full_order": K.nstates, "reduced_order": reduction.reduced.nstates, "reduction": reduction,
-           "reduced": reduction.reduced, "stable": stable}
+    out = {"full_order": imc.nstates, "reduced_order": reduction.reduced.nstates,
+           "internal_model_order": design.internal_model.nstates, "reduction": reduction,
+           "reduced_imc": reduction.reduced, "reduced": Kr, "stable": stable}
     if not stable:
         return {**out, "max_step_diff": np.inf, "max_input_diff": np.inf}
     a, b = _steps(full, design.measure), _steps(red, design.measure)

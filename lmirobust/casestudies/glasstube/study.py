@@ -3,9 +3,9 @@
 :func:`run_study` rebuilds the stored design (:func:`~lmirobust.casestudies.glasstube.designs.design`, Riccati route, verified by the
 independent closed-loop recomputation; the LMI route does not solve these problems, see
 :mod:`~lmirobust.casestudies.glasstube.designs`), evaluates it on the bank (stability, the §8.2.3 bounds,
-interaction), runs the LQ-IMF baseline of §8.3 on the same bank, reduces the implemented controller
-to the smallest order ≤ 20 whose step responses differ by less than 1 % of the step
-(Table 8.4), computes the noise suppression (Table 8.5) and the slow-trend response (Figs 8.26–8.28),
+interaction), runs the LQ-IMF baseline of §8.3 on the same bank, reduces the IMC controller (the
+internal model kept: :mod:`~lmirobust.casestudies.glasstube.performance`) to the smallest order ≤ 20
+whose step responses differ by less than 1 % of the step (Table 8.4), computes the noise suppression (Table 8.5) and the slow-trend response (Figs 8.26–8.28),
 and with ``identify=True`` runs the identification pipeline of chapter 7 (Table 7.4).
 :meth:`GlassTubeStudy.to_json` writes the layout of the CLI's ``--json``.
 """
@@ -102,9 +102,8 @@ class GlassTubeStudy:
                 "bank": bank, "lq_imf_interaction_pct": lq, "noise": noise,
                 "parameters": dict(self.design.parameters), "scheme": self.design.scheme,
                 "gamma": float(self.design.result.gamma),
-                "reduced_controller": {"A": np.asarray(K.A).tolist(), "B": np.asarray(K.B).tolist(),
-                                       "C": np.asarray(K.C).tolist(), "D": np.asarray(K.D).tolist(),
-                                       "dt": float(K.dt)}}
+                "internal_model_order": int(self.reduction["internal_model_order"]),
+                "reduced_controller": _matrices(K), "reduced_imc_controller": _matrices(self.reduction["reduced_imc"])}
 
     def report(self) -> list:
         """The printed rows: Tables 8.2–8.5 and §8.3 beside the thesis's values (Table 7.4 with identification)."""
@@ -126,13 +125,14 @@ class GlassTubeStudy:
         t84 = THESIS_TABLE_8_4[m][2 * (ty - 1):2 * ty]
         r = self.reduction
         if r["reduction"] is None:
-            lines.append(f"Table 8.4: controller order {r['full_order']} (thesis {t84[0]} → {t84[1]}); not reduced: "
-                         f"{r['failure']}")
+            lines.append(f"Table 8.4: IMC controller order {r['full_order']} (thesis {t84[0]} → {t84[1]}); not "
+                         f"reduced: {r['failure']}")
         else:
-            lines.append(f"Table 8.4: controller order {r['full_order']} → {r['reduced_order']} (thesis {t84[0]} → "
-                         f"{t84[1]}); largest step-response difference {100 * r['max_step_diff']:.3f} % of the step"
+            lines.append(f"Table 8.4: IMC controller order {r['full_order']} → {r['reduced_order']} (thesis {t84[0]} → "
+                         f"{t84[1]}; internal model, {r['internal_model_order']} states, kept); largest step-response "
+                         f"difference {100 * r['max_step_diff']:.3f} % of the step"
                          f"{'' if r['max_step_diff'] < REDUCTION_TOLERANCE else ' (above the 1 % target)'}, "
-                         f"H∞ error of the factors {r['reduction'].error:.3g} ≤ bound {r['reduction'].error_bound:.3g}")
+                         f"H∞ error {r['reduction'].error:.3g} ≤ bound {r['reduction'].error_bound:.3g}")
         n = self.noise
         thesis = THESIS_TABLE_8_5.get(m)
         ref = (f" (thesis {thesis[0]} / {thesis[1]} mm, {thesis[2]} / {thesis[3]} %)" if thesis else "")
@@ -157,12 +157,17 @@ def _identification_rows(ident) -> list:
             f"{ident.delays_s.tolist()} s"]
 
 
+def _matrices(K) -> dict:
+    return {"A": np.asarray(K.A).tolist(), "B": np.asarray(K.B).tolist(), "C": np.asarray(K.C).tolist(),
+            "D": np.asarray(K.D).tolist(), "dt": float(K.dt)}
+
+
 def _reduce(d) -> dict:
     """The smallest order of :data:`REDUCTION_ORDERS` that keeps the responses within the tolerance.
 
-    Otherwise the best order tried (the caller reports its difference).  When the coprime factors do not
-    exist at all (a typed ``AssumptionError`` from :func:`lmirobust.ncf_reduce`), the full controller is
-    kept and ``failure`` says why.
+    Otherwise the best order tried (the caller reports its difference).  When no reduction can be
+    computed at all (a typed error from :func:`lmirobust.balred`), the full controller is kept and
+    ``failure`` says why.
     """
     best, failure = None, None
     for order in REDUCTION_ORDERS:
@@ -177,8 +182,9 @@ def _reduce(d) -> dict:
             best = r
     if best is not None:
         return best
-    K = d.feedback_controller()
-    return {"full_order": K.nstates, "reduced_order": K.nstates, "reduction": None, "reduced": K, "stable": True,
+    imc = d.imc_controller()
+    return {"full_order": imc.nstates, "reduced_order": imc.nstates, "internal_model_order": d.internal_model.nstates,
+            "reduction": None, "reduced_imc": imc, "reduced": d.feedback_controller(), "stable": True,
             "max_step_diff": 0.0, "max_input_diff": 0.0, "failure": failure}
 
 
