@@ -13,7 +13,7 @@ from lmirobust.casestudies.ifac1993 import (NOMINAL_PARAMETERS, STRESS_LEVELS, i
                                             vertex_parameters)
 from lmirobust.casestudies.ifac1993.benchmark import (THESIS_TABLES, benchmark_row, corner_stability,
                                                       method_controller, published_controllers)
-from lmirobust.casestudies.ifac1993.designs import METHODS, stored_designs
+from lmirobust.casestudies.ifac1993.designs import BOUNDS, METHODS, PEAK, PEAK_STEP, stored_designs, validate
 from lmirobust.casestudies.ifac1993.simulation import _schedule, simulate_benchmark, step_metrics
 from lmirobust.cli import main
 from lmirobust.sampled_data import sampled_step
@@ -120,6 +120,36 @@ def test_stored_design_rebuilds_and_is_stable_on_every_corner(method, stress):
         assert record["admissible"], record["relaxation"]
 
 
+@pytest.mark.parametrize("stress", [1, 2])
+def test_stored_designs_keep_the_limits_on_the_validation_runs(stress):
+    """Independent runs (not the tables' seed 0): every design of levels 1–2 keeps |y| ≤ 1.5 and |u| ≤ 5."""
+    failed = {}
+    for method, levels in stored_designs().items():
+        record = levels.get(str(stress))
+        if record is None:
+            continue
+        for name in [method, "adaptive"] if method == "mixsyn" else [method]:    # adaptive: mixsyn + Fig. 4.4
+            check = validate(name, stress, method_controller(name, stress)[0])
+            if "validation" in record and name == method:       # a record of the validated regeneration
+                assert check == pytest.approx(record["validation"], rel=1e-9), name
+            if not check["passed"]:
+                failed[name] = (check["max_abs_y"], check["max_abs_u"])
+    assert not failed, failed
+
+
+def test_design_steps_back_when_a_point_fails_validation(monkeypatch):
+    """The first admissible point fails: ε₁ = ε₂ are lowered; every tightened point fails: none is kept."""
+    from lmirobust.casestudies.ifac1993 import designs
+    verdicts = iter([False, True])
+    monkeypatch.setattr(designs, "validate", lambda *args: {"passed": next(verdicts, False)})
+    start = stored_designs()["pi"]["1"]["parameters"]
+    result = designs.design("pi", 1, p0=start, max_evaluations=12, tighten=2, restarts=0)
+    assert result.admissible
+    assert result.bounds["overshoot"] == result.bounds["undershoot"] == pytest.approx(PEAK - PEAK_STEP)
+    assert result.bounds["rise_time"] == BOUNDS[1]["rise_time"]
+    assert next(verdicts, "spent") == "spent"
+
+
 def _rows(stress):
     rows = {}
     for method in METHODS:
@@ -137,8 +167,9 @@ def test_level_one_every_design_keeps_the_limits_and_all_but_pi_pid_rise_within_
     for method, row in rows.items():
         assert row["within_limit"] and row["max_abs_u"] <= 5.0, method
     fast = {m for m, r in rows.items() if r["max_rise_time"] <= 2.7}
-    # PI and PID (3.0–3.1 s) are limited by the undershoot of the non-minimum-phase zero; the thesis's own
-    # PI (4.42) gives 3.0 s in this simulator as well (the closing note of issue 13 discusses the gap)
+    # PI and PID (3.0–3.1 s) are limited by the non-minimum-phase zero and max |u| ≤ 4.8, not by the peak bounds
+    # (with ε₁ = ε₂ = 1.4 the PI design still rises in 3.06 s, measured); the thesis's own PI (4.42) gives 3.0 s
+    # in this simulator as well (the closing notes of issue 13 discuss the gap)
     assert fast >= set(METHODS) - {"pi", "pid"}, {m: r["max_rise_time"] for m, r in rows.items()}
 
 
@@ -149,7 +180,7 @@ def test_level_two_rise_times_against_table_4_2():
     no_worse = {m for m, (_, _, rise) in THESIS_TABLES[2].items() if m in rows and rows[m]["max_rise_time"] <= rise}
     assert no_worse >= {"pid", "lqg", "mixsyn", "lsdp", "lsdp-2dof"}, {m: r["max_rise_time"] for m, r in rows.items()}
     within = {m for m, r in rows.items() if r["within_limit"]}
-    assert within >= set(rows) - {"lsdp"}, {m: r["max_abs_y"] for m, r in rows.items()}
+    assert within == set(rows), {m: r["max_abs_y"] for m, r in rows.items()}
 
 
 def test_a_level_three_design_keeps_the_output_within_limits_and_rises_by_6_6_s():

@@ -17,7 +17,16 @@ bounds.
 
 ``design(method, stress)`` runs MOI and then *tightens* the rise-time bound by 10 % at a time from
 the admissible point while an admissible point is found — the thesis's "ε₃ ... increased or reduced
-depending on the stress level to obtain the best design", done by the program.  The designs found
+depending on the stress level to obtain the best design", done by the program.
+
+The inequalities see frozen vertex plants; the benchmark varies the parameters during a run and adds
+noise, and at stress level 2 that costs up to 0.25 of output peak (measured: designs at the 1.3 bound
+reached 1.53–1.55 in 15 runs of another seed).  So every point :func:`design` accepts is also
+*validated* (:func:`validate`): :data:`VALIDATION` benchmark runs, drawn independently of the seed-0
+runs the tables print, must keep ``|y| ≤ 1.5`` and the controller's demand within ±5.  A tightened
+point that fails is rejected like an inadmissible one (the design steps back to the last validated
+point); an admissible point that fails — the first or a tightened one — is searched again with
+ε₁ = ε₂ lowered by :data:`PEAK_STEP` (at most :data:`MAX_LOWERINGS` times).  The designs found
 so are stored in ``data/designs.json`` by ``python -m lmirobust.casestudies.ifac1993.regenerate``;
 :func:`stored_design` rebuilds a controller from its stored parameters (one design step, by the
 Riccati route) and checks that it still satisfies what was stored.
@@ -40,7 +49,8 @@ from .plant import DEFAULT_SAMPLE_TIME, ifac1993_nominal, vertex_plants
 #: Length (s) of the design step responses (longer than every settling bound).
 DURATION = 30.0
 
-__all__ = ["DURATION", "METHODS", "BOUNDS", "design_problem", "design", "stored_design", "stored_designs"]
+__all__ = ["DURATION", "METHODS", "BOUNDS", "VALIDATION", "design_problem", "design", "validate", "stored_design",
+           "stored_designs"]
 
 #: Method names of ``lmirobust ifac93 --method`` (``adaptive`` is the level-3 mixsyn design with Fig. 4.4).
 METHODS = ("pi", "pid", "lqg", "mixsyn", "lsdp", "lsdp-prefilter", "lsdp-2dof", "mu", "adaptive")
@@ -66,6 +76,11 @@ def _method(method):
 PEAK = 1.3
 #: ε₅: the actuator limit 5 of (4.40) less 0.2 for the measurement noise the simulations add.
 MAX_INPUT = 4.8
+#: Benchmark runs that validate an accepted design (:func:`validate`); the seed is not the tables' 0.
+VALIDATION = {"runs": 30, "seed": 1993}
+#: How much :func:`design` lowers ε₁ = ε₂ when an admissible point fails validation, and how often.
+PEAK_STEP = 0.05
+MAX_LOWERINGS = 3
 
 
 class _CornerStable:
@@ -126,8 +141,8 @@ def design_problem(method: str, stress: int, *, rise_time: float | None = None, 
 
 
 def design(method: str, stress: int, *, p0=None, max_evaluations: int = 400, tighten: int = 8, restarts: int = 2,
-           seed: int = 0, executor=None, progress=None, scheme: str = "simplex"):
-    """Run MOI for a method at a stress level, then tighten ε₃ while admissible points exist.
+           seed: int = 0, executor=None, progress=None, scheme: str = "simplex", validation: bool = True):
+    """Run MOI for a method at a stress level, then tighten ε₃ while validated admissible points exist.
 
     Parameters
     ----------
@@ -146,40 +161,100 @@ def design(method: str, stress: int, *, p0=None, max_evaluations: int = 400, tig
         tightened bound fails: the designer's "try again with different initial values".
     seed, executor, progress, scheme
         As in :func:`lmirobust.design.moi.moi`.
+    validation : bool
+        Accept a point only if :func:`validate` passes (module notes).  An admissible point that fails
+        (the first one, or a tightened one) is searched again with ε₁ = ε₂ lowered by
+        :data:`PEAK_STEP` — trading peak bound for rise time — at most :data:`MAX_LOWERINGS` times in
+        all; a tightened point still failing is dropped (the design steps back).
 
     Returns
     -------
     MoiResult
-        The last admissible result (or the last run's, with its relaxation report); ``evaluations``
-        counts every run.
+        The last accepted result (or the last run's, with its relaxation report); ``evaluations``
+        counts every run; ``bounds`` holds the ε₁, ε₂ and ε₃ it was found with.
     """
-    problem = design_problem(method, stress)
-    start = dict(problem["p0"] if p0 is None else p0)
-    best = _run(problem, start, max_evaluations, seed, executor, progress, scheme)
-    total = best.evaluations
-    for restart in range(restarts):            # a new orientation of the search from where it stopped
-        if best.admissible:
-            break
-        best = _run(problem, best.parameters, max_evaluations, seed + restart + 1, executor, progress, scheme)
-        total += best.evaluations
+    options = {"max_evaluations": max_evaluations, "seed": seed, "executor": executor, "progress": progress,
+               "scheme": scheme}
+
+    def accepted(result):
+        return result.admissible and (not validation or validate(method, stress, result.design.controller)["passed"])
+
+    peak, lowered = PEAK, 0
+    start = dict(design_problem(method, stress)["p0"] if p0 is None else p0)
+    best, total = _admissible(design_problem(method, stress, peak=peak), start, restarts, options)
+    ok = accepted(best)
+    while validation and best.admissible and not ok and lowered < MAX_LOWERINGS:
+        peak, lowered = peak - PEAK_STEP, lowered + 1      # validation failed: lower the peak bounds, search again
+        best, count = _admissible(design_problem(method, stress, peak=peak), best.parameters, restarts, options)
+        total += count
+        ok = accepted(best)
     factor, rng = 0.9, np.random.default_rng(seed)
-    for _ in range(tighten if best.admissible else 0):
+    for _ in range(tighten if ok else 0):
         rise = best.values["rise_time"] * factor
-        tighter = design_problem(method, stress, rise_time=rise)
-        trial = _run(tighter, best.parameters, max_evaluations, seed, executor, progress, scheme)
-        total += trial.evaluations
-        for _ in range(0 if trial.admissible else restarts):     # a local search is stuck: start elsewhere
-            trial = _run(tighter, _random_point(tighter, rng), max_evaluations, seed, executor, progress, scheme)
-            total += trial.evaluations
-            if trial.admissible:
-                break
-        if trial.admissible:
+        trial, count = _tightened(design_problem(method, stress, rise_time=rise, peak=peak), best.parameters,
+                                  restarts, rng, options)
+        total += count
+        valid = accepted(trial)
+        while trial.admissible and not valid and lowered < MAX_LOWERINGS:
+            peak, lowered = peak - PEAK_STEP, lowered + 1   # fast but not valid: trade peak bound for rise time
+            trial, count = _tightened(design_problem(method, stress, rise_time=rise, peak=peak), trial.parameters,
+                                      restarts, rng, options)
+            total += count
+            valid = accepted(trial)
+        if valid:
             best = trial
         elif factor < 0.95:
             factor = 0.97                      # one more, smaller step before giving up
         else:
-            break
+            break                              # the last accepted point stays: the step back
     return dataclasses.replace(best, evaluations=total)
+
+
+def _admissible(problem, start, restarts, options):
+    """MOI from ``start``, then from where it stopped with new seeds while not admissible."""
+    best = _run(problem, start, **options)
+    total = best.evaluations
+    for restart in range(restarts):            # a new orientation of the search from where it stopped
+        if best.admissible:
+            break
+        best = _run(problem, best.parameters, **{**options, "seed": options["seed"] + restart + 1})
+        total += best.evaluations
+    return best, total
+
+
+def _tightened(problem, start, restarts, rng, options):
+    """MOI on a tightened problem from ``start``, then from random points while not admissible."""
+    trial = _run(problem, start, **options)
+    total = trial.evaluations
+    for _ in range(0 if trial.admissible else restarts):         # a local search is stuck: start elsewhere
+        trial = _run(problem, _random_point(problem, rng), **options)
+        total += trial.evaluations
+        if trial.admissible:
+            break
+    return trial, total
+
+
+def validate(method: str, stress: int, controller) -> dict:
+    """The benchmark's hard limits on :data:`VALIDATION` runs, independent of the tables' seed-0 runs.
+
+    Parameters
+    ----------
+    method : str
+        ``"adaptive"`` simulates with the gain adaptation of Fig. 4.4.
+    stress : {1, 2, 3}
+    controller : StateSpace
+        ``[r; y] → u``.
+
+    Returns
+    -------
+    dict
+        ``max_abs_y``, ``max_abs_u`` (the demand before the ±5 saturation), ``runs``, ``seed`` and
+        ``passed`` (``|y| ≤ 1.5`` in every run and ``max |u| ≤ 5``).
+    """
+    from .simulation import simulate_benchmark
+    result = simulate_benchmark(controller, stress, adaptive=method == "adaptive", **VALIDATION)
+    return {"max_abs_y": float(result.max_abs_y), "max_abs_u": float(result.max_abs_u), **VALIDATION,
+            "passed": bool(result.within_limit and result.max_abs_u <= 5.0)}
 
 
 def _random_point(problem, rng) -> dict:
@@ -189,7 +264,7 @@ def _random_point(problem, rng) -> dict:
     return box.as_dict(box.from_unit(rng.uniform(size=len(box.names))))
 
 
-def _run(problem, p0, max_evaluations, seed, executor, progress, scheme):
+def _run(problem, p0, *, max_evaluations, seed, executor, progress, scheme):
     return moi(problem["inequalities"], p0, problem["bounds"], design=problem["parameterisation"],
                plants=problem["plants"], log_scale=problem["log_scale"], max_evaluations=max_evaluations,
                seed=seed, executor=executor, progress=progress, scheme=scheme, duration=DURATION)
@@ -227,7 +302,8 @@ def stored_design(method: str, stress: int):
     record = records.get(str(stress))
     if record is None:
         raise InvalidOptionError(f"no stored {method} design for stress level {stress}; run with --redesign")
-    problem = design_problem(method, stress, rise_time=record["bounds"]["rise_time"])
+    problem = design_problem(method, stress, rise_time=record["bounds"]["rise_time"],
+                             peak=record["bounds"].get("overshoot", PEAK))
     built = problem["parameterisation"](record["parameters"])
     from ...design.moi.cases import stability_functional
     from ...design.moi.solver import STABILITY_NAME

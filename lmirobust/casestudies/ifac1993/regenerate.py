@@ -1,9 +1,13 @@
 """Regenerate the stored MOI designs of the IFAC 1993 benchmark (``data/designs.json``).
 
-Run:  python -m lmirobust.casestudies.ifac1993.regenerate [--methods pi lqg ...] [--jobs 2]
+Run:  python -m lmirobust.casestudies.ifac1993.regenerate [--methods pi lqg ...] [--levels 2] [--jobs 2]
 
 Each method is designed at stress level 1 from its parameterisation's start point, then at levels 2
-and 3 from the design of the level below (:func:`lmirobust.casestudies.ifac1993.designs.design`).
+and 3 from the design of the level below (:func:`lmirobust.casestudies.ifac1993.designs.design`);
+with ``--levels`` only those levels are redesigned, a level above 1 starting from the stored design
+of the level below.  Each record keeps the result of the validation runs
+(:func:`~lmirobust.casestudies.ifac1993.designs.validate`); the real-μ margins of a redesigned level
+must be recomputed (``--margins``).
 Methods run in parallel processes with ``--jobs``; the file is updated, not replaced, so methods
 can be regenerated one at a time.
 """
@@ -18,7 +22,7 @@ import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
-from .designs import METHODS, design
+from .designs import METHODS, design, stored_designs, validate
 
 DATA = Path(__file__).with_name("data") / "designs.json"
 #: Budgets (evaluations per MOI run, tightenings); μ trials cost a D-K iteration each (≈ 3 s).
@@ -28,32 +32,35 @@ DEFAULT_BUDGET = (250, 8)
 LEVELS = {"mu": (1, 2)}
 
 
-def _record(result, seconds):
+def _record(method, stress, result, seconds):
     return {"parameters": result.parameters, "values": result.values, "bounds": result.bounds,
             "admissible": result.admissible, "evaluations": result.evaluations, "scheme": result.scheme,
             "stop_reason": result.stop_reason, "relaxation": [str(r) for r in result.relaxation],
-            "seconds": round(seconds, 1)}
+            "validation": validate(method, stress, result.design.controller), "seconds": round(seconds, 1)}
 
 
-def design_method(method: str, seed: int = 0) -> dict:
-    """The records of one method at the three stress levels."""
+def design_method(method: str, seed: int = 0, levels=None) -> dict:
+    """The records of one method at its stress levels (all, or ``levels``)."""
     evaluations, tighten = BUDGET.get(method, DEFAULT_BUDGET)
-    out, start = {}, None
-    for stress in LEVELS.get(method, (1, 2, 3)):
+    levels = [s for s in LEVELS.get(method, (1, 2, 3)) if levels is None or s in levels]
+    out = {}
+    for stress in levels:
+        below = out.get(str(stress - 1)) or stored_designs().get(method, {}).get(str(stress - 1))
+        start = below["parameters"] if stress > 1 and below else None
         t0 = time.perf_counter()
         result = design(method, stress, p0=start, max_evaluations=evaluations, tighten=tighten, seed=seed,
                         progress=False)
-        out[str(stress)] = _record(result, time.perf_counter() - t0)
-        start = result.parameters
-        print(f"{method} stress {stress}: {result!r} in {time.perf_counter() - t0:.0f} s", flush=True)
+        out[str(stress)] = _record(method, stress, result, time.perf_counter() - t0)
+        print(f"{method} stress {stress}: {result!r} in {time.perf_counter() - t0:.0f} s, validation "
+              f"{out[str(stress)]['validation']}", flush=True)
     return out
 
 
-def margins(method: str) -> dict:
+def margins(method: str, levels=None) -> dict:
     """``{stress: [lower, upper]}``: the real-μ margins of a method's stored designs over their boxes."""
     from .benchmark import method_controller, parametric_margin
     out = {}
-    for stress in LEVELS.get(method, (1, 2, 3)):
+    for stress in [s for s in LEVELS.get(method, (1, 2, 3)) if levels is None or s in levels]:
         K, _, _ = method_controller(method, stress)
         m = parametric_margin(K, stress)
         out[str(stress)] = [m.margin, m.margin_upper]
@@ -64,6 +71,8 @@ def margins(method: str) -> dict:
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--methods", nargs="+", default=[m for m in METHODS if m != "adaptive"])
+    parser.add_argument("--levels", nargs="+", type=int, choices=(1, 2, 3), help="redesign only these stress "
+                        "levels (a level above 1 starts from the stored design of the level below)")
     parser.add_argument("--jobs", type=int, default=1)
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--margins", action="store_true", help="only (re)compute the real-μ stability margins "
@@ -74,7 +83,8 @@ def main(argv=None):
     os.environ["OPENBLAS_NUM_THREADS"] = os.environ["OMP_NUM_THREADS"] = "1"
     with ProcessPoolExecutor(args.jobs, mp_context=multiprocessing.get_context("spawn")) as pool:
         work = margins if args.margins else design_method
-        futures = {pool.submit(work, m, *(() if args.margins else (args.seed,))): m for m in args.methods}
+        futures = {pool.submit(work, m, *((args.levels,) if args.margins else (args.seed, args.levels))): m
+                   for m in args.methods}
         for future in as_completed(futures):          # each method is saved as soon as it is done
             _save(futures[future], future.result(), args.margins)
 
@@ -85,7 +95,7 @@ def _save(method, result, only_margins):
         for stress, bounds in result.items():
             stored["designs"][method][stress]["real_mu_margin"] = bounds
     else:
-        stored["designs"][method] = result
+        stored["designs"].setdefault(method, {}).update(result)
     stored["note"] = ("MOI designs of lmirobust.casestudies.ifac1993.designs; regenerate with "
                       "python -m lmirobust.casestudies.ifac1993.regenerate")
     partial = DATA.with_suffix(".json.partial")              # workers read DATA: replace it atomically
