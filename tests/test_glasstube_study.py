@@ -206,6 +206,16 @@ def test_feedback_controller_equals_imc_loop(studies):
     np.testing.assert_allclose(a, b, atol=1e-9)
 
 
+def test_bank_evaluation_through_a_process_pool_equals_the_serial_one(studies):
+    """python-control's StateSpace does not pickle; the pool is sent plain arrays (a process pool failed before)."""
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+    d = _study(studies, 1, 1).design
+    with ProcessPoolExecutor(2, mp_context=multiprocessing.get_context("spawn")) as pool:
+        parallel = D.evaluate(d, executor=pool)
+    assert parallel == D.evaluate(d)
+
+
 @pytest.mark.parametrize("measure,tracking_type", CASES)
 def test_stored_design_is_verified(studies, measure, tracking_type):
     """The Riccati design's closed-loop norm recomputed independently (no LMI cross-check: see designs)."""

@@ -62,6 +62,7 @@ from ...delays import add_delays, delay_factorization
 from ...design.imc import imc_loop
 from ... import _validation as V
 from ...design.imc_2dof import imc_2dof
+from ...design.moi.cases import from_portable, portable
 from ...exceptions import InvalidOptionError, LmiRobustError
 from ...systems import discretize_weight
 from . import plant, specs
@@ -348,20 +349,33 @@ def evaluate(d: GlassTubeDesign, models: dict | None = None, executor=None) -> d
     """
     models = bank(d.measure) if models is None else models
     names, plants = list(models), list(models.values())
-    rows = (executor.map(evaluate_model, [d] * len(plants), plants) if executor is not None
-            else map(evaluate_model, [d] * len(plants), plants))
+    if executor is None:
+        return dict(zip(names, (evaluate_model(d, Gp) for Gp in plants)))
+    # python-control's StateSpace does not pickle (it holds a lambda): a process pool gets plain arrays
+    loop_parts = [portable(X) for X in (d.result.controller, d.internal_model, d.result.prefilter)]
+    count = len(plants)
+    rows = executor.map(_evaluate_arrays, [d.measure] * count, [loop_parts] * count, [portable(G) for G in plants])
     return dict(zip(names, rows))
 
 
+def _evaluate_arrays(measure, loop_parts, Gp) -> dict:
+    """:func:`evaluate_model` from plain arrays (a module-level function, so that process pools can run it)."""
+    Q2, Gm, Q1 = (from_portable(X) for X in loop_parts)
+    return _evaluate_loop(imc_loop(Q2, Gm, from_portable(Gp), Q1, sign=1), measure)
+
+
 def evaluate_model(d: GlassTubeDesign, Gp) -> dict:
-    """One row of :func:`evaluate` (a module-level function, so that process pools can run it)."""
-    loop = d.loop(Gp)
+    """One row of :func:`evaluate`: the design's loop on the plant ``Gp``."""
+    return _evaluate_loop(d.loop(Gp), d.measure)
+
+
+def _evaluate_loop(loop, measure: int) -> dict:
     row = {"stable": bool(loop.stable), "spectral_radius": float(loop.spectral_radius)}
     if not loop.stable:
         return {**row, "values": None, "violated": None, "specs_met": False, "interaction_pct": None}
-    t, responses = step_responses(loop, d.measure)
-    values = specs.functionals(t, responses, d.measure)
-    violated = specs.met(values, d.measure)
+    t, responses = step_responses(loop, measure)
+    values = specs.functionals(t, responses, measure)
+    violated = specs.met(values, measure)
     return {**row, "values": values, "violated": violated, "specs_met": not violated,
             "interaction_pct": list(specs.interaction_pct(values))}
 

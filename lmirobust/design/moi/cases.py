@@ -126,7 +126,7 @@ def stability_functional(case: LoopCase) -> float:
 
 def evaluate_case(design, plant, functionals, duration, oversample) -> list:
     """The functionals of one design on one plant (a module-level function, so executors can run it)."""
-    design, plant = _from_portable(design), _from_portable(plant)
+    design, plant = from_portable(design), from_portable(plant)
     case = LoopCase(design, plant, duration, oversample)
     return [float(f(case)) for f in functionals]
 
@@ -140,9 +140,10 @@ def portable(system):
     return ("ss", *(np.asarray(M, float) for M in (S.A, S.B, S.C, S.D)), S.dt)
 
 
-def _from_portable(item):
+def from_portable(item):
+    """The inverse of :func:`portable` (anything else is returned as it is)."""
     if isinstance(item, Design):
-        return Design(_from_portable(item.controller), item.values)
+        return Design(from_portable(item.controller), item.values)
     if isinstance(item, tuple) and item and item[0] == "ss":
         return control.StateSpace(*item[1:])
     return item
