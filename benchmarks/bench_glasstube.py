@@ -7,6 +7,19 @@ noise and baseline ratios; the pool evaluates the bank models of a trial in para
 (``tune(executor=...)``), the design step stays serial.  Figures are ratios measured in the same
 process (pool time / serial time) and the results are checked equal.  The default budget is that of
 ``regenerate.py`` (a full design; several minutes per measure and mode).
+
+Measured on the 2-core machine (2026-12-17, Type 1, ``--evaluations 40``), same results in both modes:
+
+=======  ============  ===========  =============  ===========
+measure  trial serial  pool/serial  design serial  pool/serial
+=======  ============  ===========  =============  ===========
+1        2.95 s        0.89         107 s          0.97
+2        3.16 s        0.78         113 s          0.89
+3        4.32 s        0.77         145 s          0.84
+=======  ============  ===========  =============  ===========
+
+The pool shares only the bank evaluation; the Riccati design step of each trial stays serial, so the
+gain is 3–23 %.
 """
 
 import argparse
