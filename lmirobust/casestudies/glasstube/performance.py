@@ -33,7 +33,7 @@ from ...reduction import balred
 from . import plant, specs
 from .designs import HORIZON_MIN, implemented_controller
 
-__all__ = ["closed_loop", "reduce", "noise_suppression", "noise_ratios", "free_run", "trend_response",
+__all__ = ["closed_loop", "full_reference", "reduce", "noise_suppression", "noise_ratios", "free_run", "trend_response",
            "TREND_SLOPE"]
 
 #: Slow trend of Figs 8.26–8.28 (mm per minute, WT and OD): one open-loop noise σ a minute.
@@ -60,8 +60,23 @@ def _steps(sys, measure):
     return np.stack([R[:, j, :] * specs.STEPS[j][j] for j in range(2)])    # (step, output, time)
 
 
-def reduce(design, order: int = 15) -> dict:
+def full_reference(design) -> tuple:
+    """``(imc, Gp, steps)``: the IMC controller, the true process and the full loop's step responses —
+    what :func:`reduce` compares with, computed once for all the orders tried."""
+    imc, Gp = design.imc_controller(), plant.process(design.measure)
+    full = closed_loop(implemented_controller(imc, design.internal_model), Gp)
+    return imc, Gp, _steps(full, design.measure)
+
+
+def reduce(design, order: int = 15, *, reference: tuple | None = None) -> dict:
     """Reduce the IMC controller to ``order`` states and compare the loops on the true process (module notes).
+
+    Parameters
+    ----------
+    design : GlassTubeDesign
+    order : int
+    reference : tuple, optional
+        :func:`full_reference` of ``design``, when several orders are tried.
 
     Returns
     -------
@@ -72,18 +87,17 @@ def reduce(design, order: int = 15) -> dict:
         (largest ∣Δy∣ over the step size, both steps), ``max_input_diff`` (same for u, relative to the
         largest input), ``stable`` (the reduced loop).
     """
-    K, imc = design.feedback_controller(), design.imc_controller()
+    imc, Gp, a = full_reference(design) if reference is None else reference
     reduction = balred(imc, order)
     Kr = implemented_controller(reduction.reduced, design.internal_model)
-    Gp = plant.process(design.measure)
-    full, red = closed_loop(K, Gp), closed_loop(Kr, Gp)
+    red = closed_loop(Kr, Gp)
     stable = bool(np.max(np.abs(np.linalg.eigvals(red.A)), initial=0.0) < 1)
     out = {"full_order": imc.nstates, "reduced_order": reduction.reduced.nstates,
            "internal_model_order": design.internal_model.nstates, "reduction": reduction,
            "reduced_imc": reduction.reduced, "reduced": Kr, "stable": stable}
     if not stable:
         return {**out, "max_step_diff": np.inf, "max_input_diff": np.inf}
-    a, b = _steps(full, design.measure), _steps(red, design.measure)
+    b = _steps(red, design.measure)
     sizes = np.array([specs.STEPS[0][0], specs.STEPS[1][1]])[:, None, None]
     dy = np.max(np.abs(a[:, :2] - b[:, :2]) / sizes)
     du = np.max(np.abs(a[:, 2:] - b[:, 2:])) / np.max(np.abs(a[:, 2:]))

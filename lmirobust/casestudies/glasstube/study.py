@@ -20,7 +20,7 @@ from ...exceptions import LmiRobustError
 from . import plant
 from .comparison import interaction_table
 from .designs import design, evaluate
-from .performance import noise_suppression, reduce, trend_response
+from .performance import full_reference, noise_suppression, reduce, trend_response
 
 __all__ = ["GlassTubeStudy", "run_study", "THESIS_TABLE_8_4", "THESIS_TABLE_8_5", "THESIS_TABLE_7_4",
            "REDUCTION_ORDERS", "REDUCTION_TOLERANCE"]
@@ -170,9 +170,10 @@ def _reduce(d) -> dict:
     ``failure`` says why.
     """
     best, failure = None, None
+    reference = full_reference(d)
     for order in REDUCTION_ORDERS:
         try:
-            r = reduce(d, order)
+            r = reduce(d, order, reference=reference)
         except LmiRobustError as exc:
             failure = str(exc)
             continue
