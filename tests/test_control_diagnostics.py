@@ -294,8 +294,10 @@ def test_jet_engine_failure_scenario_and_reduction(jet_design):
     assert np.abs(sc["eta"][2, -1] - sc["n_a"][2, -1]) < 0.1 * sc["n_a"][2, -1]           # ramp tracked with lag
     assert np.allclose(sc["y_p"][1, settle], 1.0, atol=0.06)                               # command held
     reduction, diff = J.reduce_controller(jet_design, 15)
-    assert reduction.reduced.nstates == 15 and diff < 0.035          # measured 2.5 %: the target < 1 % is not met
-    assert J.reduce_controller(jet_design, 24)[1] < 0.01             # measured 0.05 % (23 states: 0.36 %)
+    assert reduction.reduced.nstates == 15 and diff < 0.01           # measured 0.80 % (the weights are tuned for it)
+    assert reduction.error <= reduction.error_bound
+    with pytest.raises(lr.AssumptionError, match="does not stabilize"):   # a NaN response difference before
+        J.reduce_controller(jet_design, 13)
 
 
 JET_JSON_KEYS = {"gamma_lmi", "gamma_riccati", "controller_order", "reduced_order", "reduction_max_response_diff",
@@ -314,7 +316,8 @@ def test_jetengine_cli_json(tmp_path):
     data = json.loads(out.read_text())
     assert set(data) == JET_JSON_KEYS
     assert abs(data["gamma_lmi"] - data["gamma_riccati"]) <= 1e-4 * data["gamma_riccati"]
-    assert data["reduced_order"] <= 15
+    assert data["reduced_order"] <= 15 and data["reduction_max_response_diff"] < 0.01   # measured 0.89 %
+    assert all(spec["pass"] for spec in data["specs"].values())       # the LMI controller: Ti at 30 rad/s −20.4 dB
 
 
 def test_jetengine_cli_json_by_the_riccati_route(tmp_path, jet_design):

@@ -19,8 +19,13 @@ The weights have the thesis's structure (step 1–4 of §9.6.2): ``W = w(s)·K_a
 reference ``W_d = diag(1/(s/ω_d + 1))`` and a constant diagnostic weight ``W_c``.  The thesis's own
 numbers (``γ = 4.355``, 32 states reduced to 13) are for its model; the values in :data:`WEIGHTS` were
 found for the surrogate by the method of inequalities (:func:`tune_weights`, chapter 4) against the
-§9.6.2 specifications with margins (:data:`TUNED_SPECS`); ``python -m lmirobust.casestudies.jet_engine``
-reruns the search (≈ 3 min) and prints the values to store; :func:`specifications` prints what the design achieves, pass or fail.
+§9.6.2 specifications with margins (:data:`TUNED_SPECS`) and one more inequality: the controller must
+reduce to 15 states within 0.8 % of the failure scenario (:data:`TUNED_REDUCTION`).  The thesis reports
+its reduction as a result; on the surrogate it is not one: weights meeting every specification gave a
+28-state controller whose Hankel values of the coprime factors stay above 0.008 up to the 23rd (2.5 %
+at 15 states, measured), so reducibility is designed for.  ``python -m lmirobust.casestudies.jet_engine``
+reruns the search (≈ 5 min) and prints the values to store; :func:`specifications` prints what the design
+achieves, pass or fail.
 """
 
 from __future__ import annotations
@@ -30,27 +35,29 @@ import numpy as np
 
 from ..design.control_diagnostics import control_diagnostic_syn, failure_signal, nominal_maps
 from ..design.moi.cases import REJECTED
-from ..exceptions import InvalidOptionError
-from ..systems import c2d
+from ..exceptions import AssumptionError, InvalidOptionError
+from ..systems import c2d, spectral_radius
 
 __all__ = ["SAMPLE_TIME", "WEIGHTS", "jet_engine_continuous", "jet_engine", "align_gain", "design_weights",
            "design", "specifications", "failure_scenario", "reduce_controller", "SCENARIO", "tune_weights",
-           "TUNED_SPECS", "TUNING_BOUNDS", "TUNING_START"]
+           "TUNED_SPECS", "TUNED_REDUCTION", "TUNING_BOUNDS", "TUNING_START"]
 
 SAMPLE_TIME = 0.02
 
 #: Weight parameters of the stored design: the result of ``python -m lmirobust.casestudies.jet_engine``
-#: (:func:`tune_weights` from :data:`TUNING_START`, seed 0: admissible after 267 of 500 evaluations).
-WEIGHTS = {"align_frequency": 6.585228836901642, "zero": 0.5347497250371823, "pole": 11.749335365232975,
-           "extra_poles": 2, "tau": 0.057705716846520316, "rho": 0.8,
-           "diagnostic_weight": 29.614629283739866, "diagnostic_bandwidth": 23.809361882020582}
+#: (:func:`tune_weights` from :data:`TUNING_START`, seed 0: admissible after 187 evaluations).
+WEIGHTS = {"align_frequency": 7.051048447627652, "zero": 0.5626708075473983, "pole": 6.521162473459353,
+           "extra_poles": 2, "tau": 0.09578548041350851, "rho": 0.9320150272578432,
+           "diagnostic_weight": 29.73742585669503, "diagnostic_bandwidth": 24.25959165622316}
 
-#: Start of the stored search: the point earlier searches reached (a random search of 550 designs, then MOI
-#: runs without the ``command_transient`` inequality, partly on a first version of the surrogate whose fast
-#: mode had a ten times larger residue).
-TUNING_START = {"align_frequency": 6.2650243921651505, "zero": 0.7223804069047102, "pole": 7.259350336696525,
-                "extra_poles": 2, "tau": 0.07813680237999568, "rho": 0.9631282234778638,
-                "diagnostic_weight": 28.782394635515143, "diagnostic_bandwidth": 38.45766279471573}
+#: Start of the stored search: the point earlier searches reached.  A random search of 550 designs and MOI
+#: runs without the ``command_transient`` and ``reduction`` inequalities gave weights meeting every
+#: specification whose controller needed 24 states for < 1 % (2.5 % at 15); an MOI run of 800
+#: evaluations with the reduction inequality and tighter margins (−21.5 dB, 2.5 dB) stopped at 0.94 %,
+#: and a Rosenbrock search from there moved it to this point (0.94 %, margins binding).
+TUNING_START = {"align_frequency": 6.8783613732352995, "zero": 0.5437332856864738, "pole": 6.6752443400267145,
+                "extra_poles": 2, "tau": 0.09963429776650584, "rho": 0.8625944707066117,
+                "diagnostic_weight": 29.407976122112448, "diagnostic_bandwidth": 27.646242993164762}
 
 #: The scenario of Figs 9.15–9.16: a step command on channel 2, an abrupt failure of actuator 1, a ramp
 #: failure of actuator 3 (times in s; sizes in the units of the shaped-plant input).
@@ -202,33 +209,45 @@ def failure_scenario(result, controller=None) -> dict:
 #: The inequalities of the weight search (φ ≤ ε): the §9.6.2 specifications that the design does not meet
 #: by construction (the steady-state error is zero by the scalings), with margins.  ``tracking_bandwidth``
 #: enters negated.
-TUNED_SPECS = {"interaction": 0.08, "tracking_bandwidth": -5.5, "Ti_rolloff_start_dB": 2.0, "Ti_at_30_dB": -21.5,
-               "diagnostic_tracking_dB": 2.5, "command_rejection": 0.08, "command_transient": 0.15}
-# (tighter than the specifications, so that the LMI route's controller, which differs from the Riccati
-# one in the last digits, meets them too)
+TUNED_SPECS = {"interaction": 0.08, "tracking_bandwidth": -5.5, "Ti_rolloff_start_dB": 2.0, "Ti_at_30_dB": -21.0,
+               "diagnostic_tracking_dB": 2.75, "command_rejection": 0.08, "command_transient": 0.15}
+# (tighter than the specifications, so that the LMI route's controller, suboptimal at its own γ, meets them
+# too: its T_i at 30 rad/s is −20.4 dB against the Riccati route's −21.0, measured; with −21.5 dB and
+# 2.5 dB here the reduction inequality was not met)
 
 #: Search box of :func:`tune_weights` (``extra_poles`` stays at its value in :data:`WEIGHTS`).
 TUNING_BOUNDS = {"align_frequency": (3.0, 12.0), "zero": (0.3, 6.0), "pole": (5.0, 60.0), "tau": (0.03, 0.2),
                  "rho": (0.8, 8.0), "diagnostic_weight": (1.0, 30.0), "diagnostic_bandwidth": (10.0, 80.0)}
 
 
+#: The reduction inequality of the weight search: the thesis reduced its 32-state controller to 13 states
+#: "with indistinguishable responses"; here the controller must reduce to ``order`` states by
+#: :func:`reduce_controller` within ``max_response_diff`` of the failure scenario (the 1 % target, with a
+#: margin).  Without it the search's weights gave 2.5 % at 15 states and needed 24 for < 1 % (measured).
+TUNED_REDUCTION = {"order": 15, "max_response_diff": 0.008}
+
+
 def _spec_values(cache, params):
     key = tuple(sorted(params.items()))
     if key not in cache:
         try:
-            specs = specifications(design(method="riccati", check=False, **params))
+            result = design(method="riccati", check=False, **params)
+            specs = specifications(result)
             cache[key] = {name: specs[name]["value"] * (-1 if name == "tracking_bandwidth" else 1)
                           for name in TUNED_SPECS}
-        except REJECTED:                              # a failed design is a rejected trial
-            cache[key] = {name: np.inf for name in TUNED_SPECS}
+            cache[key]["reduction"] = reduce_controller(result, TUNED_REDUCTION["order"])[1]
+        except REJECTED:                              # a failed design (or reduction) is a rejected trial
+            cache[key] = {name: np.inf for name in (*TUNED_SPECS, "reduction")}
     return cache[key]
 
 
 def tune_weights(start=None, max_evaluations: int = 400, seed: int = 0, progress=None):
     """Tune the weight parameters by the method of inequalities (chapter 4) against the §9.6.2 specifications.
 
-    Each trial is a Riccati-route design (≈ 0.3 s) and its :func:`specifications`; the result's
-    parameters are what :data:`WEIGHTS` stores (``python -m lmirobust.casestudies.jet_engine --tune``).
+    The inequalities are :data:`TUNED_SPECS` and the reduction of :data:`TUNED_REDUCTION`.  Each trial
+    is a Riccati-route design, its :func:`specifications` and :func:`reduce_controller` (≈ 1.5 s in
+    all); the result's parameters are what :data:`WEIGHTS` stores
+    (``python -m lmirobust.casestudies.jet_engine [EVALUATIONS]``, ≈ 5 min).
 
     Returns
     -------
@@ -239,14 +258,15 @@ def tune_weights(start=None, max_evaluations: int = 400, seed: int = 0, progress
     cache: dict = {}
     start = {k: float(v) for k, v in ({**WEIGHTS, **(start or {})}).items() if k in TUNING_BOUNDS}
     start = {k: min(max(v, TUNING_BOUNDS[k][0]), TUNING_BOUNDS[k][1]) for k, v in start.items()}
+    bounds = {**TUNED_SPECS, "reduction": TUNED_REDUCTION["max_response_diff"]}
     inequalities = [Inequality(name, (lambda p, n=name: _spec_values(cache, p)[n]), bound)
-                    for name, bound in TUNED_SPECS.items()]
+                    for name, bound in bounds.items()]
     return moi(inequalities, start, TUNING_BOUNDS, stability=lambda p: 0.0 if np.isfinite(
         _spec_values(cache, p)["interaction"]) else np.inf, log_scale=True, max_evaluations=max_evaluations,
         seed=seed, progress=progress)
 
 
-def reduce_controller(result, order: int = 13):
+def reduce_controller(result, order: int = 15):
     """Reduce the implemented controller by its normalized coprime factors (chapter 6, ``ncf_reduce``).
 
     Returns
@@ -255,10 +275,21 @@ def reduce_controller(result, order: int = 13):
         ``(ReductionResult, max_response_difference)``: the largest difference of ``y_p`` and ``η`` in
         the failure scenario between the full and reduced controllers, relative to the largest full
         response.
+
+    Raises
+    ------
+    AssumptionError
+        The reduced controller does not stabilize the engine (the stored design: 13 and 14 states,
+        measured), whose scenario response then grows without bound.
     """
     from ..reduction import ncf_reduce
 
     reduction = ncf_reduce(result.controller, order)
+    loop = nominal_maps(jet_engine(result.controller.dt), reduction.reduced, result.controller.noutputs // 2)
+    radius = spectral_radius(loop["system"].A)
+    if radius >= 1.0:
+        raise AssumptionError(f"the {order}-state controller does not stabilize the engine (closed-loop spectral "
+                              f"radius {radius:.6g}): reduce to another order")
     full = failure_scenario(result)
     reduced = failure_scenario(result, reduction.reduced)
     scale = max(np.max(np.abs(full["y_p"])), np.max(np.abs(full["eta"])))
