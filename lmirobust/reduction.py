@@ -25,6 +25,20 @@ Partition the balanced realization after the ``r`` kept states.  Setting
 which keeps the gain at ``z = 1`` exactly (Lemma 6.2.2) and satisfies the same
 bound ``‖G − G_r‖∞ ≤ 2Σσ_{r+1..n}`` as truncation.
 
+Frequency-weighted balancing (Enns 1984)
+-----------------------------------------
+With an output weight ``W_o`` (the error is seen through it as ``W_o(G − G_r)``) the observability
+Gramian is the leading ``n × n`` block of the Gramian of the cascade ``W_o G``,
+``A_c = [[A, 0], [B_w C, A_w]]``, ``C_c = [D_w C, C_w]``; with an input weight ``W_i``
+(``(G − G_r)W_i``) the controllability Gramian is the leading block of that of ``G W_i``,
+``A_c = [[A, B C_w], [0, A_w]]``, ``B_c = [B D_w; B_w]``.  The leading block of ``FᵀF`` is
+``F[:, :n]ᵀF[:, :n]``, so the Hammarling factor of the cascade gives a factor of the block without
+forming it, and the square-root balancing above runs unchanged on the (non-square) factors.  The
+weighted Hankel values carry no a-priori bound and, with a weight, neither truncation nor singular
+perturbation is guaranteed to keep the reduced model stable: the result is checked and an unstable
+one is a typed error.  Written here because neither scipy nor python-control has it (SLICOT's
+``AB09ID`` does; slycot is only an optional extra).
+
 Coprime-factor reduction (§6.4, 6.78–6.81)
 ------------------------------------------
 ``G = M⁻¹N`` with the normalized left coprime factors from the filter DARE
@@ -41,9 +55,9 @@ import control
 import numpy as np
 
 from . import _validation as checks
-from .exceptions import AssumptionError, DimensionError
+from .exceptions import AssumptionError, DimensionError, InvalidOptionError
 from ._frequency import balanced_matrices
-from .gramians import gramian_factors
+from .gramians import gramian_factors, stein_cholesky
 from .results import ReductionResult
 from .ncf import normalized_lcf
 from .riccati.norms import hinf_bracket
@@ -74,10 +88,51 @@ def _scaled(ss):
     return control.StateSpace(A, B, C, D, ss.dt)
 
 
-def _svd_of_factors(ss):
-    Rc, Ro = gramian_factors(ss)
-    U, hsv, Vt = np.linalg.svd(Ro @ Rc.T)
-    return Rc, Ro, U, hsv, Vt.T
+def _svd_of_factors(ss, weights=(None, None)):
+    Rc, Ro = gramian_factors(ss) if weights == (None, None) else _weighted_factors(ss, *weights)
+    U, hsv, Vt = np.linalg.svd(Ro @ Rc.T, full_matrices=False)
+    n = Rc.shape[1]                       # weighted factors have more rows than states: rank ≤ n
+    return Rc, Ro, U[:, :n], hsv[:n], Vt[:n].T
+
+
+def _weighted_factors(ss, output_weight, input_weight):
+    """Factors ``(F_c, F_o)`` of the weighted Gramians (module docstring, Enns 1984): ``W = F[:, :n]ᵀF[:, :n]``."""
+    A, B, C = (np.asarray(M, dtype=float) for M in (ss.A, ss.B, ss.C))
+    n = A.shape[0]
+    Ac, Bc = A, B
+    if input_weight is not None:
+        Aw, Bw, Cw, Dw = (np.asarray(M, dtype=float) for M in (input_weight.A, input_weight.B, input_weight.C,
+                                                                 input_weight.D))
+        Ac = np.block([[A, B @ Cw], [np.zeros((Aw.shape[0], n)), Aw]])
+        Bc = np.vstack([B @ Dw, Bw])
+    Ao, Co = A, C
+    if output_weight is not None:
+        Aw, Bw, Cw, Dw = (np.asarray(M, dtype=float) for M in (output_weight.A, output_weight.B, output_weight.C,
+                                                                 output_weight.D))
+        Ao = np.block([[A, np.zeros((n, Aw.shape[0]))], [Bw @ C, Aw]])
+        Co = np.hstack([Dw @ C, Cw])
+    return stein_cholesky(Ac.T, Bc.T)[:, :n], stein_cholesky(Ao, Co)[:, :n]
+
+
+def _weight(W, name, ss, rows=None, cols=None):
+    """A weight as a stable discrete system on the sample time of ``ss`` (``None`` stays ``None``)."""
+    if W is None:
+        return None
+    if isinstance(W, np.ndarray) or np.isscalar(W):
+        W = control.ss(np.zeros((0, 0)), np.zeros((0, np.atleast_2d(W).shape[1])),
+                       np.zeros((np.atleast_2d(W).shape[0], 0)), np.atleast_2d(W), ss.dt)
+    W = checks.discrete_system(W, name)
+    checks.same_timebase(("sys", ss), (name, W))
+    if W.nstates and spectral_radius(W.A) >= 1.0:
+        raise AssumptionError(f"{name} is not stable (spectral radius {spectral_radius(W.A):.6g}): the weighted "
+                              "Gramians exist only for stable weights")
+    if rows is not None and W.ninputs != rows:
+        raise DimensionError(f"{name} has {W.ninputs} inputs but sys has {rows} outputs: the output weight "
+                             "filters the outputs of sys")
+    if cols is not None and W.noutputs != cols:
+        raise DimensionError(f"{name} has {W.noutputs} outputs but sys has {cols} inputs: the input weight "
+                             "drives the inputs of sys")
+    return W
 
 
 def hankel_singular_values(sys) -> np.ndarray:
@@ -139,7 +194,7 @@ def _order(hsv, order, tol):
     return int(np.argmax(tails <= tol))
 
 
-def _reduce_stable(ss, order, method, tol):
+def _reduce_stable(ss, order, method, tol, weights=(None, None)):
     """``(reduced, hsv, bound, error, floor)``; errors ``‖G − G_r‖∞`` by the pencil (:func:`_error`).
 
     ``floor`` is ``‖G − G_min‖∞`` for the balanced realization ``G_min`` of the numerically
@@ -149,21 +204,29 @@ def _reduce_stable(ss, order, method, tol):
     states), and is ``None`` when the bound alone already covers the error.
     """
     checks.choice(method, "method", ("spa", "truncate"))
+    weighted = weights != (None, None)
+    if weighted and tol is not None:
+        raise InvalidOptionError("tol= chooses the order from the a-priori bound, which a weighted reduction does "
+                                 "not have: give order=")
     n = ss.nstates
     if n == 0:
         return ss, np.zeros(0), 0.0, 0.0, None
     ss = _scaled(ss)
-    factors = _svd_of_factors(ss)
+    factors = _svd_of_factors(ss, weights)
     hsv = factors[3]
     r = _order(hsv, order, tol)
     minimal = int(np.sum(hsv > n * np.finfo(float).eps * hsv[0])) if hsv[0] > 0 else 0
-    bound = float(2.0 * np.sum(hsv[r:]))
+    bound = np.inf if weighted else float(2.0 * np.sum(hsv[r:]))
     keep = min(r, minimal)
     A, B, C, D, _ = _balanced(ss, minimal, factors)
     if method == "spa" and keep < minimal:
         Ar, Br, Cr, Dr = _spa(A, B, C, D, keep)
     else:
         Ar, Br, Cr, Dr = A[:keep, :keep], B[:keep], C[:, :keep], D
+    if weighted and keep and spectral_radius(Ar) >= 1.0:
+        raise AssumptionError(f"the weighted reduction to {keep} states is unstable (spectral radius "
+                              f"{spectral_radius(Ar):.6g}): frequency-weighted balancing does not guarantee "
+                              "stability; try another order or weight")
     reduced = control.StateSpace(Ar, Br, Cr, Dr, ss.dt)
     given = tuple(np.asarray(M, dtype=float) for M in (ss.A, ss.B, ss.C, ss.D))
     error = _error(given, (Ar, Br, Cr, Dr))
@@ -191,7 +254,8 @@ def _error(full, reduced) -> float:
     return hinf_bracket(Ae, np.vstack([B, Br]), np.hstack([C, -Cr]), D - Dr)[0]
 
 
-def balred(sys, order: int | None = None, method: str = "spa", *, tol: float | None = None) -> ReductionResult:
+def balred(sys, order: int | None = None, method: str = "spa", *, tol: float | None = None,
+           output_weight=None, input_weight=None) -> ReductionResult:
     """Balanced reduction of a stable discrete system: singular perturbation (default) or truncation.
 
     Parameters
@@ -203,7 +267,11 @@ def balred(sys, order: int | None = None, method: str = "spa", *, tol: float | N
     method : {"spa", "truncate"}
         ``"spa"`` keeps the DC gain (``z = 1``) exactly; ``"truncate"`` is exact at ``z = ∞``.
     tol : float, optional
-        Instead of ``order``: the smallest order whose bound ``2·Σσ_tail`` is ≤ ``tol``.
+        Instead of ``order``: the smallest order whose bound ``2·Σσ_tail`` is ≤ ``tol`` (unweighted only).
+    output_weight, input_weight : system or array_like, optional
+        Stable weights (MATLAB's ``balredOptions('OutputWeight', 'InputWeight')``): the states are
+        balanced for the error seen as ``W_o(G − G_r)W_i`` (Enns; module docstring).  Use them when
+        the reduced system works through a known map, e.g. a controller seen through its plant.
 
     Returns
     -------
@@ -212,7 +280,16 @@ def balred(sys, order: int | None = None, method: str = "spa", *, tol: float | N
         (the achieved H∞ error by the pencil routine) and, when the error exceeds the
         a-priori bound (only rounding-level states removed), ``error_floor``: the
         measured error of the balancing itself, so that ``error ≤ bound``
-        (``error_bound + error_floor``) always holds.
+        (``error_bound + error_floor``) always holds.  With weights: ``hsv`` are the weighted
+        Hankel values, ``error_bound`` is ``inf`` (there is no a-priori bound), ``error`` is still
+        the unweighted ``‖G − G_r‖∞`` and ``weighted_error`` is ``‖W_o(G − G_r)W_i‖∞``.
+
+    Raises
+    ------
+    AssumptionError
+        ``sys`` or a weight is not stable; a weighted reduction came out unstable.
+    InvalidOptionError
+        ``tol=`` with weights.
 
     Examples
     --------
@@ -223,8 +300,26 @@ def balred(sys, order: int | None = None, method: str = "spa", *, tol: float | N
     True
     """
     ss = _stable(sys)
-    reduced, hsv, bound, error, floor = _reduce_stable(ss, order, method, tol)
-    return ReductionResult(reduced, hsv, bound, error, method, error_floor=floor)
+    weights = (_weight(output_weight, "output_weight", ss, rows=ss.noutputs),
+               _weight(input_weight, "input_weight", ss, cols=ss.ninputs))
+    reduced, hsv, bound, error, floor = _reduce_stable(ss, order, method, tol, weights)
+    if weights == (None, None):
+        return ReductionResult(reduced, hsv, bound, error, method, error_floor=floor)
+    return ReductionResult(reduced, hsv, bound, error, f"weighted-{method}",
+                           weighted_error=_weighted_error(ss, reduced, *weights))
+
+
+def _weighted_error(ss, reduced, output_weight, input_weight) -> float:
+    """``‖W_o(G − G_r)W_i‖∞`` by the pencil routine (on the cascade, Gramian-balanced inside)."""
+    E = control.ss(ss) - control.ss(reduced)
+    if output_weight is not None:
+        E = control.ss(output_weight) * E
+    if input_weight is not None:
+        E = E * control.ss(input_weight)
+    A, B, C, D = (np.asarray(M, dtype=float) for M in (E.A, E.B, E.C, E.D))
+    if A.shape[0] == 0:
+        return float(np.linalg.norm(D, 2)) if D.size else 0.0
+    return hinf_bracket(A, B, C, D)[0]
 
 
 def ncf_reduce(sys, order: int | None = None, method: str = "spa", *, tol: float | None = None) -> ReductionResult:

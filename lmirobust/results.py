@@ -435,6 +435,9 @@ class ReductionResult(_ReprMixin):
         ``error`` exceeds ``error_bound`` (when only rounding-level Hankel values
         were removed; about 1e-11·‖G‖∞ with poles near ``z = 1``), ``None`` when
         the a-priori bound alone covers the error.
+    weighted_error : float or None
+        For a frequency-weighted reduction (``balred(..., output_weight=, input_weight=)``):
+        ``‖W_o(G − G_r)W_i‖∞`` achieved; its ``error_bound`` is ``inf`` (no a-priori bound).
     """
 
     reduced: Any
@@ -444,6 +447,7 @@ class ReductionResult(_ReprMixin):
     method: str = "spa"
     factors: Any = None
     error_floor: float | None = None
+    weighted_error: float | None = None
 
     @property
     def bound(self) -> float:
@@ -458,6 +462,9 @@ class ReductionResult(_ReprMixin):
         str
             One line, or a few for results that carry a verification report.
         """
+        if self.weighted_error is not None:
+            return (f"{self.method} reduction to {self.reduced.nstates} states: weighted H∞ error "
+                    f"{self.weighted_error:.3e}, unweighted {self.error:.3e} (no a-priori bound)")
         floor = "" if self.error_floor is None else f" + numerical floor {self.error_floor:.3e}"
         return (f"{self.method} reduction to {self.reduced.nstates} states: H∞ error {self.error:.3e} "
                 f"(a-priori bound {self.error_bound:.3e}{floor})")

@@ -149,3 +149,73 @@ def test_bad_orders(rng):
         lr.balred(G)
     with pytest.raises(lr.InvalidOptionError):
         lr.balred(G, 2, method="magic")
+
+
+# --- frequency-weighted balancing (Enns) -----------------------------------------------------------
+
+def _dense_weighted_truncation(G, Wo, Wi, r):
+    """Independent route: the weighted Gramians from dense Stein solves (scipy), balanced by eigenvectors."""
+    A, B, C, D = G.A, G.B, G.C, G.D
+    n = A.shape[0]
+    Ao = np.block([[A, np.zeros((n, Wo.nstates))], [Wo.B @ C, Wo.A]])
+    Co = np.hstack([Wo.D @ C, Wo.C])
+    Ac = np.block([[A, B @ Wi.C], [np.zeros((Wi.nstates, n)), Wi.A]])
+    Bc = np.vstack([B @ Wi.D, Wi.B])
+    Xo = sla.solve_discrete_lyapunov(Ao.T, Co.T @ Co)[:n, :n]
+    Xc = sla.solve_discrete_lyapunov(Ac, Bc @ Bc.T)[:n, :n]
+    Lc = np.linalg.cholesky(Xc)
+    lam, V = np.linalg.eigh(Lc.T @ Xo @ Lc)
+    order = np.argsort(lam)[::-1]
+    hsv, V = np.sqrt(lam[order]), V[:, order]
+    T = Lc @ V / np.sqrt(hsv)[None, :]
+    Ti = np.linalg.inv(T)
+    Ab, Bb, Cb = Ti @ A @ T, Ti @ B, C @ T
+    return hsv, control.ss(Ab[:r, :r], Bb[:r], Cb[:, :r], D, G.dt)
+
+
+def test_weighted_balancing_equals_dense_gramians(rng):
+    G, Wo, Wi = random_stable(rng, 8, 2, 2), random_stable(rng, 3, 2, 2), random_stable(rng, 2, 2, 2)
+    hsv, ref = _dense_weighted_truncation(G, Wo, Wi, 4)
+    res = lr.balred(G, 4, "truncate", output_weight=Wo, input_weight=Wi)
+    assert np.allclose(res.hsv, hsv, rtol=1e-8)
+    assert _response_gap(res.reduced, ref) < 1e-8
+    assert res.method == "weighted-truncate" and res.error_bound == np.inf
+    E = Wo * (G - res.reduced) * Wi
+    assert res.weighted_error == pytest.approx(lr.hinf_norm(E).value, rel=1e-7)
+    assert res.error == pytest.approx(lr.hinf_norm(G - res.reduced).value, rel=1e-7)
+
+
+def test_identity_weights_are_the_unweighted_reduction(rng):
+    G = random_stable(rng, 9, 2, 3)
+    plain = lr.balred(G, 4)
+    same = lr.balred(G, 4, output_weight=np.eye(3), input_weight=np.eye(2))
+    assert np.allclose(same.hsv, plain.hsv, rtol=1e-10)
+    assert _response_gap(same.reduced, plain.reduced) < 1e-10
+    assert same.weighted_error == pytest.approx(plain.error, rel=1e-8)
+
+
+def test_weighted_reduction_is_invariant_under_state_coordinates(rng):
+    G, Wo = random_stable(rng, 8, 2, 2), random_stable(rng, 3, 2, 2)
+    Q, _ = np.linalg.qr(rng.standard_normal((8, 8)))
+    k = np.round(rng.uniform(0, 20, 8))                      # condition number up to 1e6, exact in binary
+    T, Ti = Q * np.exp2(k)[None, :], np.exp2(-k)[:, None] * Q.T
+    G2 = control.ss(Ti @ G.A @ T, Ti @ G.B, G.C @ T, G.D, G.dt)
+    a, b = lr.balred(G, 3, output_weight=Wo), lr.balred(G2, 3, output_weight=Wo)
+    assert np.allclose(b.hsv, a.hsv, rtol=1e-6, atol=1e-10 * a.hsv[0])
+    assert b.weighted_error == pytest.approx(a.weighted_error, rel=1e-6)
+    assert _response_gap(a.reduced, b.reduced) < 1e-7
+
+
+def test_bad_weights(rng):
+    G = random_stable(rng, 5, 2, 3)
+    with pytest.raises(lr.InvalidOptionError, match="give order="):
+        lr.balred(G, tol=1e-3, output_weight=np.eye(3))
+    unstable = control.ss([[1.2]], [[1, 0, 0]], [[1], [0], [0]], np.zeros((3, 3)), G.dt)
+    with pytest.raises(lr.AssumptionError, match="output_weight is not stable"):
+        lr.balred(G, 2, output_weight=unstable)
+    with pytest.raises(lr.DimensionError, match="output weight filters the outputs"):
+        lr.balred(G, 2, output_weight=np.eye(2))
+    with pytest.raises(lr.DimensionError, match="input weight drives the inputs"):
+        lr.balred(G, 2, input_weight=np.eye(3))
+    with pytest.raises(lr.TimebaseError):
+        lr.balred(G, 2, input_weight=control.ss([[0.5]], [[1, 0]], [[1], [0]], np.eye(2), 0.37))
