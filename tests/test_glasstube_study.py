@@ -26,9 +26,9 @@ CASES = [(m, t) for t in (1, 2) for m in (1, 2, 3)]
 #: Stored designs whose interaction is not below the LQ-IMF baseline on every perturbed model (the MOI's
 #: relaxation report in data/designs.json says by how much); the closing note of stop 22 lists them.
 KNOWN_INTERACTION_SHORTFALLS = {(2, 1): ("OD step",), (2, 2): ("OD step",)}     # measured: 1.22, 1.23 × baseline
-#: Stored designs whose IMC controller is not reduced to ≤ 20 states within 1 % of the step (issue 15 stays open
-#: on it).  Value: the bound on the largest step difference measured at the best order tried (1.7 %).
-KNOWN_REDUCTION_SHORTFALLS = {(3, 1): 0.02}
+#: Stored designs whose IMC controller is not reduced to ≤ 20 states within 1 % of the step (none since the
+#: reduction weights the error by the internal model; plain balancing left 1.7 % on (3, 1) at 20 states).
+KNOWN_REDUCTION_SHORTFALLS: dict = {}
 #: Stored designs whose closed-loop noise is not below open loop (reported likewise).
 KNOWN_NOISE_SHORTFALLS = {(3, 2): ("WT",)}                    # measured: 1.015 × open loop
 
@@ -162,7 +162,22 @@ def test_reduction_to_at_most_20_states(studies, measure, tracking_type):
         return
     assert r["stable"] and r["reduced_order"] <= 20
     assert r["max_step_diff"] < known
-    assert r["reduction"].error <= r["reduction"].error_bound * (1 + 1e-9)
+    # the IMC controller weighted by the internal model (performance notes): 15 states everywhere, measured
+    # 0.02-0.19 % of the step; the weighted error is the peak of σ̄(G̃(Q − Q_r)) on the circle, not less.
+    # The grid starts at 0.01 rad/sample: below it a double-precision evaluation of the error system (poles at
+    # 1 − 2e-6) is rounding (3-1: 0.027 at z = 1 against 2.7e-7 by a 40-digit evaluation; the peak, 5.3e-3
+    # at 1.09 rad/sample, agrees to 5 digits)
+    red = r["reduction"]
+    assert r["reduced_order"] == 15 and red.method == "weighted-spa"
+    s = _study(studies, measure, tracking_type)
+    E = s.design.internal_model * (control.ss(s.design.imc_controller()) - control.ss(red.reduced))
+    grid = max(np.linalg.norm(E(np.exp(1j * w)), 2) for w in np.linspace(0.01, np.pi, 400))
+    assert grid <= red.weighted_error * (1 + 1e-7)
+    # the unweighted error is large (0.29 on 1-1: directions G̃ does not pass): the reduced controller must
+    # still stabilize every model of the bank, not only the true process (measured radius ≤ 0.9967)
+    from lmirobust.casestudies.glasstube.performance import closed_loop
+    for name, G in plant.model_bank(measure).items():
+        assert np.max(np.abs(np.linalg.eigvals(closed_loop(r["reduced"], G).A))) < 1, name
 
 
 @pytest.mark.parametrize("measure,tracking_type", [(1, 1), (1, 2), (3, 1), (3, 2)])

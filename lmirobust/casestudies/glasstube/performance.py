@@ -8,13 +8,19 @@ how the thesis counts: its high orders (58 for measure 1, Type 1) are those of t
 (57 here; 72 with G̃), and its measure-3 low order 18 is below the 42 states of that measure's G̃
 alone.  The IMC controller is stable (its near-integrators from W₁ have poles at 1 − 2·10⁻⁶), so it
 is reduced by balanced singular perturbation (:func:`lmirobust.balred`, chapter 6), which keeps its
-gain at z = 1 — the steady state of the loop.  Measured on the stored designs at 20 states: 0.01 %
-(measure 1) to 1.7 % (measure 3, Type 1) of the step, where reducing the whole implemented
-controller by its coprime factors (:func:`lmirobust.ncf_reduce`, the earlier route) gave 4 % to 14×
-the step on measures 2–3.  The reduced K_r = (reduced IMC controller, G̃) is closed around the
-true process with its delays.  Reported: the largest difference of the output and input step
-responses of §8.2.3 relative to the step, and the H∞ error of the reduction against the bound
-2Σσ_tail.
+gain at z = 1 — the steady state of the loop — with the internal model as output weight: with a
+good model the loop's output is y ≈ G̃ Q r, so an error of Q matters as G̃(Q − Q_r), and G̃ is
+ill-conditioned (Table 8.2: up to 451), which plain balancing ignores.  Measured on the stored
+designs, largest step difference at 15 states: 0.02–0.19 % weighted against 0.95–40 % plain (at 20
+states plain balancing still left 1.7 % on measure 3, Type 1); at 12 states 0.17–1.5 % weighted.
+The unweighted error ‖Q − Q_r‖∞ is large (0.29 on measure 1, Type 1: directions G̃ does not pass),
+yet every reduced controller stabilizes every model of the bank (tested), and the Type-2 ramp error
+of measure 1 moves from 3.922·10⁻⁴ to 3.935·10⁻⁴ mm (measured).
+Reducing the whole implemented controller by its coprime factors (:func:`lmirobust.ncf_reduce`, the
+first route) gave 4 % to 14× the step on measures 2–3.  The reduced K_r = (reduced IMC controller,
+G̃) is closed around the true process with its delays.  Reported: the largest difference of the
+output and input step responses of §8.2.3 relative to the step, and the weighted and unweighted H∞
+errors of the reduction (a weighted reduction has no a-priori bound).
 
 **Noise (Table 8.5).**  The free-run output noise n = H e (:func:`~lmirobust.casestudies.glasstube.plant.noise_model`) enters at
 the output; in closed loop y = S n with S the IMC loop's sensitivity (disturbance → output), so
@@ -88,7 +94,7 @@ def reduce(design, order: int = 15, *, reference: tuple | None = None) -> dict:
         largest input), ``stable`` (the reduced loop).
     """
     imc, Gp, a = full_reference(design) if reference is None else reference
-    reduction = balred(imc, order)
+    reduction = balred(imc, order, output_weight=design.internal_model)
     Kr = implemented_controller(reduction.reduced, design.internal_model)
     red = closed_loop(Kr, Gp)
     stable = bool(np.max(np.abs(np.linalg.eigvals(red.A)), initial=0.0) < 1)

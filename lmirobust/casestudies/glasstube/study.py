@@ -85,6 +85,7 @@ class GlassTubeStudy:
     def to_json(self) -> dict:
         """The ``--json`` layout of ``lmirobust glasstube`` (read by tests outside this repo)."""
         K, red = self.reduction["reduced"], self.reduction["reduction"]
+        weighted = None if red is None else red.weighted_error          # no a-priori bound when weighted
         bank = [{"model": name, "stable": row["stable"], "specs_met": row["specs_met"],
                  "interaction_pct": row["interaction_pct"],
                  "violated": {k: {"value": v[0], "bound": v[1]} for k, v in (row["violated"] or {}).items()}}
@@ -98,7 +99,8 @@ class GlassTubeStudy:
                 "reduced_order": int(self.reduction["reduced_order"]),
                 "reduction_max_step_diff": float(self.reduction["max_step_diff"]),
                 "reduction_hinf_error": None if red is None else float(red.error),
-                "reduction_error_bound": None if red is None else float(red.error_bound),
+                "reduction_weighted_error": None if weighted is None else float(weighted),
+                "reduction_error_bound": None if red is None or weighted is not None else float(red.error_bound),
                 "bank": bank, "lq_imf_interaction_pct": lq, "noise": noise,
                 "parameters": dict(self.design.parameters), "scheme": self.design.scheme,
                 "gamma": float(self.design.result.gamma),
@@ -132,7 +134,7 @@ class GlassTubeStudy:
                          f"{t84[1]}; internal model, {r['internal_model_order']} states, kept); largest step-response "
                          f"difference {100 * r['max_step_diff']:.3f} % of the step"
                          f"{'' if r['max_step_diff'] < REDUCTION_TOLERANCE else ' (above the 1 % target)'}, "
-                         f"H∞ error {r['reduction'].error:.3g} ≤ bound {r['reduction'].error_bound:.3g}")
+                         f"{_reduction_errors(r['reduction'])}")
         n = self.noise
         thesis = THESIS_TABLE_8_5.get(m)
         ref = (f" (thesis {thesis[0]} / {thesis[1]} mm, {thesis[2]} / {thesis[3]} %)" if thesis else "")
@@ -160,6 +162,12 @@ def _identification_rows(ident) -> list:
 def _matrices(K) -> dict:
     return {"A": np.asarray(K.A).tolist(), "B": np.asarray(K.B).tolist(), "C": np.asarray(K.C).tolist(),
             "D": np.asarray(K.D).tolist(), "dt": float(K.dt)}
+
+
+def _reduction_errors(red) -> str:
+    if red.weighted_error is None:
+        return f"H∞ error {red.error:.3g} ≤ bound {red.error_bound:.3g}"
+    return f"H∞ error through G̃ {red.weighted_error:.3g} (unweighted {red.error:.3g})"
 
 
 def _reduce(d) -> dict:
