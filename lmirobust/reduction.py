@@ -89,7 +89,7 @@ def _scaled(ss):
 
 
 def _svd_of_factors(ss, weights=(None, None)):
-    Rc, Ro = gramian_factors(ss) if weights == (None, None) else _weighted_factors(ss, *weights)
+    Rc, Ro = _weighted_factors(ss, *weights) if any(w is not None for w in weights) else gramian_factors(ss)
     U, hsv, Vt = np.linalg.svd(Ro @ Rc.T, full_matrices=False)
     n = Rc.shape[1]                       # weighted factors have more rows than states: rank ≤ n
     return Rc, Ro, U[:, :n], hsv[:n], Vt[:n].T
@@ -204,7 +204,7 @@ def _reduce_stable(ss, order, method, tol, weights=(None, None)):
     states), and is ``None`` when the bound alone already covers the error.
     """
     checks.choice(method, "method", ("spa", "truncate"))
-    weighted = weights != (None, None)
+    weighted = any(w is not None for w in weights)
     if weighted and tol is not None:
         raise InvalidOptionError("tol= chooses the order from the a-priori bound, which a weighted reduction does "
                                  "not have: give order=")
@@ -303,7 +303,7 @@ def balred(sys, order: int | None = None, method: str = "spa", *, tol: float | N
     weights = (_weight(output_weight, "output_weight", ss, rows=ss.noutputs),
                _weight(input_weight, "input_weight", ss, cols=ss.ninputs))
     reduced, hsv, bound, error, floor = _reduce_stable(ss, order, method, tol, weights)
-    if weights == (None, None):
+    if all(w is None for w in weights):
         return ReductionResult(reduced, hsv, bound, error, method, error_floor=floor)
     return ReductionResult(reduced, hsv, bound, error, f"weighted-{method}",
                            weighted_error=_weighted_error(ss, reduced, *weights))
