@@ -341,6 +341,8 @@ def control_diagnostic_rows(width: int = 100, both_routes: bool = False) -> list
                   "(LMI route: lmirobust demo --full or lmirobust jetengine, 2–5 min)")
     specs = J.specifications(result)
     passed = sum(spec["pass"] for spec in specs.values())
-    line = (f"{routes}; 4-DOF controller {result.controller.nstates} states; §9.6.2 specifications met: {passed} "
-            f"of {len(specs)} (lmirobust jetengine lists them); {t:.1f} s")
+    reduction, diff = J.reduce_controller(result)
+    line = (f"{routes}; 4-DOF controller {result.controller.nstates} states, reduced to "
+            f"{reduction.reduced.nstates} within {100 * diff:.2f} % of the failure scenario; §9.6.2 specifications "
+            f"met: {passed} of {len(specs)} (lmirobust jetengine lists them); {t:.1f} s")
     return textwrap.wrap(line, width, subsequent_indent="  ")

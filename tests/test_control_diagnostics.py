@@ -358,6 +358,7 @@ def test_demo_row_of_the_jet_engine(jet_design):
     text = " ".join(" ".join(control_diagnostic_rows(100)).split())
     assert f"γ: Riccati {jet_design.gamma_opt:.6g}, closed loop verified: True" in text
     assert "specifications met: 8 of 8" in text and "lmirobust demo --full" in text
+    assert "reduced to 15 within 0.80 % of the failure scenario" in text
 
 
 # --- invariance: state coordinates of plant, weight and controller change nothing ---------------------------
