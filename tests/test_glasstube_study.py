@@ -281,8 +281,8 @@ def test_hankel_values_of_the_imc_controller_move_only_as_much_as_its_realizatio
     (measured; σ₁ = 13).  Hankel values obey |σᵢ(P) − σᵢ(P̃)| ≤ ‖P − P̃‖∞, and the Schur step of the
     Gramian solver is itself such an orthogonal similarity, so no algorithm can fix them more finely.
     Checked here: under similarities of condition 1e2 and 1e4 they move by at most twice what the
-    realization itself moves (measured over 9 draws: at most 1.4 × ‖P − P̃‖∞), and the Table 8.4 reduction to 15
-    states keeps its a-priori bound in every realization.
+    realization itself moves (measured over 9 draws: at most 1.4 × ‖P − P̃‖∞), and the plain balanced reduction
+    to 15 states keeps its a-priori bound in every realization.
     """
     import scipy.linalg as sla
 
