@@ -193,6 +193,11 @@ def failure_scenario(result, controller=None) -> dict:
     -------
     dict
         ``t``, ``w_c``, ``n_a`` (shaped-input failures), ``y_p``, ``u``, ``eta`` (arrays ``(3, len(t))``).
+
+    Raises
+    ------
+    AssumptionError
+        The controller does not stabilize the engine (the simulation would only show the divergence).
     """
     K = result.controller if controller is None else controller
     G = jet_engine(K.dt)
@@ -201,6 +206,10 @@ def failure_scenario(result, controller=None) -> dict:
     wc, na = _scenario_inputs(t, p)
     physical = control.forced_response(result.weight, T=t, U=na).outputs
     system = nominal_maps(G, K, p)["system"]                  # [w_c; d; n_a; n_s] → [y_p; u; η]
+    radius = spectral_radius(system.A)
+    if radius >= 1.0:                                          # the responses would grow without bound
+        raise AssumptionError(f"the {K.nstates}-state controller does not stabilize the engine (closed-loop "
+                              f"spectral radius {radius:.6g}): for a reduced one, choose another order")
     U = np.vstack([wc, np.zeros((p, t.size)), np.atleast_2d(physical), np.zeros((p, t.size))])
     out = control.forced_response(system, T=t, U=U).outputs
     return {"t": t, "w_c": wc, "n_a": na, "y_p": out[:p], "u": out[p:2 * p], "eta": out[2 * p:]}
@@ -280,16 +289,11 @@ def reduce_controller(result, order: int = 15):
     ------
     AssumptionError
         The reduced controller does not stabilize the engine (the stored design: 13 and 14 states,
-        measured), whose scenario response then grows without bound.
+        measured; raised by :func:`failure_scenario`).
     """
     from ..reduction import ncf_reduce
 
     reduction = ncf_reduce(result.controller, order)
-    loop = nominal_maps(jet_engine(result.controller.dt), reduction.reduced, result.controller.noutputs // 2)
-    radius = spectral_radius(loop["system"].A)
-    if radius >= 1.0:
-        raise AssumptionError(f"the {order}-state controller does not stabilize the engine (closed-loop spectral "
-                              f"radius {radius:.6g}): reduce to another order")
     full = failure_scenario(result)
     reduced = failure_scenario(result, reduction.reduced)
     scale = max(np.max(np.abs(full["y_p"])), np.max(np.abs(full["eta"])))
