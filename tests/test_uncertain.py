@@ -105,19 +105,48 @@ def _brute_force_margin(A0, params, terms, alpha_max, n_grid=9, n_alpha=500):
     return best
 
 
-def test_stability_margin_against_a_dense_grid_of_the_box():
+@pytest.mark.parametrize("cover", ["lft", "perturbation"])
+def test_stability_margin_against_a_dense_grid_of_the_box(cover):
     rng = np.random.default_rng(4)
     for _ in range(10):
         n, k = int(rng.integers(2, 4)), int(rng.integers(1, 4))
         A0, params, terms = _family(rng, n, k)
         loop = lr.uss(affine(A0, terms), rng.standard_normal((n, 1)), rng.standard_normal((1, n)), 0.0).c2d(0.1)
-        result = lr.robust_stability(loop)
+        result = lr.robust_stability(loop, cover=cover)
+        assert result.certificate["cover"] == cover
         grid = _brute_force_margin(A0, params, terms, 3 * result.margin_upper)
         assert result.margin <= grid * (1 + 1e-9)                     # certified: never above what the grid finds
         assert result.margin_upper <= grid * (1 + 1e-6)                # a destabilising point at least as small
         assert result.margin_upper >= grid * (1 - 0.05)
-        assert result.margin >= result.margin_upper / 1.05 and result.verified
+        assert result.margin >= result.margin_upper / 1.05 ** (1 if cover == "lft" else 2) and result.verified
         assert "verified" in result.summary()
+
+
+def test_perturbation_cover_bounds_the_loop_on_every_arc(rng):
+    """‖M₁₁(z) − P‖ ≤ f at random points of each arc, M₁₁ the *original* realization (truncation included)."""
+    from lmirobust.uncertain.perturbation_cover import _arc_pieces, _balanced_m11
+
+    n = 8
+    T = np.linalg.qr(rng.standard_normal((n, n)))[0] @ np.diag(np.logspace(0, 4, n))       # condition 1e4
+    modes = np.diag([0.0, 0.0, 0.995, -0.5, 0.3, 0.0, 0.6, 0.2])
+    modes[:2, :2] = [[0.97, 0.2], [-0.2, 0.97]]                                            # a lightly damped pair
+    A = T @ modes @ np.linalg.inv(T)
+    assert np.abs(np.linalg.eigvals(A)).max() < 1
+    B, C, D = rng.standard_normal((n, 2)), rng.standard_normal((2, n)), rng.standard_normal((2, 2))
+    Ar, Br, Cr, Dr, eps = _balanced_m11(A, B, C, D, 1.0, rel_tail=1e-3)
+    assert Ar.shape[0] < n and eps > 0                                  # something was truncated
+    checked = 0
+    for width in (1e-3, 1e-2, 0.1, 0.5):
+        for a in rng.uniform(0, np.pi - width, 6):
+            P, f = _arc_pieces(Ar, Br, Cr, Dr, eps, a, a + width)
+            if P is None:
+                continue
+            for theta in rng.uniform(a, a + width, 8):
+                z = np.exp(1j * theta)
+                Mz = D + C @ np.linalg.solve(z * np.eye(n) - A, B)
+                assert np.linalg.norm(Mz - P, 2) <= f * (1 + 1e-9)
+                checked += 1
+    assert checked > 100
 
 
 def test_margin_of_a_first_order_loop_by_hand():

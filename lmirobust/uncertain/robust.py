@@ -31,6 +31,11 @@ Lower bound (certified over every frequency, not a grid)
     the level α is lowered.  The arcs cover [0, π] (a real system is conjugate-symmetric), so the
     certified α holds on the whole circle.  This is the frequency-interval idea of the MATLAB
     Robust Control Toolbox's ``robstab``, written for the unit circle.
+
+    The frequency block has the loop's n states, so each test optimises an n×n scaling.  Loops
+    with more than :data:`LFT_COVER_MAX_STATES` states cover an arc instead by its centre plus a
+    bounded complex perturbation (:mod:`lmirobust.uncertain.perturbation_cover`), whose μ test
+    has twice the Δ channels whatever n is.
 """
 
 from __future__ import annotations
@@ -49,7 +54,12 @@ from ..results import _ReprMixin
 from ..systems import spectral_radius
 from .system import UncertainSystem
 
-__all__ = ["RobustStabilityMargin", "parametric_stability_margin", "WorstCaseGain", "worst_case_gain"]
+__all__ = ["RobustStabilityMargin", "parametric_stability_margin", "WorstCaseGain", "worst_case_gain",
+           "LFT_COVER_MAX_STATES"]
+
+#: Loops with more states certify arcs by :mod:`~lmirobust.uncertain.perturbation_cover` under ``cover="auto"``
+#: (the LFT cover optimises an n×n scaling per arc).
+LFT_COVER_MAX_STATES = 16
 
 
 @dataclass(frozen=True, repr=False)
@@ -73,7 +83,8 @@ class RobustStabilityMargin(_ReprMixin):
     verified : bool
         The sampled system at ``worst_parameters`` has that pole on the circle (to 1e-6).
     certificate : dict
-        ``arcs`` (the certified frequency arcs ``(a, b, μ, level)``), ``levels`` tried, ``directions`` searched.
+        ``arcs`` (the certified frequency arcs ``(a, b, μ, level)``), ``levels`` tried, ``directions`` searched,
+        ``cover`` (``"lft"`` or ``"perturbation"``; the latter adds ``order`` and ``truncation_error`` of M₁₁).
     """
 
     margin: float
@@ -187,12 +198,13 @@ def _arc_matrix(A, B, C, D, theta0: float, half: float) -> np.ndarray:
 
 
 def _certified_level(make_test, level: float, step: float, arcs: int, min_arc: float, max_tests: int,
-                     max_levels: int, what: str):
+                     max_levels: int, what: str, level_tests: int | None = None):
     """The first of ``level, level·step, level·step², …`` at which ``make_test(level)(a, b) < 1`` on arcs covering [0, π].
 
-    Arcs that fail are halved down to ``min_arc``; below that the level moves.  An arc certified at
-    one level stays certified at the next (a smaller box, or a larger gain bound, only relaxes the
-    test), so each move re-tests only the arcs not yet passed.
+    Arcs that fail are halved down to ``min_arc``; below that, or after ``level_tests`` tests at
+    one level (None: no limit), the level moves.  An arc certified at one level stays certified
+    at the next (a smaller box, or a larger gain bound, only relaxes the test), so each move
+    re-tests only the arcs not yet passed, contiguous ones merged back up to the initial width.
 
     Returns
     -------
@@ -204,10 +216,13 @@ def _certified_level(make_test, level: float, step: float, arcs: int, min_arc: f
     pending = [(a, b) for a, b in zip(edges[:-1], edges[1:])]
     passed, tries, tests = [], [], 0
     for _ in range(max_levels):
-        arc_test = make_test(level)
+        arc_test, at_level = make_test(level), 0
         while pending:
+            if level_tests is not None and at_level >= level_tests:
+                break
             a, b = pending.pop()
             tests += 1
+            at_level += 1
             if tests > max_tests:
                 raise IterationLimitError(f"the {what} certification used {max_tests} μ tests without covering "
                                           "[0, π]")
@@ -223,8 +238,20 @@ def _certified_level(make_test, level: float, step: float, arcs: int, min_arc: f
         tries.append((level, not pending, tests))
         if not pending:
             return level, passed, tries
+        pending = _merged(pending, np.pi / arcs)
         level *= step
     return None, passed, tries
+
+
+def _merged(pending: list, widest: float) -> list:
+    """Contiguous arcs joined into arcs no wider than ``widest`` (in the order they are popped: last first)."""
+    out = []
+    for a, b in sorted(pending):
+        if out and out[-1][1] == a and b - out[-1][0] <= widest * (1 + 1e-12):
+            out[-1] = (out[-1][0], b)
+        else:
+            out.append((a, b))
+    return out[::-1]
 
 
 def _stability_test(loop: UncertainSystem):
@@ -246,7 +273,8 @@ def _stability_test(loop: UncertainSystem):
 
 
 def parametric_stability_margin(loop: UncertainSystem, *, n_theta: int = 400, arcs: int = 8, tol: float = 2e-2,
-                                min_arc: float = 1e-3, max_tests: int = 2000, seed: int = 0) -> RobustStabilityMargin:
+                                min_arc: float | None = None, max_tests: int = 2000, seed: int = 0,
+                                cover: str = "auto", level_tests: int | None = None) -> RobustStabilityMargin:
     """The robust-stability margin of a discrete loop over its parameter box, bracketed (module notes).
 
     Parameters
@@ -261,12 +289,23 @@ def parametric_stability_margin(loop: UncertainSystem, *, n_theta: int = 400, ar
     tol : float
         The certified margin is sought at ``margin_upper/(1 + tol)``, lowered by that factor until
         it is certified.
-    min_arc : float
-        The narrowest arc (rad) before the level is lowered.
+    min_arc : float, optional
+        The narrowest arc (rad) before the level is lowered; default 1e-3 for the LFT cover and
+        1e-8 for the perturbation cover (whose arcs near a pole at distance d must be shorter than
+        d, but where the Neumann bound fails no μ test is spent).
     max_tests : int
         Bound on the μ tests of one certification (``IterationLimitError`` beyond).
     seed : int
         Seed for the direction search when there are more than 10 parameters.
+    cover : {"auto", "lft", "perturbation"}
+        How an arc is certified: ``"lft"`` the frequency as a real parameter repeated n times
+        (module notes), ``"perturbation"`` the arc's centre plus a bounded complex perturbation
+        (:mod:`lmirobust.uncertain.perturbation_cover`, for loops with many states); ``"auto"``
+        takes ``"lft"`` up to :data:`LFT_COVER_MAX_STATES` states.
+    level_tests : int, optional
+        μ tests spent at one level before it is lowered; default no limit for the LFT cover and 200
+        for the perturbation cover, whose arcs become very short where the level is within a few
+        per mille of the bound (measured on the glass-tube loop: 600 arcs of 10⁻⁵ rad at 0.02 rad).
 
     Returns
     -------
@@ -285,8 +324,12 @@ def parametric_stability_margin(loop: UncertainSystem, *, n_theta: int = 400, ar
     if not np.isfinite(rho):
         rho, theta, d = np.inf, np.nan, np.zeros(len(names))
     start = rho / (1 + tol) if np.isfinite(rho) else 1e3
-    level, passed, tries = _certified_level(_stability_test(loop), start, 1 / (1 + tol), arcs, min_arc, max_tests,
-                                            40, "stability")
+    make_test, cover_info = _cover(loop, cover)
+    lft = cover_info["cover"] == "lft"
+    min_arc = (1e-3 if lft else 1e-8) if min_arc is None else min_arc
+    level_tests = (None if lft else 200) if level_tests is None else level_tests
+    level, passed, tries = _certified_level(make_test, start, 1 / (1 + tol), arcs, min_arc, max_tests, 40, "stability",
+                                            level_tests)
     level = 0.0 if level is None else level
     worst_norm = {name: float(rho * di) for name, di in zip(names, d)} if np.isfinite(rho) else {}
     worst = {p.name: p.nominal + p.half_width * worst_norm[p.name] for p in loop.parameters} if worst_norm else {}
@@ -299,7 +342,21 @@ def parametric_stability_margin(loop: UncertainSystem, *, n_theta: int = 400, ar
     T = 1.0 if loop.dt is True else float(loop.dt)
     return RobustStabilityMargin(margin=float(level), margin_upper=float(rho), frequency=float(theta / T),
                                  worst_parameters=worst, worst_normalized=worst_norm, pole=pole, verified=verified,
-                                 certificate={"arcs": passed, "levels": tries, "directions": n_dirs})
+                                 certificate={"arcs": passed, "levels": tries, "directions": n_dirs, **cover_info})
+
+
+def _cover(loop: UncertainSystem, cover: str):
+    """``(make_test, info)`` of the chosen arc certificate; ``info`` names it (and its truncation)."""
+    from .._validation import choice
+    from .perturbation_cover import perturbation_cover
+
+    choice(cover, "cover", ("auto", "lft", "perturbation"))
+    if cover == "auto":
+        cover = "lft" if loop.M.nstates <= LFT_COVER_MAX_STATES else "perturbation"
+    if cover == "lft":
+        return _stability_test(loop), {"cover": "lft"}
+    make_test, info = perturbation_cover(*_m11(loop), loop.dt, loop.blocks)
+    return make_test, {"cover": "perturbation", **info}
 
 
 @dataclass(frozen=True, repr=False)
