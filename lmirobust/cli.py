@@ -175,7 +175,7 @@ def _glasstube(args) -> int:
 
     from .casestudies.glasstube.study import run_study, write_figures
 
-    study = run_study(args.measure, args.type, identify=args.identify, seed=args.seed)
+    study = run_study(args.measure, args.type, identify=args.identify, seed=args.seed, margin=args.margin)
     print("\n".join(study.report()))
     print(study)
     if args.json:
@@ -234,6 +234,9 @@ def build_parser() -> argparse.ArgumentParser:
     glass.add_argument("--identify", action="store_true", help="also run the identification pipeline of chapter 7 "
                        "(Table 7.4)")
     glass.add_argument("--seed", type=int, default=0, help="seed of the free-run record and the experiments")
+    glass.add_argument("--margin", action="store_true", help="certify now, instead of reading the stored result, how "
+                       "far the four element gains may move before the loop goes unstable (real μ over the ±5 %% "
+                       "gain box, every frequency; minutes)")
     glass.add_argument("--plot", metavar="DIR", help="write the step, sigma and trend figures to DIR")
     glass.add_argument("--json", metavar="FILE", help="write the study (bank, orders, noise, reduced controller "
                        "[r; y] → u) to FILE")

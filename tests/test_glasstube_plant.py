@@ -86,6 +86,24 @@ def test_model_bank(measure):
     assert bank["p6"].nstates == gt.process(measure).nstates + 1    # OD one sample later
 
 
+@pytest.mark.parametrize("measure", [1, 2, 3])
+def test_uncertain_gains_sample_to_the_process_with_those_gains(measure, rng):
+    G = plant.uncertain_process(measure)
+    assert G.repetitions == {"k_wt_mp": 1, "k_wt_ds": 1, "k_od_mp": 1, "k_od_ds": 1}    # one channel per gain
+    assert G.M.nstates == gt.process(measure).nstates
+    base = np.array(plant.element_parameters(measure)["gain"])
+    bank_gains = [gt.static_gain(gt.process(measure, name)) for name in ("p1", "p2", "p3", "p4", "p5")]
+    assert all(np.all(np.abs(K / gt.static_gain(gt.process(measure)) - 1) <= 0.05 + 1e-12) for K in bank_gains)
+    for d in [np.zeros(4), np.ones(4), -np.ones(4), *rng.uniform(-3, 3, (4, 4))]:   # inside and beyond the box
+        gains = base + 0.05 * np.abs(base) * d.reshape(2, 2)            # δ = ±1: each gain ±5 %
+        values = dict(zip([f"k_{o}_{i}" for o in ("wt", "od") for i in ("mp", "ds")], gains.ravel()))
+        sampled, direct = G.sample(values=values), gt.process(measure, gains=gains)
+        for theta in [0.0, 1e-3, *rng.uniform(0, np.pi, 6)]:
+            z = np.exp(1j * theta)
+            a, b = np.asarray(sampled(z)), np.asarray(direct(z))
+            assert np.abs(a - b).max() <= 1e-10 * np.abs(b).max()
+
+
 def test_stored_surrogate_is_what_the_script_writes():
     import json
 

@@ -240,7 +240,7 @@ def test_stored_design_is_verified(studies, measure, tracking_type):
     assert result.gamma == pytest.approx(1.05 * result.extras["gamma_opt"], rel=1e-9)
 
 
-def test_cli_json_layout(tmp_path, studies, monkeypatch):
+def test_cli_json_layout(tmp_path, studies, monkeypatch, capsys):
     from lmirobust.casestudies.glasstube import study as S
     from lmirobust.cli import main
 
@@ -262,6 +262,9 @@ def test_cli_json_layout(tmp_path, studies, monkeypatch):
     K = data["reduced_imc_controller"]
     Kimc = control.ss(K["A"], K["B"], K["C"], K["D"], K["dt"])
     assert Kimc.nstates == data["reduced_order"] <= 20 and Kimc.ninputs == 4 and Kimc.noutputs == 2
+    margin = data["gain_margin"]                     # issue 17: the stored element-gain margin
+    assert margin["stored"] and 5 < margin["certified_percent"] <= margin["destabilising_percent"]
+    assert "Element-gain margin" in capsys.readouterr().out
 
 
 def test_bad_measure_and_type():

@@ -25,7 +25,7 @@ import numpy as np
 import scipy.optimize
 
 from .specs import INPUT_BOUND
-from .plant import DATA, SAMPLE_TIME, TABLE_7_2_GAINS, TABLE_8_2_CONDITION, TABLE_8_3_DELAYS, TUBE_DIMENSIONS
+from .plant import BANK_GAIN_SPREAD, DATA, SAMPLE_TIME, TABLE_7_2_GAINS, TABLE_8_2_CONDITION, TABLE_8_3_DELAYS, TUBE_DIMENSIONS
 
 #: Element dynamics of measure 1 (seconds): τ (real pole), ω (rad/s), ζ, β (zero); rows WT, OD; columns MP, DS.
 DYNAMICS_1 = {"tau": [[25.0, 18.0], [20.0, 15.0]], "omega": [[0.060, 0.070], [0.080, 0.090]],
@@ -33,7 +33,7 @@ DYNAMICS_1 = {"tau": [[25.0, 18.0], [20.0, 15.0]], "omega": [[0.060, 0.070], [0.
 #: Time scale of measures 2 and 3 relative to 1 (bigger tubes, more glass, slower).
 TIME_SCALE = {1: 1.0, 2: 1.3, 3: 2.0}
 NOISE = {"poles": [0.98, 0.99], "shares": [0.85, 0.9]}
-BANK_SPREAD = {"gain": 0.05, "tau": 0.10, "omega": 0.10, "zeta": 0.10, "beta": 0.10}
+BANK_SPREAD = {"gain": BANK_GAIN_SPREAD, "tau": 0.10, "omega": 0.10, "zeta": 0.10, "beta": 0.10}
 SEED = 1992
 
 

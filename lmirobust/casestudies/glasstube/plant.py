@@ -55,7 +55,7 @@ from ...delays import add_delays
 
 __all__ = ["SAMPLE_TIME", "MEASURES", "TABLE_7_2_GAINS", "TABLE_8_2_CONDITION", "TABLE_8_3_DELAYS", "input_scaling",
            "OPEN_LOOP_NOISE", "element_parameters", "process", "model_bank", "noise_model", "condition_number",
-           "delay_samples_matrix", "static_gain"]
+           "delay_samples_matrix", "static_gain", "uncertain_process"]
 
 SAMPLE_TIME = 2.0
 MEASURES = (1, 2, 3)
@@ -73,6 +73,8 @@ OPEN_LOOP_NOISE = np.array([0.0058, 0.0508])
 NOMINAL_ORDER = {1: 12, 2: 12, 3: 8}
 
 DATA = Path(__file__).with_name("data") / "surrogate.json"
+#: The bank's gain spread (a fraction; ``make_surrogate.BANK_SPREAD["gain"]``).
+BANK_GAIN_SPREAD = 0.05
 
 
 @functools.lru_cache(maxsize=1)
@@ -118,7 +120,7 @@ def _assemble(elements, dt) -> control.StateSpace:
     return control.ss(sla.block_diag(*As), np.vstack(Bs), np.hstack(Cs), D, dt)
 
 
-def process(measure: int, model: str = "true", delays: bool = True) -> control.StateSpace:
+def process(measure: int, model: str = "true", delays: bool = True, gains=None) -> control.StateSpace:
     """The surrogate of one measure: the true process or a bank model, with or without its delays.
 
     Parameters
@@ -129,19 +131,76 @@ def process(measure: int, model: str = "true", delays: bool = True) -> control.S
         model ``"p1"`` … ``"p6"`` (``"p6"`` is the other operating point).
     delays : bool
         Include the Table 8.3 delays (one sample on MP, θ_DS/T − 2 samples on each output).
+    gains : array_like, optional
+        2×2 static gains of the elements in place of the model's (rows WT, OD; columns MP, DS).
 
     Returns
     -------
     control.StateSpace
         Discrete, T = 2 s, inputs [MP; DS], outputs [WT; OD].
     """
-    p = element_parameters(measure, model)
+    p = dict(element_parameters(measure, model))
+    if gains is not None:
+        p["gain"] = np.asarray(gains, dtype=float).reshape(2, 2).tolist()
     elements = [[_element(*(p[key][i][j] for key in ("gain", "tau", "omega", "zeta", "beta")), SAMPLE_TIME)
                  for j in range(2)] for i in range(2)]
     G0 = _assemble(elements, SAMPLE_TIME)
     if not delays:
         return G0
     return add_delays(G0, [1, 0], list(np.asarray(p["output_delay"], dtype=int)))
+
+
+def uncertain_process(measure: int, percent: float = 100 * BANK_GAIN_SPREAD) -> "UncertainSystem":
+    """The true process with each element's static gain an uncertain parameter ±``percent`` %.
+
+    The bank's gains are drawn within ±5 % (:data:`make_surrogate.BANK_SPREAD`), so the default box
+    covers the gain part of every perturbed model G_p1…G_p5 (not their dynamics, ±10 %, whose
+    parameters enter the ZOH model through matrix exponentials and have no exact LFT).  A gain
+    scales its element's ZOH output, so the family is an exact LFT of the discrete model: each
+    gain k_ij + p|k_ij|δ_ij (the ureal's value at the normalized δ_ij) adds δ_ij·(p|k_ij|·g_ij u_j) to
+    y_i, g_ij the unit-gain element: one Δ channel per gain (repetition 1, the rank of its
+    contribution), ahead of the output delays.
+
+    Parameters
+    ----------
+    measure : {1, 2, 3}
+    percent : float
+        Half-width of every gain's interval, percent of its value.
+
+    Returns
+    -------
+    UncertainSystem
+        Parameters ``k_wt_mp``, ``k_wt_ds``, ``k_od_mp``, ``k_od_ds``; inputs [MP; DS], outputs [WT; OD],
+        with the Table 8.3 delays.
+    """
+    import scipy.linalg
+
+    from ...uncertain import ureal
+    from ...uncertain.system import UncertainSystem
+
+    p = element_parameters(measure)
+    share = float(percent) / 100
+    As, Bs, Cz, Cy, channels = [], [], [], [], []
+    for i, out in enumerate(("wt", "od")):
+        for j, inp in enumerate(("mp", "ds")):
+            k = p["gain"][i][j]
+            g = _element(1.0, *(p[key][i][j] for key in ("tau", "omega", "zeta", "beta")), SAMPLE_TIME)
+            As.append(np.asarray(g.A))
+            b = np.zeros((g.nstates, 2))
+            b[:, [j]] = g.B
+            Bs.append(b)
+            c = np.zeros((2, g.nstates))
+            c[[i], :] = k * np.asarray(g.C)
+            Cy.append(c)
+            Cz.append(share * abs(k) * np.asarray(g.C))              # the ureal's half-width: value k + |k|·p·δ
+            channels.append(ureal(f"k_{out}_{inp}", k, percent=percent))
+    n = sum(a.shape[0] for a in As)
+    into_y = np.array([[1.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 1.0]])     # w_ij adds to y_i
+    M = control.ss(scipy.linalg.block_diag(*As), np.hstack([np.zeros((n, 4)), np.vstack(Bs)]),
+                   np.vstack([scipy.linalg.block_diag(*Cz), np.hstack(Cy)]),
+                   np.block([[np.zeros((4, 6))], [into_y, np.zeros((2, 2))]]), SAMPLE_TIME)
+    M = add_delays(M, [0, 0, 0, 0, 1, 0], [0, 0, 0, 0, *(int(k) for k in p["output_delay"])])
+    return UncertainSystem(M, channels)
 
 
 def model_bank(measure: int, delays: bool = True) -> dict:

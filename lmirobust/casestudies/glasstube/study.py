@@ -17,7 +17,7 @@ import dataclasses
 import numpy as np
 
 from ...exceptions import LmiRobustError
-from . import plant
+from . import parametric, plant
 from .comparison import interaction_table
 from .designs import design, evaluate
 from .performance import full_reference, noise_suppression, reduce, trend_response
@@ -60,6 +60,10 @@ class GlassTubeStudy:
     trend : dict
         :func:`~lmirobust.casestudies.glasstube.performance.trend_response`.
     identification : IdentificationResult or None
+    gain_margin : dict or None
+        :func:`~lmirobust.casestudies.glasstube.parametric.margin_json` of the full-order controller's
+        margin over the element gains ±5 %: certified now (``run_study(..., margin=True)``) or the
+        stored one (``"stored": True``).
     """
 
     measure: int
@@ -73,6 +77,7 @@ class GlassTubeStudy:
     noise: dict
     trend: dict
     identification: object = None
+    gain_margin: object = None
 
     def __repr__(self) -> str:
         stable = sum(r["stable"] for r in self.bank.values())
@@ -105,7 +110,8 @@ class GlassTubeStudy:
                 "parameters": dict(self.design.parameters), "scheme": self.design.scheme,
                 "gamma": float(self.design.result.gamma),
                 "internal_model_order": int(self.reduction["internal_model_order"]),
-                "reduced_controller": _matrices(K), "reduced_imc_controller": _matrices(self.reduction["reduced_imc"])}
+                "reduced_controller": _matrices(K), "reduced_imc_controller": _matrices(self.reduction["reduced_imc"]),
+                "gain_margin": self.gain_margin}
 
     def report(self) -> list:
         """The printed rows: Tables 8.2–8.5 and §8.3 beside the thesis's values (Table 7.4 with identification)."""
@@ -141,6 +147,13 @@ class GlassTubeStudy:
         lines.append(f"Table 8.5: noise σ WT {n['wt_open']:.4f} → {n['wt_closed']:.4f} mm, OD {n['od_open']:.4f} → "
                      f"{n['od_closed']:.4f} mm; improvement {n['improvement_pct'][0]:.0f} % / "
                      f"{n['improvement_pct'][1]:.0f} %{ref}")
+        if self.gain_margin is not None:
+            g = self.gain_margin
+            worst = ", ".join(f"{k} {v:.4g}" for k, v in g["worst_gains"].items())
+            lines.append(f"Element-gain margin (real μ, every frequency): each gain may move ±"
+                         f"{g['certified_percent']:.1f} % (certified); ±{g['destabilising_percent']:.1f} % "
+                         f"destabilises at {g['frequency_rad_s']:.4g} rad/s ({worst}; "
+                         f"{'verified' if g['verified'] else 'NOT verified'}{'; stored' if g.get('stored') else ''})")
         tr = self.trend
         lines.append(f"Slow trend (ramp output disturbance, Figs 8.26–8.28): error after {tr['minutes']:.0f} min "
                      f"WT {tr['final_error'][0]:.2e}, OD {tr['final_error'][1]:.2e} mm "
@@ -197,8 +210,16 @@ def _reduce(d) -> dict:
             "max_step_diff": 0.0, "max_input_diff": 0.0, "failure": failure}
 
 
+def _gain_margin(d, compute: bool, stored_design: bool) -> dict | None:
+    """The margin certified now, or the stored one when the design is the stored one (else None)."""
+    if compute:
+        return {**parametric.margin_json(parametric.gain_margin(d)), "stored": False}
+    stored = parametric.stored_margin(d.measure, d.tracking_type) if stored_design else None
+    return None if stored is None else {**stored, "stored": True}
+
+
 def run_study(measure: int, tracking_type: int = 1, *, parameters: dict | None = None, identify: bool = False,
-              seed: int = 0) -> GlassTubeStudy:
+              seed: int = 0, margin: bool = False) -> GlassTubeStudy:
     """Run the study of one measure and type on the stored design.
 
     Parameters
@@ -211,6 +232,9 @@ def run_study(measure: int, tracking_type: int = 1, *, parameters: dict | None =
         Also run the identification pipeline of chapter 7 (about 3–10 s).
     seed : int
         Seeds the free-run record and the identification experiments.
+    margin : bool
+        Certify the element-gain margin now (:func:`~lmirobust.casestudies.glasstube.parametric.gain_margin`;
+        minutes) instead of reading the stored one.
 
     Returns
     -------
@@ -227,7 +251,8 @@ def run_study(measure: int, tracking_type: int = 1, *, parameters: dict | None =
                           condition_number=float(plant.condition_number(K)),
                           delays_s=plant.delay_samples_matrix(measure) * plant.SAMPLE_TIME, design=d, bank=bank,
                           interaction=interaction_table(d), reduction=_reduce(d),
-                          noise=noise_suppression(d, seed=seed), trend=trend_response(d), identification=ident)
+                          noise=noise_suppression(d, seed=seed), trend=trend_response(d), identification=ident,
+                          gain_margin=_gain_margin(d, margin, parameters is None))
 
 
 def step_figure(study: GlassTubeStudy):
