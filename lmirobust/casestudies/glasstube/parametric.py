@@ -4,9 +4,10 @@ The model bank varies the gains by ±5 % and the dynamics by ±10 %.  Only the g
 ZOH model as an exact LFT (:func:`~lmirobust.casestudies.glasstube.plant.uncertain_process`), so
 this margin covers the gain part of the bank exactly, and answers a question the bank's six
 models cannot: over the *whole* box of the four gains, and how much larger a box, is the loop
-stable?  An ill-conditioned 2×2 process (condition number 451 for measure 3) is where independent
-element-gain errors are known to be most dangerous: they change the direction of the small
-singular value, which the controller inverts.
+stable?  Independent element-gain errors are the classical danger for an ill-conditioned 2×2
+process (they turn the direction of the small singular value, which the controller inverts); measured
+here, the least robust designs are measure 2's (±32 % and ±37 % certified), not measure 3's with
+the largest condition number (±47 %, ±39 %).
 
 The loop has 87–153 states (process, internal model, IMC controller and their delays), so the
 frequency arcs are certified by the perturbation cover
