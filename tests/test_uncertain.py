@@ -222,3 +222,21 @@ def test_margin_and_worst_case_gain_are_invariant_under_coordinates_and_channel_
         assert base.margin_upper / 1.05 <= again.margin <= again.margin_upper
         g = lr.worst_case_gain(other)
         assert g.lower == pytest.approx(gain.lower, rel=1e-7) and g.upper <= g.lower * 1.05
+
+
+def test_perturbation_cover_margin_is_invariant_under_coordinates_and_channel_scalings():
+    """The cover balances M₁₁ itself, so coordinates of condition 1e4 and channel scalings over 1e4 change nothing."""
+    rng = np.random.default_rng(11)                       # the loop of the test above
+    A0, params, terms = _family(rng, 3, 2)
+    for p in params:
+        terms[p] *= 0.3
+    loop = lr.uss(affine(A0, terms), rng.standard_normal((3, 1)), rng.standard_normal((1, 3)), 0.0).c2d(0.1)
+    base = lr.robust_stability(loop, cover="perturbation")
+    for _ in range(2):
+        U, _, Vh = np.linalg.svd(rng.standard_normal((3, 3)))
+        T = U @ np.diag(np.logspace(0, 4, 3)) @ Vh
+        reps = list(loop.repetitions.values())
+        S = np.diag(np.repeat(10 ** rng.uniform(-2, 2, len(reps)), reps))
+        again = lr.robust_stability(_transformed(loop, T, S), cover="perturbation")
+        assert again.margin_upper == pytest.approx(base.margin_upper, rel=1e-7) and again.verified
+        assert again.margin == pytest.approx(base.margin, rel=1e-9)          # the same certified level
