@@ -16,15 +16,15 @@ Derivation (written out because it is the whole certificate).
    weights have poles at 1 − 2·10⁻⁶ with tiny residues), while ‖M₁₁‖ ≤ 0.8; after balancing
    ‖C_r(zI − A_r)⁻¹‖·‖(zI − A_r)⁻¹B_r‖ ≤ 55 (measured, measure 1).
 2. **The variation over the arc.**  With R = (z₀I − A_r)⁻¹, z₀ = e^{jθ₀} and z = z₀ + η on the arc
-   (|η| ≤ 2 sin(h/2)): zI − A_r = (z₀I − A_r)(I + ηR), so (zI − A_r)⁻¹ = R − η(zI − A_r)⁻¹R, and
+   (∣η∣ ≤ 2 sin(h/2)): zI − A_r = (z₀I − A_r)(I + ηR), so (zI − A_r)⁻¹ = R − η(zI − A_r)⁻¹R, and
    applying it twice,
 
    .. math::
        M_r(z) − M_r(z_0) = −η\,C_rR^2B_r + η^2\,C_r(zI − A_r)^{-1}R^2B_r,\qquad
        ‖C_r(zI − A_r)^{-1}‖ ≤ \frac{‖C_rR‖}{1 − |η|\,‖R‖}
 
-   (Neumann series, valid for |η|‖R‖ < 1).  Hence on the whole arc
-   M₁₁(z) = M_r(z₀) + F with ‖F‖ ≤ f = |η|‖C_rR²B_r‖ + |η|²‖C_rR‖‖R²B_r‖/(1 − |η|‖R‖) + ε_t.
+   (Neumann series, valid for ∣η∣‖R‖ < 1).  Hence on the whole arc
+   M₁₁(z) = M_r(z₀) + F with ‖F‖ ≤ f = ∣η∣‖C_rR²B_r‖ + ∣η∣²‖C_rR‖‖R²B_r‖/(1 − ∣η∣‖R‖) + ε_t.
    The first-order term is the true derivative, so f is tight to first order.
 3. **The μ test.**  If det(I − (P + F)αΔ) = 0 for some real Δ in the box and ‖F‖ ≤ f
    (P = M_r(z₀)), then with v ≠ 0 in the kernel, a = αΔv, F = fF̃ and b = F̃a:

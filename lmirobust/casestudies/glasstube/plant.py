@@ -150,14 +150,14 @@ def process(measure: int, model: str = "true", delays: bool = True, gains=None) 
     return add_delays(G0, [1, 0], list(np.asarray(p["output_delay"], dtype=int)))
 
 
-def uncertain_process(measure: int, percent: float = 100 * BANK_GAIN_SPREAD) -> "UncertainSystem":
+def uncertain_process(measure: int, percent: float = 100 * BANK_GAIN_SPREAD):
     """The true process with each element's static gain an uncertain parameter ±``percent`` %.
 
     The bank's gains are drawn within ±5 % (:data:`make_surrogate.BANK_SPREAD`), so the default box
     covers the gain part of every perturbed model G_p1…G_p5 (not their dynamics, ±10 %, whose
     parameters enter the ZOH model through matrix exponentials and have no exact LFT).  A gain
     scales its element's ZOH output, so the family is an exact LFT of the discrete model: each
-    gain k_ij + p|k_ij|δ_ij (the ureal's value at the normalized δ_ij) adds δ_ij·(p|k_ij|·g_ij u_j) to
+    gain k_ij + p∣k_ij∣δ_ij (the ureal's value at the normalized δ_ij) adds δ_ij·(p∣k_ij∣·g_ij u_j) to
     y_i, g_ij the unit-gain element: one Δ channel per gain (repetition 1, the rank of its
     contribution), ahead of the output delays.
 
@@ -169,7 +169,7 @@ def uncertain_process(measure: int, percent: float = 100 * BANK_GAIN_SPREAD) -> 
 
     Returns
     -------
-    UncertainSystem
+    lmirobust.UncertainSystem
         Parameters ``k_wt_mp``, ``k_wt_ds``, ``k_od_mp``, ``k_od_ds``; inputs [MP; DS], outputs [WT; OD],
         with the Table 8.3 delays.
     """
