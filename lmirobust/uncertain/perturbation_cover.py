@@ -40,8 +40,8 @@ Derivation (written out because it is the whole certificate).
 
 Why not a certificate perturbation.  Bounding how a fixed D-G certificate of P degrades under F
 multiplies f by the scalings' condition number, and the optimal D-G scalings of a purely real
-structure run off to infinity (measured: cond X from 10⁶ to 10¹⁵ across 0.1–0.5 rad on the glass-tube loop): the arcs
-never close.  Letting the D-G search see F as a block keeps the scalings bounded.
+structure run off to infinity (measured on the glass-tube loop, 0.1–0.5 rad: cond X from 10⁶ to
+10¹⁵): the arcs never close.  Letting the D-G search see F as a block keeps the scalings bounded.
 
 The price: F̃ is a complex block, so near a frequency where real μ jumps (purely real
 structures have such peaks) the arcs must be short; the level search of
