@@ -13,7 +13,7 @@ from lmirobust.casestudies.ifac1993 import (NOMINAL_PARAMETERS, STRESS_LEVELS, i
                                             vertex_parameters)
 from lmirobust.casestudies.ifac1993.benchmark import (THESIS_TABLES, benchmark_row, corner_stability,
                                                       method_controller, published_controllers)
-from lmirobust.casestudies.ifac1993.designs import BOUNDS, METHODS, PEAK, PEAK_STEP, stored_designs, validate
+from lmirobust.casestudies.ifac1993.designs import BOUNDS, METHOD_BOUNDS, METHODS, PEAK_STEP, stored_designs, validate
 from lmirobust.casestudies.ifac1993.simulation import _schedule, simulate_benchmark, step_metrics
 from lmirobust.cli import main
 from lmirobust.sampled_data import sampled_step
@@ -145,8 +145,10 @@ def test_design_steps_back_when_a_point_fails_validation(monkeypatch):
     start = stored_designs()["pi"]["1"]["parameters"]
     result = designs.design("pi", 1, p0=start, max_evaluations=12, tighten=2, restarts=0)
     assert result.admissible
-    assert result.bounds["overshoot"] == result.bounds["undershoot"] == pytest.approx(PEAK - PEAK_STEP)
+    peak = METHOD_BOUNDS[("pi", 1)]["peak"]
+    assert result.bounds["overshoot"] == result.bounds["undershoot"] == pytest.approx(peak - PEAK_STEP)
     assert result.bounds["rise_time"] == BOUNDS[1]["rise_time"]
+    assert result.bounds["settling_time"] == METHOD_BOUNDS[("pi", 1)]["settling_time"]
     assert next(verdicts, "spent") == "spent"
 
 
@@ -161,16 +163,13 @@ def _rows(stress):
     return rows
 
 
-def test_level_one_every_design_keeps_the_limits_and_all_but_pi_pid_rise_within_2_7_s():
+def test_level_one_every_design_keeps_the_limits_and_rises_within_2_7_s():
     rows = _rows(1)
     assert set(rows) == set(METHODS)
     for method, row in rows.items():
         assert row["within_limit"] and row["max_abs_u"] <= 5.0, method
-    fast = {m for m, r in rows.items() if r["max_rise_time"] <= 2.7}
-    # PI and PID (3.0–3.1 s) are limited by the non-minimum-phase zero and max |u| ≤ 4.8, not by the peak bounds
-    # (with ε₁ = ε₂ = 1.4 the PI design still rises in 3.06 s, measured); the thesis's own PI (4.42) gives 3.0 s
-    # in this simulator as well (the closing notes of issue 13 discuss the gap)
-    assert fast >= set(METHODS) - {"pi", "pid"}, {m: r["max_rise_time"] for m, r in rows.items()}
+    slow = {m: r["max_rise_time"] for m, r in rows.items() if r["max_rise_time"] > 2.7}
+    assert not slow, slow
 
 
 def test_level_two_rise_times_against_table_4_2():

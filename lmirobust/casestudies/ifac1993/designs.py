@@ -13,7 +13,7 @@ reach 1.25–1.4 ("the undershoot bound was slightly exceeded").  On the vertex 
 1.2 only with rise times (4.38) above 5 s (measured: PI, LSDP), so the bounds are 1.3 — the
 benchmark's hard limit is ``|y| ≤ 1.5``, and 1.2 is its "preferable most of the time" (§4.2.1); 0.2
 is left for noise and the time variation.  ``design_problem(..., peak=1.2)`` gives the thesis's
-bounds.
+bounds.  PI and PID at level 1 have ε₁ = ε₂ = 1.4 and ε₄ = 15 s (:data:`METHOD_BOUNDS` says why).
 
 ``design(method, stress)`` runs MOI and then *tightens* the rise-time bound by 10 % at a time from
 the admissible point while an admissible point is found — the thesis's "ε₃ ... increased or reduced
@@ -49,8 +49,8 @@ from .plant import DEFAULT_SAMPLE_TIME, ifac1993_nominal, vertex_plants
 #: Length (s) of the design step responses (longer than every settling bound).
 DURATION = 30.0
 
-__all__ = ["DURATION", "METHODS", "BOUNDS", "VALIDATION", "design_problem", "design", "validate", "stored_design",
-           "stored_designs"]
+__all__ = ["DURATION", "METHODS", "BOUNDS", "METHOD_BOUNDS", "VALIDATION", "design_problem", "design", "validate",
+           "stored_design", "stored_designs"]
 
 #: Method names of ``lmirobust ifac93 --method`` (``adaptive`` is the level-3 mixsyn design with Fig. 4.4).
 METHODS = ("pi", "pid", "lqg", "mixsyn", "lsdp", "lsdp-prefilter", "lsdp-2dof", "mu", "adaptive")
@@ -59,6 +59,15 @@ METHODS = ("pi", "pid", "lqg", "mixsyn", "lsdp", "lsdp-prefilter", "lsdp-2dof", 
 #: The rise-time bounds are a start: :func:`design` tightens them while admissible points exist.
 BOUNDS = {1: {"rise_time": 5.0, "settling_time": 10.0}, 2: {"rise_time": 7.0, "settling_time": 16.0},
           3: {"rise_time": 12.0, "settling_time": 25.0}}
+
+#: Bounds of one method at one level that differ from :data:`BOUNDS` and :data:`PEAK`.  PI and PID at
+#: level 1: a PI that rises (table definition) within 2.7 s on every corner exists, but it undershoots
+#: 1.31–1.34 and settles in 11–12 s (measured on a grid of ``kp``, ``ki``, e.g. ``kp = 2``, ``ki = 0.8``:
+#: rise 2.46 s, undershoot 1.34, overshoot 1.34, max ∣u∣ 4.75, settling 11.6 s), so with ε₄ = 10 s the
+#: search ended at 3.0 s, whatever the peak bound.  The thesis accepted an undershoot of 1.4 for its PI
+#: (Table 4.1, "the undershoot was quite high") and varied ε₄ per design ("ε₃ and ε₄ were increased or
+#: reduced ... to obtain the best design", §4.5.1): ε₁ = ε₂ = 1.4 and ε₄ = 15 s for these two.
+METHOD_BOUNDS = {("pi", 1): {"peak": 1.4, "settling_time": 15.0}, ("pid", 1): {"peak": 1.4, "settling_time": 15.0}}
 
 #: The method's own design-level bound: name of the value, ε, rigid.
 _DESIGN_BOUNDS = {"mixsyn": ("gamma", 1.5, False), "lsdp": ("gamma_o", 3.5, True),
@@ -102,8 +111,13 @@ class _CornerStable:
         return dataclasses.replace(built, values={**built.values, "corner_radius": radius})
 
 
-def design_problem(method: str, stress: int, *, rise_time: float | None = None, peak: float = PEAK,
-                   dt: float = DEFAULT_SAMPLE_TIME):
+def _default_bounds(method, stress) -> dict:
+    """ε₁ = ε₂ (``peak``), ε₃ and ε₄ of a method at a level before any tightening."""
+    return {"peak": PEAK, **BOUNDS[stress], **METHOD_BOUNDS.get((method, stress), {})}
+
+
+def design_problem(method: str, stress: int, *, rise_time: float | None = None, peak: float | None = None,
+                   settling_time: float | None = None, dt: float = DEFAULT_SAMPLE_TIME):
     """The MOI problem of one method at one stress level.
 
     Parameters
@@ -113,8 +127,11 @@ def design_problem(method: str, stress: int, *, rise_time: float | None = None, 
     stress : {1, 2, 3}
     rise_time : float, optional
         ε₃ (default :data:`BOUNDS`).
-    peak : float
-        ε₁ = ε₂, the bounds on overshoot and undershoot (default :data:`PEAK`).
+    peak : float, optional
+        ε₁ = ε₂, the bounds on overshoot and undershoot (default :data:`PEAK`, or the method's
+        :data:`METHOD_BOUNDS`).
+    settling_time : float, optional
+        ε₄ (default :data:`BOUNDS`, or the method's :data:`METHOD_BOUNDS`).
     dt : float
         Controller sample time.
 
@@ -124,9 +141,11 @@ def design_problem(method: str, stress: int, *, rise_time: float | None = None, 
         ``parameterisation``, ``inequalities``, ``p0``, ``bounds``, ``log_scale``, ``plants``.
     """
     par = _CornerStable(PARAMETERISATIONS[_method(method)](ifac1993_nominal(dt)), vertex_plants(stress, "corners"))
-    eps = dict(BOUNDS[stress])
-    if rise_time is not None:
-        eps["rise_time"] = float(rise_time)
+    eps = _default_bounds(method, stress)
+    for key, value in (("rise_time", rise_time), ("peak", peak), ("settling_time", settling_time)):
+        if value is not None:
+            eps[key] = float(value)
+    peak = eps["peak"]
     inequalities = [Inequality("overshoot", on_step(F.overshoot), peak),
                     Inequality("undershoot", on_step(F.undershoot), peak),
                     Inequality("rise_time", on_step(F.rise_time), eps["rise_time"], rigid=False),
@@ -179,7 +198,7 @@ def design(method: str, stress: int, *, p0=None, max_evaluations: int = 400, tig
     def accepted(result):
         return result.admissible and (not validation or validate(method, stress, result.design.controller)["passed"])
 
-    peak, lowered = PEAK, 0
+    peak, lowered = _default_bounds(method, stress)["peak"], 0
     start = dict(design_problem(method, stress)["p0"] if p0 is None else p0)
     best, total = _admissible(design_problem(method, stress, peak=peak), start, restarts, options)
     ok = accepted(best)
@@ -302,8 +321,9 @@ def stored_design(method: str, stress: int):
     record = records.get(str(stress))
     if record is None:
         raise InvalidOptionError(f"no stored {method} design for stress level {stress}; run with --redesign")
-    problem = design_problem(method, stress, rise_time=record["bounds"]["rise_time"],
-                             peak=record["bounds"].get("overshoot", PEAK))
+    bounds = record["bounds"]
+    problem = design_problem(method, stress, rise_time=bounds["rise_time"], peak=bounds["overshoot"],
+                             settling_time=bounds["settling_time"])
     built = problem["parameterisation"](record["parameters"])
     from ...design.moi.cases import stability_functional
     from ...design.moi.solver import STABILITY_NAME
