@@ -179,6 +179,24 @@ def spectral_radius(A) -> float:
     return float(np.max(np.abs(np.linalg.eigvals(A)))) if A.size else 0.0
 
 
+def channel_normalizer(D) -> np.ndarray:
+    """``S`` with ``D S`` of orthonormal columns (``R⁻¹`` of ``D = QR``); ``I`` unless ``D`` has full column rank
+    with condition number below 1e8.
+
+    Unique up to an orthogonal factor: ``D S`` is the same for ``D`` and ``D M`` (``M`` invertible) up to a
+    rotation, which is what makes a normalised control or measurement channel independent of its units.
+    """
+    D = np.asarray(D, dtype=float)
+    k = D.shape[1]
+    if k == 0 or D.shape[0] < k:
+        return np.eye(k)
+    _, R = np.linalg.qr(D)
+    d = np.abs(np.diag(R))
+    if d.min() <= 1e-8 * d.max() or np.linalg.cond(R) > 1e8:
+        return np.eye(k)
+    return np.linalg.inv(R)
+
+
 class GeneralizedPlant:
     """A discrete generalized plant split into its performance and control channels.
 
@@ -272,7 +290,7 @@ class GeneralizedPlant:
         return cls(ss, ny, nu)
 
     def gamma_scale(self) -> float:
-        """A size of the performance channel, max σ̄[P₁₁ P₁₂] · max σ̄[P₁₁; P₂₁] on the circle ``|z| = r`` (at least 1e-300).
+        """A size of the performance channel, max σ̄[P₁₁ P₁₂S_u] · max σ̄[P₁₁; S_yP₂₁] on the circle ``|z| = r`` (at least 1e-300).
 
         Used as the unit of an *absolute* floor on γ: problems whose optimal γ is
         0 (e.g. square ``D12`` and ``D21`` with full information) are compared and
@@ -281,6 +299,11 @@ class GeneralizedPlant:
         r = 2·max(1, ρ(A)) (8 points) make it independent of the state coordinates:
         the earlier ‖[C1 D11 D12]‖·‖[B1; D11; D21]‖ grew by 10¹¹ when the state balancing
         of the synthesis preconditioner met a delay chain (measured), and the floor with it.
+        ``S_u`` and ``S_y`` (:func:`channel_normalizer`) make ``D12 S_u`` and ``S_y D21`` orthonormal, so
+        the size does not depend on the units of the control and the measurement either, as γ does
+        not: without them a control scaling of condition 128 raised it from 16 to 1.3·10⁶ and the
+        cross-check's absolute floor 1e-6·gamma_scale to 1.3 on a problem with γ ≈ 2 (measured), which
+        let any two estimates "agree".
 
         Returns
         -------
@@ -288,14 +311,16 @@ class GeneralizedPlant:
             The size, at least 1e-300.
         """
         n = self.nx
+        Su, Sy = channel_normalizer(self.D12), channel_normalizer(self.D21.T).T
+        B2, D12, C2, D21 = self.B2 @ Su, self.D12 @ Su, Sy @ self.C2, Sy @ self.D21
         radius = 2.0 * max(1.0, float(np.max(np.abs(np.linalg.eigvals(self.A)))) if n else 1.0)
         left = right = 0.0
         for theta in np.linspace(0.0, np.pi, 8):
             z = radius * np.exp(1j * theta)
-            resolvent = np.linalg.solve(z * np.eye(n) - self.A, np.hstack([self.B1, self.B2])) if n else \
+            resolvent = np.linalg.solve(z * np.eye(n) - self.A, np.hstack([self.B1, B2])) if n else \
                 np.zeros((0, self.nw + self.nu))
-            top = self.C1 @ resolvent + np.hstack([self.D11, self.D12])
-            side = np.vstack([self.C1, self.C2]) @ resolvent[:, :self.nw] + np.vstack([self.D11, self.D21])
+            top = self.C1 @ resolvent + np.hstack([self.D11, D12])
+            side = np.vstack([self.C1, C2]) @ resolvent[:, :self.nw] + np.vstack([self.D11, D21])
             left, right = max(left, np.linalg.norm(top, 2)), max(right, np.linalg.norm(side, 2))
         return float(max(left * right, 1e-300))
 
