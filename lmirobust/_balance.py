@@ -25,7 +25,7 @@ import numpy as np
 
 from .gramians import stein_factors
 
-__all__ = ["balanced_realization", "balancing_transform", "psd_factor"]
+__all__ = ["balanced_realization", "balancing_transform", "lqg_balancing_transform", "psd_factor"]
 
 
 def psd_factor(W) -> np.ndarray:
@@ -76,3 +76,41 @@ def balancing_transform(A, B, C, rtol: float = 1e-12):
     T = Lc @ Vt[:keep].T * root[None, :]
     Ti = root[:, None] * U[:, :keep].T @ Lo.T
     return T, Ti, hsv
+
+
+def lqg_balancing_transform(A, B1, B2, C1, C2):
+    """``(T, T⁻¹)`` that LQG-balances a generalized plant (Jonckheere & Silverman 1983), or ``None``.
+
+    The synthesis LMIs of an unstable plant have no Gramians to balance; their certificates are close
+    to the solutions of the control and filter Riccati equations instead.  With
+    ``X`` = DARE(A, B₂, CᵀC, I) and ``Y`` = DARE(Aᵀ, C₂ᵀ, BBᵀ, I) (C = [C₁; C₂], B = [B₁ B₂], a relative
+    ``1e-10`` added to both weights so they are definite), ``X = L_x L_xᵀ``, ``Y = L_y L_yᵀ`` and the
+    SVD ``L_xᵀ L_y = U Σ Vᵀ``, the similarity ``T = L_y V Σ^{-1/2}`` makes ``T⁻¹ Y T⁻ᵀ = Tᵀ X T = Σ``.
+    Apart from that regularisation the result does not depend on the coordinates the plant came in (up
+    to the signs of the states), so an SDP posed in them sees the same numbers whatever the user's
+    realization (what this buys is measured in :func:`lmirobust.synthesis._in_lmi_coordinates`).  The
+    Riccati equations are solved
+    by :func:`scipy.linalg.solve_discrete_are`.  ``None`` when a Riccati equation has no stabilizing
+    solution or the factors are singular: the caller then keeps the plant as it is.
+    """
+    import scipy.linalg as sla
+
+    A, B1, B2, C1, C2 = (np.asarray(M, dtype=float) for M in (A, B1, B2, C1, C2))
+    n = A.shape[0]
+    if n == 0:
+        return None
+    B, C = np.hstack([B1, B2]), np.vstack([C1, C2])
+    Q, W = C.T @ C, B @ B.T
+    Q = Q + 1e-10 * max(np.linalg.norm(Q, 2), 1e-300) * np.eye(n)
+    W = W + 1e-10 * max(np.linalg.norm(W, 2), 1e-300) * np.eye(n)
+    try:
+        X = sla.solve_discrete_are(A, B2, Q, np.eye(B2.shape[1]))
+        Y = sla.solve_discrete_are(A.T, C2.T, W, np.eye(C2.shape[0]))
+        Lx, Ly = np.linalg.cholesky((X + X.T) / 2), np.linalg.cholesky((Y + Y.T) / 2)
+    except (np.linalg.LinAlgError, ValueError):
+        return None
+    U, sigma, Vt = np.linalg.svd(Lx.T @ Ly)
+    if not np.all(np.isfinite(sigma)) or sigma[-1] <= 1e-14 * sigma[0]:
+        return None
+    root = 1.0 / np.sqrt(sigma)
+    return Ly @ Vt.T * root[None, :], (U * root[None, :]).T @ Lx.T

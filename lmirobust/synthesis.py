@@ -20,6 +20,7 @@ import control
 import numpy as np
 
 from . import _validation as checks
+from ._balance import lqg_balancing_transform
 from ._assumptions import check_hinf_plant, check_rank, check_stabilizable, check_unit_circle_rank
 from .exceptions import AssumptionError, DimensionError, InfeasibleError, InvalidOptionError, SolverError
 from .lmi.h2 import h2_output_feedback, h2_state_feedback_lmi
@@ -67,6 +68,34 @@ def _preconditioned(gp: GeneralizedPlant):
     def unscale(K):
         return control.StateSpace(K.A, K.B @ Sy, Su @ K.C, Su @ K.D @ Sy, K.dt)
     return scaled, unscale
+
+
+def _in_lmi_coordinates(route, gp, *args):
+    """Run an LMI ``route`` on ``gp``; if the SDP fails, again in LQG-balanced state coordinates.
+
+    The similarity ``x = T x̃`` is :func:`lmirobust._balance.lqg_balancing_transform`; it is unique up to
+    the signs of the states, so the retry sees the same numbers whatever coordinates the plant came in.
+    Measured on the random plants of ``tests/test_synthesis_invariance.py`` in coordinates of condition
+    8·10³: the LMI route raised ``SolverError`` on 4 of 6, and in LQG-balanced coordinates it was within
+    10⁻⁵–1.1·10⁻⁴ of the Riccati optimum on all six (1–2·10⁻⁵ in the plants' own coordinates).  It is a
+    retry, not the first attempt, because on plants with weights near z = 1 the balanced coordinates
+    were less accurate (measured on the demo's rows: NCF-IMC 3.2·10⁻⁶ instead of 1.9·10⁻⁷, mixsyn
+    8·10⁻⁷ instead of 3·10⁻⁷).  A state similarity leaves every controller as it is; the retried
+    result's LMI certificates (``R``, ``S``, ``X_cl``) are those of the balanced coordinates, and ``T`` is
+    added as the certificate ``lqg_balancing``.
+    """
+    try:
+        return route(gp, *args)
+    except SolverError:
+        found = lqg_balancing_transform(gp.A, gp.B1, gp.B2, gp.C1, gp.C2)
+        if found is None:
+            raise
+    T, Ti = found
+    balanced = GeneralizedPlant.from_blocks(Ti @ gp.A @ T, Ti @ gp.B1, Ti @ gp.B2, gp.C1 @ T, gp.C2 @ T, gp.D11,
+                                            gp.D12, gp.D21, gp.D22, gp.dt)
+    result = route(balanced, *args)
+    return dataclasses.replace(result, closed_loop=lft(gp, result.controller),
+                               certificates={**result.certificates, "lqg_balancing": T})
 
 
 def _in_original(result, gp, unscale):
@@ -334,7 +363,7 @@ def hinf_syn(P, nmeas: int | None = None, ncon: int | None = None, method: str =
     scaled, unscale = _preconditioned(gp)
     run = {"riccati": lambda: _in_original(_hinf_riccati(scaled, gamma, rtol, max_iter, progress, gp.gamma_scale()),
                                            gp, unscale),
-           "lmi": lambda: _in_original(_hinf_lmi(scaled, gamma, solver), gp, unscale)}
+           "lmi": lambda: _in_original(_in_lmi_coordinates(_hinf_lmi, scaled, gamma, solver), gp, unscale)}
     primary = run[method]()
     other = "riccati" if method == "lmi" else "lmi"
     return _finish(primary, run[other], method, check, SYNTHESIS_TOL, strict, atol=1e-6 * gp.gamma_scale())
