@@ -68,6 +68,33 @@ def sqrtm_psd(M) -> np.ndarray:
     return (U * np.sqrt(np.clip(w, 0.0, None))) @ U.T
 
 
+def _in_balanced_coordinates(A, B, Q, R, S):
+    """The QZ solution in the balanced coordinates of ``(A, B, Q^{1/2})``, mapped back; ``None`` if not possible.
+
+    The ordered QZ of :func:`scipy.linalg.solve_discrete_are` can fail to reorder ("too far from
+    generalized Schur form") in coordinates of large condition number although the equation is well
+    posed: measured on the shaped glass-tube plant of measure 3, Type 2 (double near-integrators,
+    17 states), in coordinates of condition 2⁸ and 2¹² — it solves in the plant's own.  For a stable
+    ``A`` the square-root balancing of ``(A, B, Q^{1/2})`` (:func:`lmirobust._balance.balancing_transform`)
+    gives coordinates that do not depend on the ones given; with ``x = T x̃`` the equation has data
+    ``T⁻¹AT, T⁻¹B, TᵀQT, R, TᵀS`` and solution ``X̃ = TᵀXT``.  The caller refines and checks ``X`` in the
+    original coordinates, so the detour cannot pass a wrong solution.
+    """
+    from .._balance import balancing_transform, psd_factor
+
+    n = A.shape[0]
+    if n == 0 or np.max(np.abs(np.linalg.eigvals(A))) >= 1.0:
+        return None
+    try:
+        T, Ti, _ = balancing_transform(A, B, psd_factor(Q).T, rtol=0.0)
+        if T.shape[1] < n:
+            return None
+        Xt = sla.solve_discrete_are(Ti @ A @ T, Ti @ B, sym(T.T @ Q @ T), sym(R), s=T.T @ S)
+    except (np.linalg.LinAlgError, ValueError):
+        return None
+    return sym(Ti.T @ Xt @ Ti)
+
+
 def _gain_and_residual(A, B, Q, R, S, X):
     Delta = sym(R + B.T @ X @ B)
     L = B.T @ X @ A + S.T
@@ -127,7 +154,9 @@ def solve_dare(A, B, Q, R, S=None, *, residual_tol: float = 1e-5) -> DareSolutio
     try:
         X = sym(sla.solve_discrete_are(A, B, sym(Q), sym(R), s=S))
     except (np.linalg.LinAlgError, ValueError) as exc:
-        return DareSolution(None, None, None, np.inf, np.inf, f"no stabilizing solution ({exc})")
+        X = _in_balanced_coordinates(A, B, Q, R, S)
+        if X is None:
+            return DareSolution(None, None, None, np.inf, np.inf, f"no stabilizing solution ({exc})")
     if not np.all(np.isfinite(X)):
         return DareSolution(None, None, None, np.inf, np.inf, "the solution is not finite")
     X, Delta, F, residual = _refine(A, B, Q, R, S, X, residual_tol)
