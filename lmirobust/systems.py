@@ -290,7 +290,7 @@ class GeneralizedPlant:
         return cls(ss, ny, nu)
 
     def gamma_scale(self) -> float:
-        """A size of the performance channel, max σ̄[P₁₁ P₁₂S_u] · max σ̄[P₁₁; S_yP₂₁] on the circle ``|z| = r`` (at least 1e-300).
+        """A size of the performance channel: max σ̄[P₁₁ P₁₂S_u] · max σ̄[P₁₁; S_yP₂₁] on ``|z| = r``.
 
         Used as the unit of an *absolute* floor on γ: problems whose optimal γ is
         0 (e.g. square ``D12`` and ``D21`` with full information) are compared and
