@@ -72,9 +72,9 @@ def test_hinf_optimum_and_central_loop_are_invariant(seed):
 
 @pytest.mark.parametrize("seed", range(3))
 def test_h2_optimum_and_loop_are_invariant(seed):
-    """The Riccati route.  The H2 LMI of :mod:`lmirobust.lmi.h2` is not asserted: on these 6 plants it raised
-    ``SolverError`` on 4 (measured), and in the LQG-balanced coordinates of the H∞ LMI on 2, with a third
-    then 7.7e-6 off, beyond the 1e-6 of its cross-check; it keeps the plant's coordinates."""
+    """The Riccati route exactly; the H2 LMI of :mod:`lmirobust.lmi.h2` certified or refused.  Measured on these
+    6 plants, the LMI raised ``SolverError`` on 4 in the given coordinates; the retry in LQG-balanced ones
+    solves 2 of them (gaps 4.2e-5 and 4.0e-7, within the cross-check's floor)."""
     rng = np.random.default_rng(10 + seed)
     P = _plant(rng, 3 + seed)
     P = control.ss(P.A, P.B, P.C, np.block([[np.zeros((2, 2)), P.D[:2, 2:]], [P.D[2:, :2], np.zeros((2, 2))]]),
@@ -83,6 +83,12 @@ def test_h2_optimum_and_loop_are_invariant(seed):
     a, b = (lr.h2_syn(X, 2, 2, method="riccati", check=False) for X in (P, Q))
     assert b.gamma == pytest.approx(a.gamma, rel=1e-8)
     _close(b.closed_loop, a.closed_loop, 1e-7)
+    for X in (P, Q):
+        try:
+            lmi = lr.h2_syn(X, 2, 2)
+        except lr.SolverError:
+            continue
+        assert lmi.verification.crosscheck.agree and lmi.gamma == pytest.approx(a.gamma, rel=1e-4)
 
 
 @pytest.mark.parametrize("seed", range(3))
