@@ -194,7 +194,7 @@ def _order(hsv, order, tol):
     return int(np.argmax(tails <= tol))
 
 
-def _reduce_stable(ss, order, method, tol, weights=(None, None)):
+def _reduce_stable(ss, order, method, tol, weights=(None, None), rtol=None):
     """``(reduced, hsv, bound, error, floor)``; errors ``‖G − G_r‖∞`` by the pencil (:func:`_error`).
 
     ``floor`` is ``‖G − G_min‖∞`` for the balanced realization ``G_min`` of the numerically
@@ -205,7 +205,9 @@ def _reduce_stable(ss, order, method, tol, weights=(None, None)):
     """
     checks.choice(method, "method", ("spa", "truncate"))
     weighted = any(w is not None for w in weights)
-    if weighted and tol is not None:
+    if rtol is not None and tol is not None:
+        raise DimensionError("give exactly one of order=, tol= and rtol=")
+    if weighted and (tol is not None or rtol is not None):
         raise InvalidOptionError("tol= chooses the order from the a-priori bound, which a weighted reduction does "
                                  "not have: give order=")
     n = ss.nstates
@@ -214,6 +216,8 @@ def _reduce_stable(ss, order, method, tol, weights=(None, None)):
     ss = _scaled(ss)
     factors = _svd_of_factors(ss, weights)
     hsv = factors[3]
+    if rtol is not None:
+        tol = max(checks.positive_float(rtol, "rtol") * float(hsv[0]), np.finfo(float).tiny)
     r = _order(hsv, order, tol)
     minimal = int(np.sum(hsv > n * np.finfo(float).eps * hsv[0])) if hsv[0] > 0 else 0
     bound = np.inf if weighted else float(2.0 * np.sum(hsv[r:]))
@@ -255,7 +259,7 @@ def _error(full, reduced) -> float:
 
 
 def balred(sys, order: int | None = None, method: str = "spa", *, tol: float | None = None,
-           output_weight=None, input_weight=None) -> ReductionResult:
+           rtol: float | None = None, output_weight=None, input_weight=None) -> ReductionResult:
     """Balanced reduction of a stable discrete system: singular perturbation (default) or truncation.
 
     Parameters
@@ -268,6 +272,9 @@ def balred(sys, order: int | None = None, method: str = "spa", *, tol: float | N
         ``"spa"`` keeps the DC gain (``z = 1``) exactly; ``"truncate"`` is exact at ``z = ∞``.
     tol : float, optional
         Instead of ``order``: the smallest order whose bound ``2·Σσ_tail`` is ≤ ``tol`` (unweighted only).
+    rtol : float, optional
+        As ``tol``, relative to the largest Hankel singular value σ₁ (``tol = rtol·σ₁``, from the same
+        Gramians: no second balancing to learn σ₁).
     output_weight, input_weight : system or array_like, optional
         Stable weights (MATLAB's ``balredOptions('OutputWeight', 'InputWeight')``): the states are
         balanced for the error seen as ``W_o(G − G_r)W_i`` (Enns; module docstring).  Use them when
@@ -302,7 +309,7 @@ def balred(sys, order: int | None = None, method: str = "spa", *, tol: float | N
     ss = _stable(sys)
     weights = (_weight(output_weight, "output_weight", ss, rows=ss.noutputs),
                _weight(input_weight, "input_weight", ss, cols=ss.ninputs))
-    reduced, hsv, bound, error, floor = _reduce_stable(ss, order, method, tol, weights)
+    reduced, hsv, bound, error, floor = _reduce_stable(ss, order, method, tol, weights, rtol)
     if all(w is None for w in weights):
         return ReductionResult(reduced, hsv, bound, error, method, error_floor=floor)
     return ReductionResult(reduced, hsv, bound, error, f"weighted-{method}",

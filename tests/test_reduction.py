@@ -96,6 +96,18 @@ def test_order_by_tolerance(rng):
     assert r == 0 or tails[r - 1] > 1e-3          # smallest such order
 
 
+def test_order_by_relative_tolerance_is_the_absolute_one_at_rtol_sigma_1(rng):
+    G = random_stable(rng, 15, 1, 1)
+    rel = lr.balred(G, rtol=1e-4, method="truncate")
+    absolute = lr.balred(G, tol=1e-4 * rel.hsv[0], method="truncate")
+    assert rel.reduced.nstates == absolute.reduced.nstates and rel.error_bound == absolute.error_bound
+    assert rel.error_bound <= 1e-4 * rel.hsv[0]
+    with pytest.raises(lr.DimensionError, match="exactly one"):
+        lr.balred(G, tol=1e-3, rtol=1e-4)
+    with pytest.raises(lr.InvalidOptionError):
+        lr.balred(G, 3, rtol=1e-4, output_weight=G)
+
+
 def _nonminimal(rng):
     """A 4-state minimal system padded with near-cancelling and exactly uncontrollable modes (Table 6.1 style)."""
     G = random_stable(rng, 4, 1, 1, radius=(0.5, 0.9))

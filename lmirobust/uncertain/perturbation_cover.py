@@ -62,13 +62,11 @@ def _balanced_m11(A, B, C, D, dt, rel_tail: float):
     """``(A_r, B_r, C_r, D_r, ε_t)``: the balanced truncation of M₁₁ and a bound of its error (item 1)."""
     import control
 
-    from ..reduction import balred, hankel_singular_values
+    from ..reduction import balred
 
-    M11 = control.ss(A, B, C, D, dt)
-    hsv = hankel_singular_values(M11)
-    if hsv.size == 0 or hsv[0] == 0:
+    if A.shape[0] == 0:
         return A, B, C, D, 0.0
-    red = balred(M11, tol=rel_tail * float(hsv[0]), method="truncate")
+    red = balred(control.ss(A, B, C, D, dt), rtol=rel_tail, method="truncate")
     eps = max(float(red.error_bound), float(red.error)) * (1 + 1e-6)
     R = red.reduced
     return (*(np.asarray(X, dtype=float) for X in (R.A, R.B, R.C, R.D)), eps)
