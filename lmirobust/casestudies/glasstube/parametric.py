@@ -24,7 +24,6 @@ import time
 from pathlib import Path
 
 import control
-import numpy as np
 
 from . import plant
 
@@ -34,11 +33,6 @@ MARGINS = Path(__file__).with_name("data") / "gain_margins.json"
 #: Level step of the certification per stored design ("measure-type"): 5 %, and 10 % for the two Type-2
 #: loops (1-2, 3-2) whose certification at 5 % used 2000 μ tests without covering [0, π].
 TOL = {"1-1": 0.05, "1-2": 0.10, "2-1": 0.05, "2-2": 0.05, "3-1": 0.05, "3-2": 0.10}
-
-
-def _measurement_part(K) -> control.StateSpace:
-    """K_y of u = K[r; y]: the feedback part, the columns of y."""
-    return control.StateSpace(K.A, np.asarray(K.B)[:, 2:], K.C, np.asarray(K.D)[:, 2:], K.dt)
 
 
 def gain_margin(design, percent: float = 100 * plant.BANK_GAIN_SPREAD, *, controller=None, tol: float | None = None,
@@ -69,10 +63,10 @@ def gain_margin(design, percent: float = 100 * plant.BANK_GAIN_SPREAD, *, contro
     """
     from ...uncertain.robust import parametric_stability_margin
 
-    K = design.feedback_controller() if controller is None else controller
+    K = control.ss(design.feedback_controller() if controller is None else controller)
     G = plant.uncertain_process(design.measure, percent)
     tol = TOL.get(f"{design.measure}-{design.tracking_type}", 0.05) if tol is None else tol
-    return parametric_stability_margin(G.lft(_measurement_part(K), 2, 2), tol=tol, max_tests=max_tests)
+    return parametric_stability_margin(G.lft(K[:, 2:], 2, 2), tol=tol, max_tests=max_tests)
 
 
 def margin_json(margin, percent: float = 100 * plant.BANK_GAIN_SPREAD) -> dict:
