@@ -205,7 +205,7 @@ def _reduce_stable(ss, order, method, tol, weights=(None, None), rtol=None):
     """
     checks.choice(method, "method", ("spa", "truncate"))
     weighted = any(w is not None for w in weights)
-    if rtol is not None and tol is not None:
+    if rtol is not None and (tol is not None or order is not None):
         raise DimensionError("give exactly one of order=, tol= and rtol=")
     if weighted and (tol is not None or rtol is not None):
         raise InvalidOptionError("tol= chooses the order from the a-priori bound, which a weighted reduction does "

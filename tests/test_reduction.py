@@ -104,8 +104,10 @@ def test_order_by_relative_tolerance_is_the_absolute_one_at_rtol_sigma_1(rng):
     assert rel.error_bound <= 1e-4 * rel.hsv[0]
     with pytest.raises(lr.DimensionError, match="exactly one"):
         lr.balred(G, tol=1e-3, rtol=1e-4)
+    with pytest.raises(lr.DimensionError, match="order=, tol= and rtol="):
+        lr.balred(G, 3, rtol=1e-4)
     with pytest.raises(lr.InvalidOptionError):
-        lr.balred(G, 3, rtol=1e-4, output_weight=G)
+        lr.balred(G, rtol=1e-4, output_weight=G)
 
 
 def _nonminimal(rng):
