@@ -263,7 +263,7 @@ def parametric_margin(controller, stress: int):
     from .plant import EXTRA_LAG, STRESS_LEVELS, ifac1993_uncertain
 
     K = control.ss(controller)
-    Ky = control.StateSpace(K.A, np.asarray(K.B)[:, 1:], K.C, np.asarray(K.D)[:, 1:], K.dt)
+    Ky = K[:, 1:]
     box = {k: v for k, v in STRESS_LEVELS[stress].items() if v > 0}
     G = ifac1993_uncertain(box, dt=float(K.dt), extra_lag=EXTRA_LAG)
     return parametric_stability_margin(G.lft(Ky, 1, 1))
