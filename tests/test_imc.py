@@ -431,6 +431,37 @@ def test_imc_2dof_type2_rejects_ramp_disturbances_and_tracks_ramps(rng):
         imc_2dof(G, W1, Mo, 1.0, method="riccati", tracking_type=3)
 
 
+def test_imc_2dof_type2_correction_for_a_loop_model_with_output_delays(rng):
+    """The loop holds G̃ = D_out G_m: a correction made on G_m leaves a ramp error of slope·τ in each
+    delayed output (H'(1) = −diag(τ)); ``internal_model=G̃`` removes it, for a perturbed plant too."""
+    from lmirobust.delays import add_delays
+    from lmirobust.design.imc_2dof import imc_2dof
+
+    dt, delays, slope = 0.1, [4, 0], np.array([0.01, -0.004])
+    G = random_stable(rng, 3, 2, 2, radius=(0.3, 0.9))
+    Gt = add_delays(G, None, delays)
+    W1 = lr.discretize_weight(control.tf([1.0, 1.0, 0.25], [1.0, 2e-2, 1e-4]) * np.eye(2), dt)
+    Mo = lr.discretize_weight(control.tf([1.0], [0.5, 1.0]) * np.eye(2), dt)
+    on_design = imc_2dof(G, W1, Mo, 1.0, method="riccati", tracking_type=2, prefilter_type=1)
+    on_loop = imc_2dof(G, W1, Mo, 1.0, method="riccati", tracking_type=2, prefilter_type=1, internal_model=Gt)
+    assert on_loop.gamma_opt == on_design.gamma_opt                   # the H∞ design is the same
+    assert imc.system_type(on_design.controller, Gt, sign=1) == 1
+    assert imc.system_type(on_loop.controller, Gt, sign=1) == 2
+    steps = 4000
+    ramp = slope[:, None] * np.arange(steps)[None, :]
+    plants = (Gt, add_delays(control.ss(G.A * 0.98, G.B * 1.05, G.C, G.D, dt), None, delays))
+    for plant in plants:
+        fixed = imc.simulate_imc(on_loop.controller, Gt, steps, Gp=plant, Q1=on_loop.prefilter, disturbance=ramp)
+        assert fixed["loop"].stable
+        np.testing.assert_allclose(fixed["y"][:, -1], 0.0, atol=1e-6)
+    stale = imc.simulate_imc(on_design.controller, Gt, steps, Q1=on_design.prefilter, disturbance=ramp)
+    np.testing.assert_allclose(stale["y"][:, -1], slope * delays, rtol=1e-4, atol=1e-7)
+    with pytest.raises(lr.AssumptionError, match="steady-state gain"):
+        imc_2dof(G, W1, Mo, 1.0, method="riccati", tracking_type=2, internal_model=2.0 * Gt)
+    with pytest.raises(lr.DimensionError, match="internal_model"):
+        imc_2dof(G, W1, Mo, 1.0, method="riccati", tracking_type=2, internal_model=Gt[:, 0])
+
+
 def test_conjecture_5_5_1_holds(rng):
     from lmirobust.design.imc_2dof import conjecture_5_5_1
 

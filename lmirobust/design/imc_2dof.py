@@ -29,7 +29,7 @@ import control
 import numpy as np
 
 from .. import _validation as V
-from ..exceptions import InfeasibleError, InvalidOptionError
+from ..exceptions import AssumptionError, DimensionError, InfeasibleError, InvalidOptionError
 from ..results import CrossCheck, ImcResult, SynthesisResult
 from ..robust_stabilization import ncf_margin
 from ..riccati.hinf import _full_information
@@ -37,7 +37,7 @@ from ..riccati.imc import df_controller, df_gamma_iteration
 from ..synthesis import hinf_syn
 from ..systems import GeneralizedPlant, discretize_weight, lft
 from ..verify import SYNTHESIS_TOL, enforce, relative_gap, verify
-from .imc import feedback_from_imc, static_gain, type2_correction
+from .imc import feedback_from_imc, stable_model, static_gain, type2_correction
 from .imc_ncf import _shaped, ncf_imc_plant
 from .imc_syn import _minimum_phase_inverse, _static
 from .loopshaping import lsdp_2dof_plant
@@ -61,7 +61,8 @@ def imc_2dof_plant(Gs, Mo, rho: float) -> GeneralizedPlant:
 
 
 def imc_2dof(Gm, W1, Mo, rho: float = 1.0, method: str = "lmi", gamma: float | None = None, *, check=True,
-             strict: bool = True, tracking_type: int = 1, W2=None, prefilter_type: int | None = None) -> ImcResult:
+             strict: bool = True, tracking_type: int = 1, W2=None, prefilter_type: int | None = None,
+             internal_model=None) -> ImcResult:
     """2-DOF IMC controller that robustly follows the reference model M_o (thesis Theorem 5.5.1).
 
     Parameters
@@ -100,16 +101,24 @@ def imc_2dof(Gm, W1, Mo, rho: float = 1.0, method: str = "lmi", gamma: float | N
         runs on G_s = W₂ G_m W₁ in shaped coordinates; the implemented pair is Q₂,m = W₁ Q₂ W₂ and
         Q₁,m = W₁ Q₁ S W₂ with S = (G_s(1) Q₁(1))⁻¹, so r → y keeps unit steady-state gain:
         W₂(1)⁻¹·I·W₂(1) = I.
+    internal_model : system, optional
+        The model G̃ the implemented IMC loop holds (default G_m).  The H∞ design runs on G_m; the
+        Type-2 corrections, ``feedback`` and ``model_margin`` are for G̃.  Give it when G_m leaves
+        out output delays that the loop's model has (G̃ = D_out G_m, the glass tube of §8.4): the
+        conditions (5.12) are on the loop's H = G̃Q, and with H = D_out H₀, H₀(1) = I,
+        H₀'(1) = 0 the derivative is H'(1) = D_out'(1) = −diag(τᵢ), so a correction made on G_m
+        leaves each delayed output a steady ramp error of slope·τᵢ samples — Type 1 in effect.
+        G̃ must be stable, with G_m's dimensions, sample time and steady-state gain.
 
     Returns
     -------
     ImcResult
         ``controller`` = Q₂,m (feedback IMC controller for G_m, sign +1), ``prefilter`` = Q₁,m
-        (Type-1 scaled, or Type-2 corrected), ``feedback`` = K₂ = Q₂,m(I + G_m Q₂,m)⁻¹, ``gamma``, ``gamma_opt``,
+        (Type-1 scaled, or Type-2 corrected), ``feedback`` = K₂ = Q₂,m(I + G̃ Q₂,m)⁻¹, ``gamma``, ``gamma_opt``,
         ``extras``: ``q1_shaped``, ``q2_shaped``, ``scaling`` (S), ``shaped_plant``, ``weights`` (W₁, W₂),
         ``input_maps`` (F₁, F₂ with Q₁,m = W₁Q₁F₁, Q₂,m = W₁Q₂F₂: S W₂ and W₂ for Type 1, W₂C₁ and W₂C₂ with the
         FIR corrections C of Type 2),
-        ``tracking_type``, ``model_margin`` = b(G_m, K₂) (what the Type-2 correction costs in robustness).
+        ``tracking_type``, ``model_margin`` = b(G̃, K₂) (what the Type-2 correction costs in robustness).
     """
     rho = V.positive_float(rho, "rho")
     V.choice(method, "method", ("lmi", "riccati"))
@@ -119,6 +128,7 @@ def imc_2dof(Gm, W1, Mo, rho: float = 1.0, method: str = "lmi", gamma: float | N
         raise InvalidOptionError("prefilter_type=2 needs tracking_type=2 (the prefilter's correction is built on the "
                                  "Type-2 feedback)")
     G, W1s, W2s, Gs = _shaped(Gm, W1, W2)
+    loop_model = G if internal_model is None else _internal_model(internal_model, G)
     Mo_d = discretize_weight(Mo, Gs.dt, name="Mo")
     p = Gs.noutputs
     gp = imc_2dof_plant(Gs, Mo_d, rho)
@@ -141,20 +151,33 @@ def imc_2dof(Gm, W1, Mo, rho: float = 1.0, method: str = "lmi", gamma: float | N
     S = np.linalg.inv(static_gain(Gs) @ static_gain(Q1))
     maps = (control.ss(_static(S, Gs.dt) * W2s), W2s)               # Q₁,m = W₁Q₁F₁, Q₂,m = W₁Q₂F₂
     if tracking_type == 2:
-        C2 = type2_correction(W1s * Q2 * W2s, G, sign=1, return_filter=True)
+        C2 = type2_correction(W1s * Q2 * W2s, loop_model, sign=1, return_filter=True)
         F1 = maps[0]
         if prefilter_type == 2:
-            C1 = type2_correction(control.ss(W1s * Q2 * W2s * C2), G, Q1=W1s * Q1 * W2s, return_filter=True)
+            C1 = type2_correction(control.ss(W1s * Q2 * W2s * C2), loop_model, Q1=W1s * Q1 * W2s,
+                                  return_filter=True)
             F1 = control.ss(W2s * C1)
         maps = (F1, control.ss(W2s * C2))
     Q1m, Q2m = control.ss(W1s * Q1 * maps[0]), control.ss(W1s * Q2 * maps[1])
     fields = {f.name: getattr(primary, f.name) for f in dataclasses.fields(primary)}
     fields["controller"] = Q2m
-    K2 = feedback_from_imc(Q2m, G, 1)
+    K2 = feedback_from_imc(Q2m, loop_model, 1)
     return ImcResult(**fields, feedback=K2, problem="2dof", sign=1, prefilter=Q1m,
                      extras={"q1_shaped": Q1, "q2_shaped": Q2, "scaling": S, "shaped_plant": Gs, "rho": rho,
                              "weights": (W1s, W2s), "input_maps": maps,
-                             "tracking_type": tracking_type, "prefilter_type": prefilter_type, "model_margin": ncf_margin(G, K2, sign=+1)})
+                             "tracking_type": tracking_type, "prefilter_type": prefilter_type, "model_margin": ncf_margin(loop_model, K2, sign=+1)})
+
+
+def _internal_model(internal_model, G):
+    """The loop's model G̃, checked against the design model G (dimensions, sample time, DC gain)."""
+    Gt = stable_model(internal_model, "internal_model")
+    if (Gt.noutputs, Gt.ninputs) != (G.noutputs, G.ninputs) or Gt.dt != G.dt:
+        raise DimensionError(f"internal_model is {Gt.noutputs}×{Gt.ninputs} with dt={Gt.dt}, Gm "
+                             f"{G.noutputs}×{G.ninputs} with dt={G.dt}: give the loop's model of the same plant")
+    if not np.allclose(static_gain(Gt), static_gain(G), rtol=1e-8, atol=1e-12):
+        raise AssumptionError("internal_model has another steady-state gain than Gm: it must be the same plant "
+                              "with the dynamics the design leaves out (e.g. output delays)")
+    return Gt
 
 
 def _riccati(gp: GeneralizedPlant, Gs, rho, gamma) -> SynthesisResult:
