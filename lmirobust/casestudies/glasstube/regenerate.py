@@ -1,11 +1,15 @@
 """Regenerate the stored MOI designs of the glass-tube study (``data/designs.json``).
 
 Run:  python -m lmirobust.casestudies.glasstube.regenerate [--cases 1-1 3-2 ...] [--jobs 2] [--evaluations 250]
+      [--start-scale w_wt=2 tau=1.25]
 
 Each case ``measure-type`` is tuned by :func:`lmirobust.casestudies.glasstube.designs.tune` from
 its start point: the stored design when there is one (a continuation), else :data:`HAND_START`
 (Type 2 from the stored Type-1 design of the measure plus the zeros).  The file is updated, not
 replaced, so cases can be regenerated one at a time; ``--jobs`` runs cases in parallel processes.
+``--start-scale`` starts from the stored point with some parameters multiplied: the moving
+boundaries never let a violated bound grow, so a search stalled at one compromise between two
+violated bounds cannot cross to another; the record keeps its ``start``.
 Measured: 1.5–3 s a trial (a Riccati design and 14 step responses on the 7 bank models), so a
 250-trial case takes 6–12 min.
 """
@@ -19,7 +23,7 @@ import os
 import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
 
-from .designs import DESIGNS, PARAMETERS, tune
+from .designs import BOUNDS, DESIGNS, PARAMETERS, tune
 
 #: Start points found by hand on the surrogate (the thesis's final weights, :data:`~lmirobust.casestudies.glasstube.designs.START`, are
 #: for its own models and data scaling: on the surrogate they give OD rises of 50 %, measured).  W₁'s
@@ -53,13 +57,18 @@ def start_point(measure: int, tracking_type: int) -> dict:
     return {k: p[k] for k in PARAMETERS[tracking_type]}
 
 
-def design_case(case: str, evaluations: int) -> dict:
-    """Tune one case and return its record."""
+def design_case(case: str, evaluations: int, scale: dict | None = None) -> dict:
+    """Tune one case and return its record (``start``: where the search began).
+
+    ``scale`` multiplies parameters of the start point — the designer's "try again with different
+    initial values" (§8.4 step 5) when the search has stalled at a compromise.
+    """
     measure, tracking_type = (int(x) for x in case.split("-"))
+    start = start_point(measure, tracking_type)
+    start.update({k: start[k] * f for k, f in (scale or {}).items()})
     t0 = time.perf_counter()
-    result = tune(measure, tracking_type, start=start_point(measure, tracking_type), max_evaluations=evaluations,
-                  progress=False)
-    record = {"parameters": result.parameters, "values": result.values, "bounds": result.bounds,
+    result = tune(measure, tracking_type, start=start, max_evaluations=evaluations, progress=False)
+    record = {"parameters": result.parameters, "start": start, "values": result.values, "bounds": result.bounds,
               "admissible": result.admissible, "evaluations": result.evaluations, "scheme": result.scheme,
               "stop_reason": result.stop_reason, "relaxation": [str(r) for r in result.relaxation],
               "seconds": round(time.perf_counter() - t0, 1)}
@@ -80,16 +89,29 @@ def main(argv=None):
     parser.add_argument("--cases", nargs="+", default=list(CASES), help="measure-type pairs (default all six)")
     parser.add_argument("--jobs", type=int, default=1)
     parser.add_argument("--evaluations", type=int, default=250)
+    parser.add_argument("--start-scale", nargs="+", default=[], metavar="NAME=FACTOR",
+                        help="start from the stored point with these parameters multiplied, e.g. w_wt=2 tau=1.25")
     args = parser.parse_args(argv)
+    scale = _scales(args.start_scale)
     os.environ["OPENBLAS_NUM_THREADS"] = os.environ["OMP_NUM_THREADS"] = "1"
     # Type 2 starts from the stored Type 1 of its measure: run the Type-1 cases first
     ordered = sorted(args.cases, key=lambda c: c.split("-")[1])
     for tracking_type in ("1", "2"):
         batch = [c for c in ordered if c.endswith(tracking_type)]
         with ProcessPoolExecutor(args.jobs, mp_context=multiprocessing.get_context("spawn")) as pool:
-            futures = {pool.submit(design_case, c, args.evaluations): c for c in batch}
+            futures = {pool.submit(design_case, c, args.evaluations, scale): c for c in batch}
             for future in as_completed(futures):
                 _save(futures[future], future.result())
+
+
+def _scales(items) -> dict:
+    out = {}
+    for item in items:
+        name, _, factor = item.partition("=")
+        if name not in BOUNDS or not factor:
+            raise SystemExit(f"--start-scale takes NAME=FACTOR with NAME one of {', '.join(BOUNDS)}; got {item!r}")
+        out[name] = float(factor)
+    return out
 
 
 if __name__ == "__main__":
