@@ -2,8 +2,8 @@
 
 Every stored design is rebuilt from its parameters (Riccati route) and checked on the whole bank:
 stability, the §8.2.3 bounds met or reported, interaction below the LQ-IMF baseline on every
-perturbed model, reduction to ≤ 20 states within 1 % of the step, noise below open loop (measures 1
-and 3), Type 2 rejecting a slow ramp.  The designs are verified by the independent closed-loop
+perturbed model, reduction to ≤ 20 states within 1 % of the step, noise below open loop (the issue
+asks it of measures 1 and 3; all six cases meet it), Type 2 rejecting a slow ramp on every measure.  The designs are verified by the independent closed-loop
 recomputation; the LMI route does not solve them (see :mod:`lmirobust.casestudies.glasstube.designs`).
 """
 
@@ -24,13 +24,14 @@ pytestmark = pytest.mark.xdist_group("glasstube")
 
 CASES = [(m, t) for t in (1, 2) for m in (1, 2, 3)]
 #: Stored designs whose interaction is not below the LQ-IMF baseline on every perturbed model (the MOI's
-#: relaxation report in data/designs.json says by how much); the closing note of stop 22 lists them.
-KNOWN_INTERACTION_SHORTFALLS = {(2, 1): ("OD step",), (2, 2): ("OD step",)}     # measured: 1.22, 1.23 × baseline
+#: relaxation report in data/designs.json says by how much).  None since measure 2 was searched again from
+#: other start points (OD step 1.22 and 1.23 × baseline before, 0.93 and 0.91 after).
+KNOWN_INTERACTION_SHORTFALLS: dict = {}
 #: Stored designs whose IMC controller is not reduced to ≤ 20 states within 1 % of the step (none since the
 #: reduction weights the error by the internal model; plain balancing left 1.7 % on (3, 1) at 20 states).
 KNOWN_REDUCTION_SHORTFALLS: dict = {}
 #: Stored designs whose closed-loop noise is not below open loop (reported likewise).
-KNOWN_NOISE_SHORTFALLS = {(3, 2): ("WT",)}                    # measured: 1.015 × open loop
+KNOWN_NOISE_SHORTFALLS: dict = {}        # 3-2's WT 1.015 × open loop went with the Type-2 correction for G̃ (0.976)
 
 
 @pytest.fixture(scope="module")
@@ -181,7 +182,7 @@ def test_reduction_to_at_most_20_states(studies, measure, tracking_type):
         assert np.max(np.abs(np.linalg.eigvals(closed_loop(r["reduced"], G).A))) < 1, name
 
 
-@pytest.mark.parametrize("measure,tracking_type", [(1, 1), (1, 2), (3, 1), (3, 2)])
+@pytest.mark.parametrize("measure,tracking_type", CASES)
 def test_noise_below_open_loop(studies, measure, tracking_type):
     n = _study(studies, measure, tracking_type).noise
     np.testing.assert_allclose([n["wt_open"], n["od_open"]], plant.OPEN_LOOP_NOISE, rtol=1e-9)
@@ -197,13 +198,14 @@ def test_noise_below_open_loop(studies, measure, tracking_type):
         assert abs(n["record"][key] / n[key] - 1) < 0.5, key
 
 
-def test_type_2_rejects_slow_trends(studies):
-    """Measure 1: the Type-1 loop keeps an offset under a ramp, the Type-2 loop's is 50 times smaller.
+@pytest.mark.parametrize("measure", [1, 2, 3])
+def test_type_2_rejects_slow_trends(studies, measure):
+    """The Type-1 loop keeps an offset under a ramp, the Type-2 loop's is 50 times smaller.
 
-    Measures 2 and 3 are not asserted: within 2–3 h their Type-2 errors have not yet fallen below the
-    Type-1 offsets (the near-integrators at 1e-4 rad/s leave slow closed-loop modes; issue 15 stays open).
+    Not slope × output delay: that is what a Type-2 correction made on the delay-free design model
+    leaves (imc_2dof's ``internal_model``), and it is the Type-1 offset's order of magnitude.
     """
-    one, two = (_study(studies, 1, t).trend for t in (1, 2))
+    one, two = (_study(studies, measure, t).trend for t in (1, 2))
     assert np.all(two["final_error"] < 0.05 * one["final_error"])
     half = one["closed"].shape[1] // 2
     assert np.all(np.abs(one["closed"][:, -1] - one["closed"][:, half]) < 0.05 * one["final_error"])   # settled

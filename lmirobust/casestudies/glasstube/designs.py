@@ -10,7 +10,10 @@ the units of the identification data (§7.4: unit-variance signals, :func:`scali
 * Type 2: W₁ = D_u·diag(w₁ᵢ(s + zᵢ)/((s + 10⁻⁴)²(s + w₂ᵢ))) (a double near-integrator, the zero
   moderating it), W₂ = diag(w_WT, w_OD)(s + 0.1)/(s + 1)·D_y⁻¹ (the lag–lead of §8.5.1) and the
   exact Type-2 FIR correction of imc_2dof on the feedback only (``tracking_type=2,
-  prefilter_type=1``): slow trends are *disturbances* here (§8.2.3 objective 3, Figs 8.26–8.28);
+  prefilter_type=1``), computed for the loop's internal model G̃ (``internal_model=``, with the
+  output delays; computed on G_d it left each delayed output a steady ramp error of slope × delay —
+  1.35·10⁻³ and 5.08·10⁻³ mm on measure 2, 4.45·10⁻³ and 1.69·10⁻² mm on measure 3, exactly those
+  products, measured): slow trends are *disturbances* here (§8.2.3 objective 3, Figs 8.26–8.28);
   a Type-2 reference path would make every product-changeover step overshoot (its step error
   integrates to zero; measured: 50 % on OD, against the bound's 0 %);
 * M_o = diag(1/(τs + 1)) by zero-order hold, the weights by the bilinear map (§8.4 step 4).
@@ -310,10 +313,11 @@ def design(measure: int, tracking_type: int = 1, parameters: dict | None = None,
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         optimum = imc_2dof(Gd, W1, M, rho=parameters["rho"], method="riccati", check=False, strict=False, W2=W2)
-    result = imc_2dof(Gd, W1, M, rho=parameters["rho"], method=method, check=check, W2=W2,
-                      gamma=suboptimality * optimum.gamma, tracking_type=tracking_type, prefilter_type=1)
-    result.extras["gamma_opt"] = optimum.gamma
     internal = add_delays(Gd, None, list(_output_delays(measure)))
+    result = imc_2dof(Gd, W1, M, rho=parameters["rho"], method=method, check=check, W2=W2,
+                      gamma=suboptimality * optimum.gamma, tracking_type=tracking_type, prefilter_type=1,
+                      internal_model=internal)
+    result.extras["gamma_opt"] = optimum.gamma
     return GlassTubeDesign(measure, tracking_type, scheme, parameters, result, internal, M)
 
 
