@@ -6,8 +6,8 @@ this margin covers the gain part of the bank exactly, and answers a question the
 models cannot: over the *whole* box of the four gains, and how much larger a box, is the loop
 stable?  Independent element-gain errors are the classical danger for an ill-conditioned 2×2
 process (they turn the direction of the small singular value, which the controller inverts); measured
-here, the least robust designs are measure 2's (±32 % and ±37 % certified), not measure 3's with
-the largest condition number (±47 %, ±39 %).
+here, the least robust designs are 3-2 and 2-1 (±29 % and ±32 % certified), and 3-1, with the same
+largest condition number as 3-2, is among the most robust (±47 %).
 
 The loop has 87–153 states (process, internal model, IMC controller and their delays), so the
 frequency arcs are certified by the perturbation cover
