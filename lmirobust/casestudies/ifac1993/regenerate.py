@@ -26,10 +26,15 @@ from .designs import METHODS, design, stored_designs, validate
 
 DATA = Path(__file__).with_name("data") / "designs.json"
 #: Budgets (evaluations per MOI run, tightenings); μ trials cost a D-K iteration each (≈ 3 s).
-BUDGET = {"mu": (60, 2)}
+BUDGET = {"mu": (100, 4)}
 DEFAULT_BUDGET = (250, 8)
 #: Stress levels designed per method (the thesis found no sensible μ controller at level 3).
 LEVELS = {"mu": (1, 2)}
+#: Level-1 start points other than the parameterisation's p0.  μ: the level-1 design of the search
+#: before ``rinf`` was a parameter (r_∞ = 2 fixed; 377 evaluations from p0, rise (4.38) 3.39 s); from
+#: p0 the five-parameter search ended at 3.93 s after 686 evaluations (measured).
+START = {"mu": {"M": 3.687472284063948, "wb": 0.09240767635267534, "r0": 0.6, "tau": 1.1500142515099425,
+                "rinf": 2.0}}
 
 
 def _record(method, stress, result, seconds):
@@ -46,7 +51,7 @@ def design_method(method: str, seed: int = 0, levels=None) -> dict:
     out = {}
     for stress in levels:
         below = out.get(str(stress - 1)) or stored_designs().get(method, {}).get(str(stress - 1))
-        start = below["parameters"] if stress > 1 and below else None
+        start = below["parameters"] if stress > 1 and below else START.get(method) if stress == 1 else None
         t0 = time.perf_counter()
         result = design(method, stress, p0=start, max_evaluations=evaluations, tighten=tighten, seed=seed,
                         progress=False)

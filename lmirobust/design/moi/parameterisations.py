@@ -239,16 +239,23 @@ class MuSynthesis(_Parameterisation):
 
     Robust performance against multiplicative input uncertainty: ``Δ`` (1×1) with weight
     ``W_u(s) = r₀(τs + 1)/(τs/r_∞ + 1)`` on u, performance ``W_p(s) = (s/M + ω_b)/(s + ω_b A)`` on S
-    (:func:`lmirobust.performance_weight`), a small control weight; the parameters are ``M``,
-    ``ω_b``, ``r₀`` (the low-frequency relative uncertainty, e.g. the K interval) and ``τ``.  Each
+    (:func:`lmirobust.performance_weight`); the parameters are ``M``, ``ω_b``, ``r₀`` (the
+    low-frequency relative uncertainty, e.g. the K interval), ``τ`` and ``r_∞`` (``rinf``: the
+    high-frequency uncertainty is ``r₀r_∞``).  ``r_∞`` is the only weight on the controller's
+    high-frequency gain, and with it the initial kick of u at a set-point step, which a
+    non-minimum-phase plant turns into undershoot.  Fixed at 2 it left the benchmark's level-2
+    design with ∣K(−1)∣ = 2.5 and max ∣y∣ = 1.475 (its undershoot) in the 15 time-varying runs; the
+    same parameters with ``r_∞ = 8`` give ∣K(−1)∣ = 0.68 and max ∣y∣ = 1.255 for a rise time 0.12 s
+    longer (measured).  Each
     trial runs :func:`lmirobust.musyn` by the Riccati route with constant D-scalings (the SISO
     structure's D is a scalar function; order 0 keeps one trial a few H∞ solves).
     """
 
     name, equations = "mu", "2.4.5 with (4.3)"
     parameters = (Parameter("M", 1.05, 4.0, True), Parameter("wb", 0.05, 3.0, True),
-                  Parameter("r0", 0.01, 0.6, True), Parameter("tau", 0.01, 2.0, True))
-    p0 = {"M": 2.0, "wb": 0.5, "r0": 0.1, "tau": 0.2}
+                  Parameter("r0", 0.01, 0.6, True), Parameter("tau", 0.01, 2.0, True),
+                  Parameter("rinf", 1.5, 50.0, True))
+    p0 = {"M": 2.0, "wb": 0.5, "r0": 0.1, "tau": 0.2, "rinf": 2.0}
 
     def __call__(self, p):
         from ...systems import GeneralizedPlant
@@ -256,7 +263,7 @@ class MuSynthesis(_Parameterisation):
         from ..weights import performance_weight
         dt = self.dt
         Wp = performance_weight(M=p["M"], wb=p["wb"], A=1e-3, dt=dt)
-        Wu = _tustin(p["r0"] * (p["tau"] * _S + 1) / (p["tau"] * _S / 2.0 + 1), dt)
+        Wu = _tustin(p["r0"] * (p["tau"] * _S + 1) / (p["tau"] * _S / p["rinf"] + 1), dt)
         P = _robust_performance_plant(self.G, Wp, Wu)
         omega = np.logspace(-3, 0, 60) * np.pi / dt          # 60 points: one trial is a few seconds, not tens
         res = musyn(GeneralizedPlant(P, 1, 1), None, None, [[1, 1], [1, 1]], omega, order=0, method="riccati",
