@@ -113,7 +113,7 @@ def imc_2dof(Gm, W1, Mo, rho: float = 1.0, method: str = "lmi", gamma: float | N
     Returns
     -------
     ImcResult
-        ``controller`` = Q₂,m (feedback IMC controller for G_m, sign +1), ``prefilter`` = Q₁,m
+        ``controller`` = Q₂,m (feedback IMC controller for G̃, sign +1), ``prefilter`` = Q₁,m
         (Type-1 scaled, or Type-2 corrected), ``feedback`` = K₂ = Q₂,m(I + G̃ Q₂,m)⁻¹, ``gamma``, ``gamma_opt``,
         ``extras``: ``q1_shaped``, ``q2_shaped``, ``scaling`` (S), ``shaped_plant``, ``weights`` (W₁, W₂),
         ``input_maps`` (F₁, F₂ with Q₁,m = W₁Q₁F₁, Q₂,m = W₁Q₂F₂: S W₂ and W₂ for Type 1, W₂C₁ and W₂C₂ with the
