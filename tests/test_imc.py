@@ -456,6 +456,13 @@ def test_imc_2dof_type2_correction_for_a_loop_model_with_output_delays(rng):
         np.testing.assert_allclose(fixed["y"][:, -1], 0.0, atol=1e-6)
     stale = imc.simulate_imc(on_design.controller, Gt, steps, Q1=on_design.prefilter, disturbance=ramp)
     np.testing.assert_allclose(stale["y"][:, -1], slope * delays, rtol=1e-4, atol=1e-7)
+    # the correction depends on G̃(1) and G̃'(1) only: the same in any state coordinates of G̃ (condition ~1e4)
+    T = np.linalg.qr(rng.normal(size=(Gt.nstates,) * 2))[0] @ np.diag(np.logspace(-2, 2, Gt.nstates))
+    Ti = np.linalg.inv(T)
+    moved = control.ss(Ti @ Gt.A @ T, Ti @ Gt.B, Gt.C @ T, Gt.D, dt)
+    again = imc_2dof(G, W1, Mo, 1.0, method="riccati", tracking_type=2, prefilter_type=1, internal_model=moved)
+    points = np.exp(1j * np.array([1e-3, 0.1, 1.0, 3.0]))
+    np.testing.assert_allclose(again.controller(points), on_loop.controller(points), rtol=1e-7, atol=1e-9)
     with pytest.raises(lr.AssumptionError, match="steady-state gain"):
         imc_2dof(G, W1, Mo, 1.0, method="riccati", tracking_type=2, internal_model=2.0 * Gt)
     with pytest.raises(lr.DimensionError, match="internal_model"):
