@@ -141,12 +141,13 @@ def delay_factorization(G) -> DelayFactorization:
         raise DimensionError(f"delay factorization needs a square plant; G is {ss.noutputs}x{ss.ninputs}")
     n, dt = ss.noutputs, ss.dt
     tf = control.tf(ss)
-    g = [[_siso(tf, i, j) for j in range(n)] for i in range(n)]
+    scale = max(_gain_scale(tf, i, j) for i in range(n) for j in range(n))
+    g = [[_siso(tf, i, j, scale) for j in range(n)] for i in range(n)]
     det = _determinant(g)
-    if _relative_degree(det) is None:
+    if _relative_degree(det) is None or _gain_scale(det, 0, 0) <= 1e-12 * scale ** n:
         from .exceptions import AssumptionError
 
-        raise AssumptionError("G is singular (det G ≡ 0): it has no inverse to factor")
+        raise AssumptionError("G is singular (det G ≡ 0, to round-off): it has no inverse to factor")
     cof = [[_cofactor(g, i, j) for j in range(n)] for i in range(n)]
     rel_det = _relative_degree(det)
     prediction = np.zeros((n, n), dtype=int)
@@ -162,7 +163,18 @@ def delay_factorization(G) -> DelayFactorization:
     return DelayFactorization(delays=delays.astype(int), prediction=prediction, G_plus=G_plus, inverse=inverse)
 
 
-def _siso(tf, i, j) -> control.TransferFunction:
+def _gain_scale(tf, i, j) -> float:
+    """Largest numerator coefficient of entry ``(i, j)`` relative to its monic denominator."""
+    den = _trim(tf.den[i][j])
+    return float(np.max(np.abs(tf.num[i][j])) / abs(den[0])) if den.size else 0.0
+
+
+def _siso(tf, i, j, scale: float) -> control.TransferFunction:
+    """Entry ``(i, j)``, exactly 0 when it is round-off: python-control's MIMO state-space to transfer-function
+    conversion leaves coefficients of 1e-17 in an entry that is structurally zero, which would otherwise count
+    as a transfer function of high relative degree (and a spurious prediction in (8.4))."""
+    if _gain_scale(tf, i, j) <= 1e-12 * scale:
+        return control.tf([0.0], [1.0], tf.dt)
     return control.tf(tf.num[i][j], tf.den[i][j], tf.dt)
 
 
