@@ -32,7 +32,7 @@ from .exceptions import (
     VerificationError,
     VerificationWarning,
 )
-from .mu import mu_lower_bound, mu_sweep, mu_upper_bound, robust_performance, robust_stability
+from .mu import mu_lower_bound, mu_sweep, mu_upper_bound, robust_performance
 from .ncf import CoprimeFactors, ncf
 from .plotting import mu_plot, sigma_plot
 from .robust_stabilization import ncf_gamma_opt, ncf_margin
@@ -42,7 +42,7 @@ from .results import (ControlDiagnosticResult, CrossCheck, ImcLoop, ImcResult, L
                       ReductionResult, RobustAnalysis, SolverInfo, SynthesisResult, TwoDofResult,
                       VerificationReport)
 from .uncertain import UncertainMatrix, UncertainSystem, ureal, uss
-from .uncertain.robust import RobustStabilityMargin, WorstCaseGain, worst_case_gain
+from .uncertain.robust import RobustStabilityMargin, WorstCaseGain, robust_stability, worst_case_gain
 from .synthesis import h2_state_feedback, h2_syn, hinf_state_feedback, hinf_syn, lqg
 from .systems import GeneralizedPlant, as_discrete, c2d, discretize_weight, feedback_loop, lft, spectral_radius
 from .verify import crosscheck, verify

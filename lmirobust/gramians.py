@@ -30,13 +30,16 @@ factor follows from the QR decomposition of ``[Re(YUᴴ); Im(YUᴴ)]``.
 
 from __future__ import annotations
 
+import control
 import numpy as np
 import scipy.linalg as sla
 
 from . import _validation as checks
+from ._frequency import balanced_matrices
 from .exceptions import AssumptionError
+from .systems import spectral_radius
 
-__all__ = ["stein_cholesky", "stein_factors", "gramian_factors"]
+__all__ = ["stein_cholesky", "stein_factors", "gramian_factors", "hankel_singular_values"]
 
 
 def _triangular_factor(M) -> np.ndarray:
@@ -138,3 +141,53 @@ def stein_factors(A, B, C):
         return np.zeros((0, 0)), np.zeros((0, 0))
     S, U = _complex_schur(A)
     return _stein_cholesky_schur(*_transposed_schur(S, U), B.T), _stein_cholesky_schur(S, U, C)
+
+
+def _stable(sys, name="sys"):
+    ss = checks.discrete_system(sys, name)
+    if ss.nstates and spectral_radius(ss.A) >= 1.0:
+        raise AssumptionError(f"{name} is not stable (spectral radius {spectral_radius(ss.A):.6g}): balanced "
+                              "reduction needs Gramians, which exist only for stable systems; use "
+                              "lmirobust.ncf_reduce(sys, order), which reduces its normalized coprime factors")
+    return ss
+
+
+def _scaled(ss):
+    """``ss`` with its states scaled by powers of 2 (:func:`lmirobust._frequency.system_balance`).
+
+    The Gramian factors are accurate in the coordinates they are computed in, but the small
+    singular values of ``R_o R_cᵀ`` carry an absolute error ``eps·‖R_o‖‖R_c‖``: with
+    ``B``, ``C`` graded over decades and a similarity of condition 8e6, ``σ₂ = 5.59e-6`` came
+    out as ``8.09e-6`` although the two realizations differ by 1e-16 in H∞ norm (measured).
+    An exact diagonal scaling first brings ``‖R_o‖‖R_c‖`` down to the size of ``σ₁``.
+    """
+    A, B, C, D, _ = balanced_matrices(ss.A, ss.B, ss.C, ss.D)
+    return control.StateSpace(A, B, C, D, ss.dt)
+
+
+def hankel_singular_values(sys) -> np.ndarray:
+    """Hankel singular values of a stable discrete system, descending (square-root method, no ``BBᵀ``/``CᵀC``).
+
+    Parameters
+    ----------
+    sys : system
+        Stable discrete system (``AssumptionError`` otherwise).
+
+    Returns
+    -------
+    ndarray
+        ``σ₁ ≥ … ≥ σ_n ≥ 0``, the singular values of ``R_o R_cᵀ`` (Hammarling factors, thesis
+        6.30–6.36): invariant under state transformations, accurate down to ``n·eps·σ₁``.
+
+    Examples
+    --------
+    >>> import control, lmirobust as lr
+    >>> hsv = lr.hankel_singular_values(control.tf([1, 0.5], [1, -1.2, 0.35], 0.1))
+    >>> bool(hsv[0] >= hsv[1] > 0)
+    True
+    """
+    ss = _stable(sys)
+    if ss.nstates == 0:
+        return np.zeros(0)
+    Rc, Ro = gramian_factors(_scaled(ss))
+    return np.linalg.svd(Ro @ Rc.T, full_matrices=False)[1][: ss.nstates]

@@ -56,36 +56,13 @@ import numpy as np
 
 from . import _validation as checks
 from .exceptions import AssumptionError, DimensionError, InvalidOptionError
-from ._frequency import balanced_matrices
-from .gramians import gramian_factors, stein_cholesky
+from .gramians import _scaled, _stable, gramian_factors, hankel_singular_values, stein_cholesky
 from .results import ReductionResult
 from .ncf import normalized_lcf
 from .riccati.norms import hinf_bracket
 from .systems import spectral_radius
 
 __all__ = ["hankel_singular_values", "balred", "ncf_reduce"]
-
-
-def _stable(sys, name="sys"):
-    ss = checks.discrete_system(sys, name)
-    if ss.nstates and spectral_radius(ss.A) >= 1.0:
-        raise AssumptionError(f"{name} is not stable (spectral radius {spectral_radius(ss.A):.6g}): balanced "
-                              "reduction needs Gramians, which exist only for stable systems; use "
-                              "lmirobust.ncf_reduce(sys, order), which reduces its normalized coprime factors")
-    return ss
-
-
-def _scaled(ss):
-    """``ss`` with its states scaled by powers of 2 (:func:`lmirobust._frequency.system_balance`).
-
-    The Gramian factors are accurate in the coordinates they are computed in, but the small
-    singular values of ``R_o R_cᵀ`` carry an absolute error ``eps·‖R_o‖‖R_c‖``: with
-    ``B``, ``C`` graded over decades and a similarity of condition 8e6, ``σ₂ = 5.59e-6`` came
-    out as ``8.09e-6`` although the two realizations differ by 1e-16 in H∞ norm (measured).
-    An exact diagonal scaling first brings ``‖R_o‖‖R_c‖`` down to the size of ``σ₁``.
-    """
-    A, B, C, D, _ = balanced_matrices(ss.A, ss.B, ss.C, ss.D)
-    return control.StateSpace(A, B, C, D, ss.dt)
 
 
 def _svd_of_factors(ss, weights=(None, None)):
@@ -133,33 +110,6 @@ def _weight(W, name, ss, rows=None, cols=None):
         raise DimensionError(f"{name} has {W.noutputs} outputs but sys has {cols} inputs: the input weight "
                              "drives the inputs of sys")
     return W
-
-
-def hankel_singular_values(sys) -> np.ndarray:
-    """Hankel singular values of a stable discrete system, descending (square-root method, no ``BBᵀ``/``CᵀC``).
-
-    Parameters
-    ----------
-    sys : system
-        Stable discrete system (``AssumptionError`` otherwise).
-
-    Returns
-    -------
-    ndarray
-        ``σ₁ ≥ … ≥ σ_n ≥ 0``, the singular values of ``R_o R_cᵀ`` (Hammarling factors, thesis
-        6.30–6.36): invariant under state transformations, accurate down to ``n·eps·σ₁``.
-
-    Examples
-    --------
-    >>> import control, lmirobust as lr
-    >>> hsv = lr.hankel_singular_values(control.tf([1, 0.5], [1, -1.2, 0.35], 0.1))
-    >>> bool(hsv[0] >= hsv[1] > 0)
-    True
-    """
-    ss = _stable(sys)
-    if ss.nstates == 0:
-        return np.zeros(0)
-    return _svd_of_factors(_scaled(ss))[3]
 
 
 def _balanced(ss, m, factors):

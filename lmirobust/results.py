@@ -15,6 +15,7 @@ import numpy as np
 
 __all__ = [
     "SolverInfo",
+    "CoprimeFactors",
     "NormResult",
     "VerificationReport",
     "CrossCheck",
@@ -803,3 +804,52 @@ class ControlDiagnosticResult(SynthesisResult):
     maps: dict = field(default_factory=dict)
     scalings: dict = field(default_factory=dict)
     synthesis: Any = None
+
+
+@dataclass(frozen=True)
+class CoprimeFactors:
+    """Normalized coprime factors of ``G``.
+
+    Attributes
+    ----------
+    N, M : StateSpace
+        Left factors, ``G = M⁻¹N``.
+    N_right, M_right : StateSpace
+        Right factors, ``G = N_right M_right⁻¹``.
+    P, Q : ndarray
+        The filter and control Riccati solutions (3.28–3.29).
+    H, Z2 : ndarray
+        Output injection and normalizing factor of the left factorization.
+    """
+
+    N: Any
+    M: Any
+    N_right: Any
+    M_right: Any
+    P: np.ndarray
+    Q: np.ndarray
+    H: np.ndarray
+    Z2: np.ndarray
+    extras: dict = field(default_factory=dict)
+
+    def normalization_error(self, points: int = 400) -> float:
+        """``max_θ max(‖NN* + MM* − I‖, ‖N_r*N_r + M_r*M_r − I‖)`` on a frequency grid.
+
+        Parameters
+        ----------
+        points : int
+            Grid points on ``θ ∈ [0, π]``.
+
+        Returns
+        -------
+        float
+            The largest deviation from normalization (round-off level for exact factors).
+        """
+        worst = 0.0
+        for theta in np.linspace(0.0, np.pi, points):
+            z = np.exp(1j * theta)
+            L = np.hstack([np.atleast_2d(self.N(z)), np.atleast_2d(self.M(z))])
+            R = np.vstack([np.atleast_2d(self.N_right(z)), np.atleast_2d(self.M_right(z))])
+            worst = max(worst, np.linalg.norm(L @ L.conj().T - np.eye(L.shape[0]), 2),
+                        np.linalg.norm(R.conj().T @ R - np.eye(R.shape[1]), 2))
+        return float(worst)

@@ -42,7 +42,7 @@ from .._frequency import frequency_response
 from .._validation import sample_time
 from ..exceptions import (DimensionError, InfeasibleError, InvalidOptionError, LmiRobustWarning, SolverError,
                           UnsupportedError, VerificationError)
-from ..mu.blocks import as_structure
+from ..blocks import as_structure
 from ..mu.bounds import mu_upper_bound
 from ..mu.sweep import frequency_grid, mu_sweep
 from ..results import MusynResult

@@ -1,6 +1,6 @@
 r"""The D-G upper bound of mixed μ as an LMI (Fan, Tits & Doyle 1991), solved as a generalized eigenvalue problem.
 
-For X = DᴴD in the commutant and Hermitian G on the real blocks (:mod:`lmirobust.mu.dg`),
+For X = DᴴD in the commutant and Hermitian G on the real blocks (:mod:`lmirobust.blocks`),
 
 .. math::
     M^H X_L M + j(G_c M − M^H G_c^H) \preceq β^2 X_R
@@ -14,7 +14,7 @@ Dinkelbach's iteration with the previous denominator as normalisation,
 written in Schur-complement form [[t X_R + s B_k − j(G_cM − MᴴG_cᴴ), MᴴX_L], [X_LM, X_L]] ⪰ 0,
 with M, t and B_k as cvxpy Parameters (G_cM is a variable times a parameter: DPP), so one
 compiled problem serves every iteration and every frequency.  Each iterate's bound is
-recomputed from its (X, G) by :func:`lmirobust.mu.dg.dg_bound`.
+recomputed from its (X, G) by :func:`lmirobust.blocks.dg_bound`.
 """
 
 from __future__ import annotations
@@ -24,8 +24,7 @@ import numpy as np
 import scipy.linalg
 
 from ..exceptions import IterationLimitError
-from ..mu.blocks import BlockStructure
-from ..mu.dg import dg_bound
+from ..blocks import BlockStructure, dg_bound
 from ._core import ParametricProblem
 from .mu import RTOL, _commutant, _regularised
 

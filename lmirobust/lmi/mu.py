@@ -1,7 +1,7 @@
 """The D-scaling upper bound of μ as an LMI (thesis 2.97), solved as a generalized eigenvalue problem.
 
 σ̄(D_L M D_R⁻¹) ≤ β  ⟺  Mᴴ X_L M ⪯ β² X_R, with X = DᴴD in the commutant of the
-structure (see :mod:`lmirobust.mu.blocks`). Minimising β² is a *generalized*
+structure (see :mod:`lmirobust.blocks`). Minimising β² is a *generalized*
 eigenvalue problem (quasi-convex: β²·X is bilinear), which cvxpy cannot pose as a
 single SDP. It is solved by Dinkelbach's iteration for matrix ratios:
 
@@ -32,7 +32,7 @@ import numpy as np
 import scipy.linalg
 
 from ..exceptions import IterationLimitError
-from ..mu.blocks import BlockStructure
+from ..blocks import BlockStructure
 from ._core import ParametricProblem
 
 __all__ = ["MuLmi", "scaled_norm_from_x"]

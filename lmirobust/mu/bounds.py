@@ -12,17 +12,16 @@ from .. import _validation as checks
 from .._validation import choice, complex_matrix
 from ..exceptions import VerificationWarning
 from ..lmi.mu import MuLmi, factors_from_x
-from ..results import CrossCheck, MuResult
+from ..results import MuResult
 from ..riccati.mu import fast_upper_bound, osborne_start
-from ..verify import relative_gap
-from .blocks import BlockStructure, as_structure
+from ..verify import MU_TOL, compare_routes
+from ..blocks import BlockStructure, as_structure
 from .lower import power_iteration
 from .mixed import mixed_lower_bound, mixed_upper_bound
 
 __all__ = ["mu_upper_bound", "mu_lower_bound", "MU_TOL"]
 
 #: Relative tolerance within which the LMI and fast upper bounds must agree.
-MU_TOL = 1e-4
 
 
 def mu_upper_bound(M, blocks, *, method: str = "lmi", check: bool = True, start=None) -> MuResult:
@@ -82,10 +81,8 @@ def mu_upper_bound(M, blocks, *, method: str = "lmi", check: bool = True, start=
         return _route(M, structure, method, start)
     fast = _route(M, structure, "fast", start)
     lmi = _route(M, structure, "lmi", start, fast=fast)     # preconditioned with the fast route's scaling
-    gap = relative_gap(lmi.value, fast.value)
-    cross = CrossCheck(lmi=lmi, closed_form=fast, gamma_lmi=lmi.value, gamma_closed_form=fast.value,
-                       rel_gap=gap, agree=gap <= MU_TOL, tol=MU_TOL, quantity="μ upper bound",
-                       closed_form_route="fast (Osborne + BFGS)")
+    cross = compare_routes(lmi, fast, tol=MU_TOL, quantity="μ upper bound", route="fast (Osborne + BFGS)")
+    gap = cross.rel_gap
     if not cross.agree:
         warnings.warn(f"μ upper bound: LMI {lmi.value:.8g} and fast route {fast.value:.8g} differ by "
                       f"{gap:.1e} (tol {MU_TOL:.0e}); both are valid bounds and the smaller is returned",

@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .blocks import BlockStructure
+from ..blocks import BlockStructure
 
 __all__ = ["power_iteration"]
 

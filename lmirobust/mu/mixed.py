@@ -1,7 +1,7 @@
 r"""Mixed μ (real and complex blocks): both upper-bound routes, the lower bound, and the exact special cases.
 
 Upper bound
-    The D-G bound of :mod:`lmirobust.mu.dg`, by the LMI (:mod:`lmirobust.lmi.mixed_mu`) and by
+    The D-G bound of :mod:`lmirobust.blocks`, by the LMI (:mod:`lmirobust.lmi.mixed_mu`) and by
     BFGS (:mod:`lmirobust.riccati.mixed_mu`); each value is recomputed from its certificate
     (X_L, X_R, G).  One real repeated scalar block alone is exact: μ = ρ_R(M), the largest
     modulus of a *real* eigenvalue (0 if M has none), since det(I − δM) = 0 with δ real
@@ -32,11 +32,10 @@ import numpy as np
 import scipy.optimize
 
 from ..lmi.mixed_mu import MixedMuLmi
-from ..results import CrossCheck, MuResult
+from ..results import MuResult
 from ..riccati.mixed_mu import mixed_fast_upper_bound
-from ..verify import relative_gap
-from .blocks import BlockStructure, _blockdiag, as_structure
-from .dg import dg_bound, transformed
+from ..verify import compare_routes
+from ..blocks import BlockStructure, _blockdiag, as_structure, dg_bound, transformed
 from .lower import power_iteration
 
 __all__ = ["mixed_upper_bound", "mixed_lower_bound", "real_spectral_radius", "track_eigenvalues",
@@ -115,10 +114,8 @@ def mixed_upper_bound(M: np.ndarray, structure: BlockStructure, *, method: str =
         return _fast(M, structure) if method == "fast" else _lmi(M, structure, None)
     fast = _fast(M, structure)
     lmi = _lmi(M, structure, fast)
-    gap = relative_gap(lmi.value, fast.value)
-    cross = CrossCheck(lmi=lmi, closed_form=fast, gamma_lmi=lmi.value, gamma_closed_form=fast.value, rel_gap=gap,
-                       agree=gap <= tol or abs(lmi.value - fast.value) <= 1e-9 * max(np.linalg.norm(M, 2), 1e-300),
-                       tol=tol, quantity="mixed-μ upper bound", closed_form_route="fast (BFGS on D, G)")
+    cross = compare_routes(lmi, fast, tol=tol, quantity="mixed-μ upper bound", route="fast (BFGS on D, G)",
+                           atol=1e-9 * max(np.linalg.norm(M, 2), 1e-300))
     best = min((lmi, fast), key=lambda r: r.value)
     return dataclasses.replace(best, crosscheck=cross)
 

@@ -22,7 +22,7 @@ from .._progress import progress_bar
 from .._validation import choice, discrete_system, sample_time
 from ..exceptions import AssumptionError, DimensionError, InvalidOptionError, LmiRobustWarning
 from ..results import MuSweep, RobustAnalysis
-from .blocks import as_structure
+from ..blocks import as_structure
 from .bounds import lower_from_scaling, mu_upper_bound
 
 __all__ = ["mu_sweep", "frequency_grid", "robust_stability", "robust_performance"]
@@ -195,16 +195,13 @@ def _checked_grid(sys, omega) -> np.ndarray:
 def robust_stability(M, blocks=None, omega=None, **kwargs):
     """Robust stability of the loop M–Δ: stable for every structured ‖Δ‖∞ < 1/peak μ.
 
-    For an :class:`~lmirobust.UncertainSystem` (a loop whose uncertainty is a box of real
-    parameters) the margin over the box is returned instead, with certified bounds over all
-    frequencies and the worst parameters verified: :func:`lmirobust.uncertain.robust.
-    parametric_stability_margin` (``blocks`` and ``omega`` are not used; ``kwargs`` go there).
+    An uncertain closed loop (:class:`~lmirobust.UncertainSystem`) goes through
+    :func:`lmirobust.robust_stability`, which dispatches here for a plain system.
 
     Parameters
     ----------
-    M : stable discrete system or UncertainSystem
-        The map the uncertainty sees (N11 of the N–Δ form), ``Σc × Σr`` of the structure; or
-        an uncertain closed loop.
+    M : stable discrete system
+        The map the uncertainty sees (N11 of the N–Δ form), ``Σc × Σr`` of the structure.
     blocks : array_like
         The structure of Δ (MATLAB ``mussv`` convention: ``[r, c]`` full, ``[r, 0]`` repeated
         complex scalar).
@@ -215,25 +212,19 @@ def robust_stability(M, blocks=None, omega=None, **kwargs):
 
     Returns
     -------
-    RobustAnalysis or RobustStabilityMargin
+    RobustAnalysis
         ``robust_stability`` (the μ sweep with its bounds) and ``stability_margin`` =
         1/peak upper bound (guaranteed on the grid; 1/peak lower bound is the largest size that
-        is certainly not tolerated); for an ``UncertainSystem`` a
-        :class:`~lmirobust.uncertain.robust.RobustStabilityMargin`.
+        is certainly not tolerated).
 
     Raises
     ------
     AssumptionError
         ``M`` is unstable (μ analysis assumes a nominally stable loop).
     """
-    from ..uncertain import UncertainSystem
-
-    if isinstance(M, UncertainSystem):
-        from ..uncertain.robust import parametric_stability_margin
-
-        return parametric_stability_margin(M, **kwargs)
     if blocks is None:
-        raise DimensionError("robust_stability(M, blocks): give the block structure of Δ (or pass an UncertainSystem)")
+        raise DimensionError("robust_stability(M, blocks): give the block structure of Δ (or pass an UncertainSystem "
+                             "to lmirobust.robust_stability)")
     sweep = mu_sweep(_stable_system(M, "M"), blocks, omega, **kwargs)
     return RobustAnalysis(robust_stability=sweep, robust_performance=None, nominal_performance=None,
                           stability_margin=_inverse(sweep.peak_upper), performance_level=None)

@@ -1,9 +1,9 @@
 r"""The non-LMI route of the mixed-μ upper bound: quasi-Newton on the D-G scalings.
 
-The bound of :mod:`lmirobust.mu.dg`: β²(D, G) = λ_max(H, X_R) with
+The bound of :mod:`lmirobust.blocks`: β²(D, G) = λ_max(H, X_R) with
 H = MᴴX_LM + j(G_cM − MᴴG_cᴴ), minimised over the commuting scalings (parameters of
 :meth:`BlockStructure.factors`, X = LLᴴ) and the Hermitian Gᵢ of the real blocks
-(:func:`lmirobust.mu.dg.g_blocks_from_params`).  It is the smooth-optimisation counterpart
+(:func:`lmirobust.blocks.g_blocks_from_params`).  It is the smooth-optimisation counterpart
 of the Young–Newlin–Doyle scalings: the same certificate, found by BFGS instead of their
 descent on the Osborne-like form.
 
@@ -26,8 +26,8 @@ import numpy as np
 import scipy.linalg
 import scipy.optimize
 
-from ..mu.blocks import BlockStructure
-from ..mu.dg import dg_bound, g_blocks_from_params, g_embedding, hermitian_parts, n_g_params, transformed
+from ..blocks import (BlockStructure, dg_bound, g_blocks_from_params, g_embedding, hermitian_parts, n_g_params,
+                      transformed)
 from .mu import fast_upper_bound
 
 __all__ = ["mixed_fast_upper_bound"]
@@ -123,7 +123,7 @@ def mixed_fast_upper_bound(M: np.ndarray, structure: BlockStructure, *, max_iter
     Returns
     -------
     value, (X_left, X_right, G_c), info
-        ``value`` = :func:`lmirobust.mu.dg.dg_bound` recomputed at the returned certificate (a valid
+        ``value`` = :func:`lmirobust.blocks.dg_bound` recomputed at the returned certificate (a valid
         bound whatever the optimiser did); ``info`` has ``iterations``, ``passes``, ``converged``,
         ``complex_bound`` (the G = 0 value it started from) and ``complex_scaling`` (its D_L, D_R).
     """

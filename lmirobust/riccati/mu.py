@@ -28,7 +28,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.optimize
 
-from ..mu.blocks import BlockStructure
+from ..blocks import BlockStructure
 
 __all__ = ["osborne_start", "fast_upper_bound", "scaled_sigma"]
 

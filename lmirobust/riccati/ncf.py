@@ -1,4 +1,8 @@
-"""Closed-form NCF loop-shaping controllers (thesis 3.59–3.81), for strictly proper plants and, by a rotation, any D.
+"""Closed forms of NCF: the normalized coprime factors and γ_o, and the loop-shaping controllers.
+
+The factors (3.28–3.35) and the optimal margin γ_o (3.55) are derived in :mod:`lmirobust.ncf`
+(:func:`ncf`, :func:`ncf_gamma_closed_form`); the controllers (3.59–3.81) follow, for strictly proper
+plants and, by a rotation, any D.
 
 With the filter and control Riccati solutions P and Q of the normalized coprime
 factorization (3.28–3.29, D = 0), X∞ = γ²Q((γ² − 1)I − PQ)⁻¹ (3.73), and the
@@ -47,7 +51,90 @@ from __future__ import annotations
 import control
 import numpy as np
 
-__all__ = ["ncf_central_controller", "ncf_optimal_controller", "optimal_ncf_controller"]
+from .._validation import discrete_system
+from ..exceptions import AssumptionError
+from ..gramians import hankel_singular_values
+from ..results import CoprimeFactors
+from ._dare import solve_dare, sqrtm_psd
+
+__all__ = ["ncf", "normalized_lcf", "ncf_gamma_closed_form", "ncf_central_controller",
+           "optimal_ncf_controller_strictly_proper", "optimal_ncf_controller"]
+
+
+def _matrices(ss):
+    return (np.asarray(M, dtype=float) for M in (ss.A, ss.B, ss.C, ss.D))
+
+
+def normalized_lcf(sys):
+    """``(N, M, [N M], P, H, Z₂)`` of the left factorization (module docstring).
+
+    Raises
+    ------
+    AssumptionError
+        ``(C, A)`` not detectable (the filter DARE has no stabilizing solution).
+    """
+    ss = discrete_system(sys)
+    A, B, C, D = _matrices(ss)
+    p, m = C.shape[0], B.shape[1]
+    sol = solve_dare(A.T, C.T, B @ B.T, np.eye(p) + D @ D.T, B @ D.T)
+    if not sol.ok:
+        raise AssumptionError(f"no normalized coprime factorization: the filter Riccati equation (3.28) has no "
+                              f"stabilizing solution ({sol.reason}); (C, A) must be detectable")
+    H = sol.F.T
+    Z2 = np.linalg.inv(sqrtm_psd(sol.Delta))
+    NM = control.StateSpace(A + H @ C, np.hstack([B + H @ D, H]), Z2 @ C, np.hstack([Z2 @ D, Z2]), ss.dt)
+    N = control.StateSpace(NM.A, NM.B[:, :m], NM.C, NM.D[:, :m], ss.dt)
+    M = control.StateSpace(NM.A, NM.B[:, m:], NM.C, NM.D[:, m:], ss.dt)
+    return N, M, NM, sol.X, H, Z2
+
+
+def ncf(G) -> CoprimeFactors:
+    """Normalized left (and right) coprime factorization of a discrete system (3.28–3.35).
+
+    Parameters
+    ----------
+    G : system
+        Discrete-time plant, stable or not; ``(A, B)`` stabilizable and ``(C, A)`` detectable.
+
+    Returns
+    -------
+    CoprimeFactors
+        ``N, M`` with ``G = M⁻¹N`` (left), ``N_right, M_right`` (right), ``P``, ``Q``;
+        ``normalization_error()`` checks ``NN~ + MM~ = I`` on a grid.
+
+    Examples
+    --------
+    >>> import control, lmirobust as lr
+    >>> f = lr.ncf(control.tf([1], [1, -1.5], 0.1))      # unstable plant
+    >>> f.normalization_error() < 1e-10
+    True
+    """
+    ss = discrete_system(G, "G")
+    N, M, NM, P, H, Z2 = normalized_lcf(ss)
+    A, B, C, D = _matrices(ss)
+    m = B.shape[1]
+    sol = solve_dare(A, B, C.T @ C, np.eye(m) + D.T @ D, C.T @ D)
+    if not sol.ok:
+        raise AssumptionError(f"no normalized right coprime factorization: the control Riccati equation (3.29) has "
+                              f"no stabilizing solution ({sol.reason}); (A, B) must be stabilizable")
+    F = sol.F
+    Z1 = np.linalg.inv(sqrtm_psd(sol.Delta))
+    AF = A + B @ F
+    Nr = control.StateSpace(AF, B @ Z1, C + D @ F, D @ Z1, ss.dt)
+    Mr = control.StateSpace(AF, B @ Z1, F, Z1, ss.dt)
+    return CoprimeFactors(N, M, Nr, Mr, P, sol.X, H, Z2, {"F": F, "Z1": Z1, "NM": NM})
+
+
+def ncf_gamma_closed_form(G) -> tuple[float, dict]:
+    """``γ_o = √(1 + λmax(PQ))`` (3.55) and the Hankel-norm form, with the certificates."""
+    factors = ncf(G)
+    lam = float(np.max(np.real(np.linalg.eigvals(factors.P @ factors.Q)))) if factors.P.size else 0.0
+    gamma = float(np.sqrt(1.0 + max(lam, 0.0)))
+    NM = factors.extras["NM"]
+    hankel = float(hankel_singular_values(NM)[0]) if NM.nstates else 0.0
+    gamma_hankel = float(1.0 / np.sqrt(max(1.0 - hankel**2, 1e-300)))
+    return gamma, {"P": factors.P, "Q": factors.Q, "lambda_max_PQ": lam, "hankel_norm_NM": hankel,
+                   "gamma_from_hankel": gamma_hankel, "factors": factors}
 
 
 def _pieces(A, B, C, P, Q, gamma):
@@ -65,7 +152,7 @@ def ncf_central_controller(A, B, C, P, Q, gamma: float):
     return Lam @ core, Lam @ core @ P @ C.T, Ck, Ck @ P @ C.T
 
 
-def ncf_optimal_controller(A, B, C, P, Q, *, rtol: float = 1e-8):
+def optimal_ncf_controller_strictly_proper(A, B, C, P, Q, *, rtol: float = 1e-8):
     """The reduced-order optimal controller (3.78–3.81) and (γ_o, r).
 
     ``r`` is the number of singular values of Λ(γ_o) below ``rtol``·σ₁ (the multiplicity of
@@ -90,19 +177,17 @@ def optimal_ncf_controller(A, B, C, D, *, rtol: float = 1e-8):
         ``factors`` are the normalized coprime factors of the strictly proper plant the
         formulas (3.73–3.81) were applied to (``G`` itself when ``D = 0``).
     """
-    from ..ncf import ncf
-
     A, B, C, D = (np.atleast_2d(np.asarray(M, dtype=float)) for M in (A, B, C, D))
     if not np.any(D):
         factors = ncf(control.ss(A, B, C, D, True))
-        controller, gamma_o, removed = ncf_optimal_controller(A, B, C, factors.P, factors.Q, rtol=rtol)
+        controller, gamma_o, removed = optimal_ncf_controller_strictly_proper(A, B, C, factors.P, factors.Q, rtol=rtol)
         return controller, gamma_o, removed, factors
     Su = _inverse_sqrt(np.eye(D.shape[1]) + D.T @ D)
     Sy = _inverse_sqrt(np.eye(D.shape[0]) + D @ D.T)
     At = A - B @ np.linalg.solve(np.eye(D.shape[1]) + D.T @ D, D.T @ C)
     Bt, Ct = B @ Su, Sy @ C
     factors = ncf(control.ss(At, Bt, Ct, np.zeros_like(D), True))
-    (Ak, Bk, Ck, Dk), gamma_o, removed = ncf_optimal_controller(At, Bt, Ct, factors.P, factors.Q, rtol=rtol)
+    (Ak, Bk, Ck, Dk), gamma_o, removed = optimal_ncf_controller_strictly_proper(At, Bt, Ct, factors.P, factors.Q, rtol=rtol)
     # u = a u' + b y', y = c u' + d y' with u' = K̃ y':  y' = F⁻¹(y − c C_k ξ), F = c D_k + d
     a, b, c, d = Su, -D.T @ Sy, D @ Su, Sy
     F = c @ Dk + d

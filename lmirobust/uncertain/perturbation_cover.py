@@ -52,7 +52,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..mu.blocks import as_structure
+from ..blocks import as_structure
 from ..riccati.mixed_mu import mixed_fast_upper_bound
 
 __all__ = ["perturbation_cover"]

@@ -47,14 +47,15 @@ import numpy as np
 
 from .._frequency import frequency_response
 from ..exceptions import AssumptionError, IterationLimitError
-from ..mu.blocks import as_structure
+from ..blocks import as_structure
 from ..mu.mixed import bisect_real_crossing, track_eigenvalues
+from ..mu.sweep import robust_stability as mu_robust_stability
 from ..riccati.mixed_mu import mixed_fast_upper_bound
 from ..results import _ReprMixin
 from ..systems import spectral_radius
 from .system import UncertainSystem
 
-__all__ = ["RobustStabilityMargin", "parametric_stability_margin", "WorstCaseGain", "worst_case_gain",
+__all__ = ["robust_stability", "RobustStabilityMargin", "parametric_stability_margin", "WorstCaseGain", "worst_case_gain",
            "LFT_COVER_MAX_STATES"]
 
 #: Loops with more states certify arcs by :mod:`~lmirobust.uncertain.perturbation_cover` under ``cover="auto"``
@@ -298,6 +299,45 @@ def _destabilising_pole(loop: UncertainSystem, worst_norm: dict) -> tuple[comple
         return pole, True
     inside, beyond = poles(1 - VERIFY_TOL), poles(1 + VERIFY_TOL)
     return pole, bool(np.max(np.abs(inside)) < 1 <= np.max(np.abs(beyond)))
+
+
+def robust_stability(M, blocks=None, omega=None, **kwargs):
+    """Robust stability of a loop: over a box of real parameters, or of M–Δ for a block structure.
+
+    For an :class:`~lmirobust.UncertainSystem` (a loop whose uncertainty is a box of real
+    parameters) the margin over the box is returned, with certified bounds over all frequencies
+    and the worst parameters verified: :func:`parametric_stability_margin` (``blocks`` and
+    ``omega`` are not used; ``kwargs`` go there).  For a stable system ``M`` and a structure
+    ``blocks``: :func:`lmirobust.mu.robust_stability`, the μ sweep of M–Δ (stable for every
+    structured ‖Δ‖∞ < 1/peak μ).
+
+    Parameters
+    ----------
+    M : stable discrete system or UncertainSystem
+        The map the uncertainty sees (N11 of the N–Δ form), ``Σc × Σr`` of the structure; or
+        an uncertain closed loop.
+    blocks : array_like
+        The structure of Δ (MATLAB ``mussv`` convention: ``[r, c]`` full, ``[r, 0]`` repeated
+        complex scalar).
+    omega : array_like, optional
+        Frequencies in rad/s; default a grid refined near lightly damped poles.
+    **kwargs
+        Passed to :func:`parametric_stability_margin` or :func:`lmirobust.mu_sweep`.
+
+    Returns
+    -------
+    RobustAnalysis or RobustStabilityMargin
+        ``robust_stability`` (the μ sweep with its bounds) and ``stability_margin`` =
+        1/peak upper bound; for an ``UncertainSystem`` a :class:`RobustStabilityMargin`.
+
+    Raises
+    ------
+    AssumptionError
+        ``M`` is unstable (μ analysis assumes a nominally stable loop).
+    """
+    if isinstance(M, UncertainSystem):
+        return parametric_stability_margin(M, **kwargs)
+    return mu_robust_stability(M, blocks, omega, **kwargs)
 
 
 def parametric_stability_margin(loop: UncertainSystem, *, n_theta: int = 400, arcs: int = 8, tol: float = 2e-2,
