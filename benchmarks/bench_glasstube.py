@@ -28,7 +28,7 @@ import os
 import time
 from concurrent.futures import ProcessPoolExecutor
 
-from lmirobust.casestudies.glasstube.designs import _worst, tune
+from lmirobust.casestudies.glasstube.regenerate import tune, worst_over_bank
 from lmirobust.casestudies.glasstube.regenerate import start_point
 
 
@@ -36,7 +36,7 @@ def one_trial(measure, tracking_type, executor=None, repeat=3):
     p = start_point(measure, tracking_type)
     start = time.perf_counter()
     for _ in range(repeat):
-        _worst(measure, tracking_type, p, executor)
+        worst_over_bank(measure, tracking_type, p, executor)
     return (time.perf_counter() - start) / repeat
 
 

@@ -30,7 +30,7 @@ from lmirobust.casestudies.ifac1993 import designs as D
 from lmirobust.casestudies.ifac1993.benchmark import corner_stability
 from lmirobust.casestudies.ifac1993.plant import ifac1993_nominal
 from lmirobust.casestudies.ifac1993.simulation import HARD_LIMIT, SATURATION, simulate_benchmark
-from lmirobust.design.moi.cases import REJECTED
+from lmirobust._parallel import REJECTED
 from lmirobust.design.moi.parameterisations import PARAMETERISATIONS
 
 PENALTY = 20.0

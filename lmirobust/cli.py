@@ -76,55 +76,28 @@ def _plots(plants: dict, folder: Path) -> None:
 def _ifac93(args) -> int:
     import json
 
-    from .casestudies.ifac1993 import benchmark as B
     from .casestudies.ifac1993.designs import METHODS
-    from .exceptions import InvalidOptionError
+    from .casestudies.ifac1993.figures import benchmark_plot
+    from .casestudies.ifac1993.study import run_study
 
     if (args.table is None) == (args.stress is None):
         print("lmirobust ifac93: give --stress S --method M (one design) or --table S (all methods)", file=sys.stderr)
         return 2
-    stress = args.table or args.stress
     if args.table is None and args.method is None:
         print("lmirobust ifac93: --stress needs --method, one of " + ", ".join(METHODS), file=sys.stderr)
         return 2
-    methods = [args.method] if args.table is None else [m for m in METHODS if m != "mu" or stress < 3]
-    thesis = B.THESIS_TABLES[stress]
-    print(f"IFAC 1993 benchmark, stress level {stress}: {args.runs} runs of 20 s, seed {args.seed}; MOI designs "
-          f"({'designed now' if args.redesign else 'stored'}); rise = thesis's −0.8→+0.8, rise₀ = (4.38) from the step")
-    print(B.HEADER)
-    rows, results = [], {}
-    for method in methods:
-        try:
-            K, adaptive, info = B.method_controller(method, stress, redesign=args.redesign, seed=args.seed)
-        except InvalidOptionError as exc:            # no stored design for this level: reported, not fatal
-            print(f"{method:<15} no design: {exc}")
-            continue
-        row, result = B.benchmark_row(method, stress, K, adaptive=adaptive, runs=args.runs, seed=args.seed)
-        if args.margins:
-            margin = B.parametric_margin(K, stress)
-            row["real_mu_margin"] = [margin.margin, margin.margin_upper]
-        elif isinstance(info, dict) and "real_mu_margin" in info and not adaptive:
-            row["real_mu_margin"] = info["real_mu_margin"]
-        rows.append(row)
-        results[method] = result
-        margin_text = ("   μ margin (bilinear family) [{:.3f}, {:.3f}]".format(*row["real_mu_margin"])
-                       if "real_mu_margin" in row else "")
-        print(B.format_row(row, thesis.get(method)) + margin_text)
-    if args.table is not None:
-        print(f"\nThe thesis's own controllers where the OCR keeps them (readings: {len(B.READINGS)} noted in "
-              "lmirobust.casestudies.ifac1993.benchmark.READINGS):")
-        for method, (K, adaptive, eq) in B.published_controllers(stress).items():
-            row, _ = B.benchmark_row(method, stress, K, adaptive=adaptive, runs=args.runs, seed=args.seed)
-            print(B.format_row({**row, "method": f"{method} ({eq})"[:15]}, thesis.get(method)))
+    stress = args.table or args.stress
+    study = run_study(stress, None if args.table is not None else [args.method], runs=args.runs, seed=args.seed,
+                      redesign=args.redesign, margins=args.margins, echo=print)
     if args.json:
-        Path(args.json).write_text(json.dumps({"stress": stress, "rows": rows}, indent=1) + "\n")
+        Path(args.json).write_text(json.dumps(study.to_json(), indent=1) + "\n")
         print(f"wrote {args.json}")
-    if args.plot and results:
+    if args.plot and study.results:
         import matplotlib
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
-        method, result = next(iter(results.items()))
-        fig = B.benchmark_plot(result, f"IFAC 1993, stress level {stress}, {method}: {result.runs} runs")
+        method, result = next(iter(study.results.items()))
+        fig = benchmark_plot(result, f"IFAC 1993, stress level {stress}, {method}: {result.runs} runs")
         fig.savefig(args.plot, dpi=110)
         plt.close(fig)
         print(f"wrote {args.plot}")
@@ -134,38 +107,16 @@ def _ifac93(args) -> int:
 def _jetengine(args) -> int:
     import json
 
-    from .casestudies import jet_engine as J
+    from .casestudies.jet_engine.figures import write_figures
+    from .casestudies.jet_engine.study import run_study
 
-    print("Jet engine (thesis §9.6.2, surrogate model): single-step 4-DOF H∞ control and diagnostics, "
-          f"Ts = {J.SAMPLE_TIME} s")
-    if args.method == "lmi":
-        result = J.design(method="lmi", check=True)
-        cross = result.verification.crosscheck
-        gamma_lmi, gamma_riccati = float(cross.gamma_lmi), float(cross.gamma_closed_form)
-        print(f"γ: LMI {gamma_lmi:.6g}, Riccati {gamma_riccati:.6g} (relative gap {cross.rel_gap:.1e}); "
-              f"thesis 4.355 for its own model")
-    else:
-        result = J.design(method="riccati", check=False)
-        gamma_lmi, gamma_riccati = None, float(result.gamma_opt)
-        print(f"γ: Riccati {gamma_riccati:.6g} (LMI route not run: --method riccati); thesis 4.355 for its own model")
-    specs = J.specifications(result)
-    for name, spec in specs.items():
-        print(f"  {name:<24} {spec['value']:>10.4g}  bound {spec['bound']:>8.4g}  "
-              f"{'pass' if spec['pass'] else 'FAIL'}")
-    reduction, diff = J.reduce_controller(result, args.order)
-    print(f"controller: {result.controller.nstates} states (thesis 32), reduced to {reduction.reduced.nstates} by "
-          f"coprime factors (thesis 13): largest response difference in the failure scenario {100 * diff:.2f} %")
+    study = run_study(args.method, args.order)
+    print("\n".join(study.report()))
     if args.json:
-        payload = {"gamma_lmi": gamma_lmi, "gamma_riccati": gamma_riccati,
-                   "controller_order": int(result.controller.nstates),
-                   "reduced_order": int(reduction.reduced.nstates), "reduction_max_response_diff": diff,
-                   "specs": specs}
-        Path(args.json).write_text(json.dumps(payload, indent=1) + "\n")
+        Path(args.json).write_text(json.dumps(study.to_json(), indent=1) + "\n")
         print(f"wrote {args.json}")
     if args.plot:
-        from .plotting import jet_engine_figures
-
-        for path in jet_engine_figures(result, reduction.reduced, Path(args.plot)):
+        for path in write_figures(study, Path(args.plot)):
             print(f"wrote {path}")
     return 0
 
@@ -173,7 +124,8 @@ def _jetengine(args) -> int:
 def _glasstube(args) -> int:
     import json
 
-    from .casestudies.glasstube.study import run_study, write_figures
+    from .casestudies.glasstube.figures import write_figures
+    from .casestudies.glasstube.study import run_study
 
     study = run_study(args.measure, args.type, identify=args.identify, seed=args.seed, margin=args.margin)
     print("\n".join(study.report()))

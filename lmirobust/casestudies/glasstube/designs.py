@@ -53,7 +53,6 @@ with the library's typed ``SolverError``.
 from __future__ import annotations
 
 import dataclasses
-import functools
 import json
 import warnings
 from pathlib import Path
@@ -65,13 +64,13 @@ from ...delays import add_delays, delay_factorization
 from ...design.imc import imc_loop
 from ... import _validation as V
 from ...design.imc_2dof import imc_2dof
-from ...design.moi.cases import from_portable, portable
+from ..._parallel import from_portable, portable
 from ...exceptions import InvalidOptionError, LmiRobustError
 from ...systems import discretize_weight
 from . import plant, specs
 
 __all__ = ["GlassTubeDesign", "PARAMETERS", "BOUNDS", "SCHEME", "START", "design", "stored_parameters", "scalings",
-           "weights", "evaluate", "evaluate_model", "step_responses", "tune", "DESIGNS", "implemented_controller"]
+           "weights", "evaluate", "evaluate_model", "step_responses", "DESIGNS", "implemented_controller"]
 
 DESIGNS = Path(__file__).with_name("data") / "designs.json"
 #: Scheme per measure (§8.4: the output-delay block for measures 1–2, the factorization for 3).
@@ -397,70 +396,3 @@ def stored_parameters(measure: int, tracking_type: int = 1) -> dict:
         if key in stored:
             return dict(stored[key]["parameters"])
     return dict(START[(measure, tracking_type)])
-
-
-def tune(measure: int, tracking_type: int = 1, start: dict | None = None, max_evaluations: int = 150, seed=None,
-         progress=None, scheme: str = "simplex", step: float = 0.1, executor=None):
-    """The MOI of §8.4 over the weight parameters: every φ of (8.12)–(8.21), worst over the bank.
-
-    ``executor`` (any ``concurrent.futures.Executor``) evaluates the bank models of a trial in
-    parallel; the search and its result are those of the serial run.
-
-    Returns
-    -------
-    MoiResult
-    """
-    from ...design.moi import Inequality, moi
-
-    names = PARAMETERS[tracking_type]
-    start = {k: float(v) for k, v in (start or stored_parameters(measure, tracking_type)).items() if k in names}
-    box = {k: BOUNDS[k] for k in names}
-    start = {k: min(max(v, box[k][0]), box[k][1]) for k, v in start.items()}
-    cache: dict = {}
-
-    def worst(p):
-        key = tuple(round(p[k], 12) for k in names)
-        if key not in cache:
-            cache[key] = _worst(measure, tracking_type, p, executor)
-        return cache[key]
-
-    bounds = {**{k: b + specs.TOLERANCE for k, b in specs.bounds(measure).items()},
-              **dict.fromkeys(NOISE_NAMES, NOISE_BOUND), **dict.fromkeys(INTERACTION_NAMES, INTERACTION_BOUND)}
-    inequalities = [Inequality(name, (lambda p, n=name: worst(p)[n]), bound) for name, bound in bounds.items()]
-    return moi(inequalities, start, box, stability=lambda p: worst(p)["unstable"], log_scale=True,
-               max_evaluations=max_evaluations, seed=seed, progress=progress, scheme=scheme, step=step)
-
-
-def _worst(measure, tracking_type, p, executor=None) -> dict:
-    """Worst value of each functional over the bank, the noise and interaction ratios, the unstable bank loops."""
-    from .performance import noise_ratios
-
-    names = specs.NAMES + NOISE_NAMES + INTERACTION_NAMES
-    try:
-        d = design(measure, tracking_type, p)
-        rows = evaluate(d, executor=executor)
-    except LmiRobustError:
-        return {**{k: np.inf for k in names}, "unstable": np.inf}
-    unstable = sum(not r["stable"] for r in rows.values())
-    if unstable:
-        return {**{k: np.inf for k in names}, "unstable": float(unstable)}
-    worst = {k: max(r["values"][k] for r in rows.values()) for k in specs.NAMES}
-    baseline = _baseline_interaction(measure)
-    ratios = [max(rows[n]["interaction_pct"][k] / baseline[n][k] for n in baseline) for k in range(2)]
-    return {**worst, **dict(zip(NOISE_NAMES, noise_ratios(d))), **dict(zip(INTERACTION_NAMES, ratios)),
-            "unstable": 0.0}
-
-
-@functools.lru_cache(maxsize=None)
-def _baseline_interaction(measure: int) -> dict:
-    """Per-cent interaction (WT step, OD step) of the LQ-IMF baseline on each perturbed model."""
-    from .comparison import baseline, baseline_loop
-
-    lq = baseline(measure)
-    out = {}
-    for name, Gp in plant.model_bank(measure).items():
-        loop = baseline_loop(lq, measure, Gp)
-        if loop.stable:
-            t, responses = step_responses(loop, measure)
-            out[name] = specs.interaction_pct(specs.functionals(t, responses, measure))
-    return out

@@ -3,7 +3,7 @@
 Run:  python -m lmirobust.casestudies.glasstube.regenerate [--cases 1-1 3-2 ...] [--jobs 2] [--evaluations 250]
       [--start-scale w_wt=2 tau=1.25]
 
-Each case ``measure-type`` is tuned by :func:`lmirobust.casestudies.glasstube.designs.tune` from
+Each case ``measure-type`` is tuned by :func:`tune` from
 its start point: the stored design when there is one (a continuation), else :data:`HAND_START`
 (Type 2 from the stored Type-1 design of the measure plus the zeros).  The file is updated, not
 replaced, so cases can be regenerated one at a time; ``--jobs`` runs cases in parallel processes.
@@ -17,13 +17,22 @@ Measured: 1.5–3 s a trial (a Riccati design and 14 step responses on the 7 ban
 from __future__ import annotations
 
 import argparse
+import functools
 import json
 import multiprocessing
 import os
 import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
 
-from .designs import BOUNDS, DESIGNS, PARAMETERS, tune
+import numpy as np
+
+from ...design.moi import Inequality, moi
+from ...exceptions import LmiRobustError
+from . import plant, specs
+from .comparison import baseline, baseline_loop
+from .designs import (BOUNDS, DESIGNS, INTERACTION_BOUND, INTERACTION_NAMES, NOISE_BOUND, NOISE_NAMES, PARAMETERS,
+                      design, evaluate, step_responses, stored_parameters)
+from .performance import noise_ratios
 
 #: Start points found by hand on the surrogate (the thesis's final weights, :data:`~lmirobust.casestudies.glasstube.designs.START`, are
 #: for its own models and data scaling: on the surrogate they give OD rises of 50 %, measured).  W₁'s
@@ -38,6 +47,67 @@ HAND_START = {
 }
 TYPE2_ZEROS = {"z_mp": 0.01, "z_ds": 0.01}
 CASES = tuple(f"{m}-{t}" for t in (1, 2) for m in (1, 2, 3))
+
+
+def tune(measure: int, tracking_type: int = 1, start: dict | None = None, max_evaluations: int = 150, seed=None,
+         progress=None, scheme: str = "simplex", step: float = 0.1, executor=None):
+    """The MOI of §8.4 over the weight parameters: every φ of (8.12)–(8.21), worst over the bank.
+
+    ``executor`` (any ``concurrent.futures.Executor``) evaluates the bank models of a trial in
+    parallel; the search and its result are those of the serial run.
+
+    Returns
+    -------
+    MoiResult
+    """
+    names = PARAMETERS[tracking_type]
+    start = {k: float(v) for k, v in (start or stored_parameters(measure, tracking_type)).items() if k in names}
+    box = {k: BOUNDS[k] for k in names}
+    start = {k: min(max(v, box[k][0]), box[k][1]) for k, v in start.items()}
+    cache: dict = {}
+
+    def worst(p):
+        key = tuple(round(p[k], 12) for k in names)
+        if key not in cache:
+            cache[key] = worst_over_bank(measure, tracking_type, p, executor)
+        return cache[key]
+
+    bounds = {**{k: b + specs.TOLERANCE for k, b in specs.bounds(measure).items()},
+              **dict.fromkeys(NOISE_NAMES, NOISE_BOUND), **dict.fromkeys(INTERACTION_NAMES, INTERACTION_BOUND)}
+    inequalities = [Inequality(name, (lambda p, n=name: worst(p)[n]), bound) for name, bound in bounds.items()]
+    return moi(inequalities, start, box, stability=lambda p: worst(p)["unstable"], log_scale=True,
+               max_evaluations=max_evaluations, seed=seed, progress=progress, scheme=scheme, step=step)
+
+
+def worst_over_bank(measure: int, tracking_type: int, p: dict, executor=None) -> dict:
+    """Worst value of each functional over the bank, the noise and interaction ratios, the unstable bank loops."""
+    names = specs.NAMES + NOISE_NAMES + INTERACTION_NAMES
+    try:
+        d = design(measure, tracking_type, p)
+        rows = evaluate(d, executor=executor)
+    except LmiRobustError:
+        return {**{k: np.inf for k in names}, "unstable": np.inf}
+    unstable = sum(not r["stable"] for r in rows.values())
+    if unstable:
+        return {**{k: np.inf for k in names}, "unstable": float(unstable)}
+    worst = {k: max(r["values"][k] for r in rows.values()) for k in specs.NAMES}
+    baseline = _baseline_interaction(measure)
+    ratios = [max(rows[n]["interaction_pct"][k] / baseline[n][k] for n in baseline) for k in range(2)]
+    return {**worst, **dict(zip(NOISE_NAMES, noise_ratios(d))), **dict(zip(INTERACTION_NAMES, ratios)),
+            "unstable": 0.0}
+
+
+@functools.lru_cache(maxsize=None)
+def _baseline_interaction(measure: int) -> dict:
+    """Per-cent interaction (WT step, OD step) of the LQ-IMF baseline on each perturbed model."""
+    lq = baseline(measure)
+    out = {}
+    for name, Gp in plant.model_bank(measure).items():
+        loop = baseline_loop(lq, measure, Gp)
+        if loop.stable:
+            t, responses = step_responses(loop, measure)
+            out[name] = specs.interaction_pct(specs.functionals(t, responses, measure))
+    return out
 
 
 def _stored() -> dict:

@@ -17,6 +17,7 @@ import dataclasses
 import numpy as np
 
 from ...exceptions import LmiRobustError
+from .._store import system_json
 from . import parametric, plant
 from .comparison import interaction_table
 from .designs import design, evaluate
@@ -110,7 +111,7 @@ class GlassTubeStudy:
                 "parameters": dict(self.design.parameters), "scheme": self.design.scheme,
                 "gamma": float(self.design.result.gamma),
                 "internal_model_order": int(self.reduction["internal_model_order"]),
-                "reduced_controller": _matrices(K), "reduced_imc_controller": _matrices(self.reduction["reduced_imc"]),
+                "reduced_controller": system_json(K), "reduced_imc_controller": system_json(self.reduction["reduced_imc"]),
                 "gain_margin": self.gain_margin}
 
     def report(self) -> list:
@@ -170,11 +171,6 @@ def _identification_rows(ident) -> list:
             f"{v['validation'][1]:.4f} (estimation / validation; thesis 0.1820 / 0.1795, 0.1896 / 0.2069 at its "
             f"own signal-to-noise ratio); staircase gains within {gain_err:.1f} %; delays "
             f"{ident.delays_s.tolist()} s"]
-
-
-def _matrices(K) -> dict:
-    return {"A": np.asarray(K.A).tolist(), "B": np.asarray(K.B).tolist(), "C": np.asarray(K.C).tolist(),
-            "D": np.asarray(K.D).tolist(), "dt": float(K.dt)}
 
 
 def _reduction_errors(red) -> str:
@@ -253,94 +249,3 @@ def run_study(measure: int, tracking_type: int = 1, *, parameters: dict | None =
                           interaction=interaction_table(d), reduction=_reduce(d),
                           noise=noise_suppression(d, seed=seed), trend=trend_response(d), identification=ident,
                           gain_margin=_gain_margin(d, margin, parameters is None))
-
-
-def step_figure(study: GlassTubeStudy):
-    """Fig. 8.19–8.24 style: the two step responses (outputs and inputs) on every bank model."""
-    import matplotlib.pyplot as plt
-
-    from .designs import bank as bank_models, step_responses
-
-    fig, axes = plt.subplots(2, 2, figsize=(10, 6), sharex=True)
-    for name, Gp in bank_models(study.measure).items():
-        loop = study.design.loop(Gp)
-        if not loop.stable:
-            continue
-        t, responses = step_responses(loop, study.measure)
-        for k, (y, u) in enumerate(responses):
-            axes[0, k].plot(t / 60, y.T, lw=0.8, color="C0" if name == "true" else "0.6")
-            axes[1, k].plot(t / 60, u.T, lw=0.8, color="C1" if name == "true" else "0.7")
-    for k, title in enumerate(("WT step 0.2 mm", "OD step 1.0 mm")):
-        axes[0, k].set_title(title)
-        axes[1, k].set_xlabel("t (min)")
-    axes[0, 0].set_ylabel("WT, OD (mm)")
-    axes[1, 0].set_ylabel("MP, DS")
-    fig.suptitle(f"Measure {study.measure}, Type {study.tracking_type}: steps on the bank (true process coloured)")
-    fig.tight_layout()
-    return fig
-
-
-def sigma_figure(study: GlassTubeStudy):
-    """Figs 8.15–8.17: σ of S and T of both controllers and the robust-stability bounds (nominal model)."""
-    import matplotlib.pyplot as plt
-
-    from .comparison import baseline, baseline_loop, robustness_bounds, sigma_curves
-
-    omega = np.logspace(-4, np.log10(np.pi / plant.SAMPLE_TIME), 300)
-    lq = baseline(study.measure)
-    fig, axes = plt.subplots(1, 3, figsize=(13, 4))
-    for label, loop, style in (("2-DOF IMC", study.design.loop(), "-"),
-                               ("LQ-IMF", baseline_loop(lq, study.measure), "--")):
-        curves = sigma_curves(loop, omega)
-        for ax, key in zip(axes[:2], ("S", "T")):
-            ax.loglog(omega, curves[key][:, 0], style, label=f"{label} σ̄")
-            ax.loglog(omega, curves[key][:, 1], style, lw=0.7, label=f"{label} σ̲")
-    for ax, key in zip(axes[:2], ("S", "T")):
-        ax.set_title(f"{key} (output)")
-        ax.set_xlabel("ω (rad/s)")
-        ax.legend(fontsize=7)
-    bounds = robustness_bounds(study.design.result.controller, study.design.internal_model, omega)
-    axes[2].loglog(omega, bounds["additive"], label="additive 1/σ̄(Q₂)")
-    axes[2].loglog(omega, bounds["multiplicative"], label="multiplicative 1/σ̄(G̃Q₂)")
-    axes[2].set_title("robust-stability bounds (Fig. 8.17)")
-    axes[2].set_xlabel("ω (rad/s)")
-    axes[2].legend(fontsize=7)
-    fig.tight_layout()
-    return fig
-
-
-def trend_figure(study: GlassTubeStudy):
-    """Figs 8.26–8.28: the outputs under a slow ramp disturbance, open and closed loop."""
-    import matplotlib.pyplot as plt
-
-    tr = study.trend
-    fig, axes = plt.subplots(1, 2, figsize=(10, 3.5))
-    for k, name in enumerate(("WT", "OD")):
-        axes[k].plot(tr["t"] / 60, tr["open"][k], "k--", lw=0.8, label="open loop")
-        axes[k].plot(tr["t"] / 60, tr["closed"][k], label=f"Type {study.tracking_type}")
-        axes[k].set_title(f"{name}: ramp disturbance")
-        axes[k].set_xlabel("t (min)")
-        axes[k].legend(fontsize=8)
-    fig.tight_layout()
-    return fig
-
-
-def write_figures(study: GlassTubeStudy, folder) -> list:
-    """Write the step, sigma and trend figures as PNG files into ``folder``; returns the paths."""
-    from pathlib import Path
-
-    import matplotlib
-    import matplotlib.pyplot as plt
-
-    matplotlib.use("Agg")
-    folder = Path(folder)
-    folder.mkdir(parents=True, exist_ok=True)
-    paths = []
-    for name, make in (("steps", step_figure), ("sigma", sigma_figure), ("trend", trend_figure)):
-        fig = make(study)
-        path = folder / f"glasstube-m{study.measure}-type{study.tracking_type}-{name}.png"
-        fig.savefig(path, dpi=110)
-        plt.close(fig)
-        paths.append(path)
-    return paths
-

@@ -14,12 +14,13 @@ the level-2 W₂ of (4.51)) and are not rebuilt.
 from __future__ import annotations
 
 import control
-import numpy as np
 
-from ...design.moi.parameterisations import LQG, _tustin, two_input
+from ...design.moi.parameterisations import LQG, two_input
 from ...sampled_data import closed_loop_at_samples
 from ...systems import c2d, spectral_radius
+from .._store import system_json as controller_json
 from .plant import DEFAULT_SAMPLE_TIME, ifac1993_nominal, vertex_plants
+from .figures import benchmark_plot
 from .simulation import simulate_benchmark
 
 __all__ = ["THESIS_TABLES", "READINGS", "published_controllers", "benchmark_row", "corner_stability",
@@ -45,6 +46,11 @@ READINGS = {
 _S = control.tf("s")
 
 
+def _bilinear(sys, dt):
+    """A controller or weight designed in s, on the bilinear map at ``dt`` (as the thesis, §4.4.3)."""
+    return c2d(control.ss(sys), dt, method="bilinear")
+
+
 def published_controllers(stress: int, dt: float = DEFAULT_SAMPLE_TIME) -> dict:
     """The thesis's readable controllers of one stress level, as 2-input discrete controllers.
 
@@ -65,22 +71,22 @@ def published_controllers(stress: int, dt: float = DEFAULT_SAMPLE_TIME) -> dict:
     lqg = LQG(G)
     out = {}
     if stress == 1:
-        out["pi"] = (two_input(_tustin(2.30 + 0.52 / _S, dt)), False, "4.42")
+        out["pi"] = (two_input(_bilinear(2.30 + 0.52 / _S, dt)), False, "4.42")
         out["lqg"] = (lqg({"qc": 40.08, "rho_c": 1.0, "qf": 1.0, "rho_f": 1e-3}).controller, False, "4.43")
     if stress == 2:
         out["lqg"] = (lqg({"qc": 38.08, "rho_c": 0.818, "qf": 1.217, "rho_f": 2.823e-3}).controller, False, "4.48")
     if stress == 3:
         out["lqg"] = (lqg({"qc": 28.07, "rho_c": 0.590, "qf": 1.659, "rho_f": 5.079e-3}).controller, False, "4.55")
-        W1 = _tustin((10.69e-3 * _S + 0.157) / ((_S + 0.6356) * (_S + 1e-3)), dt)
-        W2 = _tustin((61.5 * _S + 240) / (_S + 400), dt)
+        W1 = _bilinear((10.69e-3 * _S + 0.157) / ((_S + 0.6356) * (_S + 1e-3)), dt)
+        W2 = _bilinear((61.5 * _S + 240) / (_S + 400), dt)
         K = two_input(mixsyn(G, W1, W2, method="riccati", check=False).controller)
         out["mixsyn"] = (K, False, "4.56–4.57")
         out["adaptive"] = (K, True, "4.56–4.57 + Fig. 4.4")
-        Wl = _tustin((3.244 * _S**2 + 1.844 * _S + 1.662) / (_S * (1.570 * _S**2 + 1.666 * _S + 1)), dt)
+        Wl = _bilinear((3.244 * _S**2 + 1.844 * _S + 1.662) / (_S * (1.570 * _S**2 + 1.666 * _S + 1)), dt)
         out["lsdp"] = (two_input(-control.ss(ncfsyn(G, Wl, method="riccati", factor=1.0, check=False).controller)),
                        False, "4.58")
-        Wp = _tustin((3.390 * _S**2 + 1.760 * _S + 1.627) / (_S * (1.459 * _S**2 + 1.817 * _S + 1)), dt)
-        Kp = _tustin((0.579 * _S**2 + 1.092 * _S + 1) / (0.127 * _S**2 + 0.647 * _S + 1), dt)
+        Wp = _bilinear((3.390 * _S**2 + 1.760 * _S + 1.627) / (_S * (1.459 * _S**2 + 1.817 * _S + 1)), dt)
+        Kp = _bilinear((0.579 * _S**2 + 1.092 * _S + 1) / (0.127 * _S**2 + 0.647 * _S + 1), dt)
         Kfb = -control.ss(ncfsyn(G, Wp, method="riccati", factor=1.0, check=False).controller)
         out["lsdp-prefilter"] = (two_input(Kfb, Kp), False, "4.59–4.60")
         W2dof = c2d(control.ss(420 * (_S + 0.0342) / (_S * (148 * _S + 1))), dt, method="zoh")  # see LSDP2DOF
@@ -105,13 +111,6 @@ def corner_stability(controller, stress: int) -> tuple[bool, float]:
     """
     radius = max(spectral_radius(closed_loop_at_samples(G, controller).A) for G in vertex_plants(stress, "corners"))
     return radius < 1.0, radius
-
-
-def controller_json(K) -> dict:
-    """``{"A", "B", "C", "D", "dt"}`` of a discrete controller (lists of lists)."""
-    K = control.ss(K)
-    return {"A": np.asarray(K.A).tolist(), "B": np.asarray(K.B).tolist(), "C": np.asarray(K.C).tolist(),
-            "D": np.asarray(K.D).tolist(), "dt": float(K.dt)}
 
 
 def benchmark_row(method: str, stress: int, controller, *, adaptive: bool = False, runs: int = 15, seed=0):
@@ -185,57 +184,6 @@ def format_row(row: dict, thesis=None) -> str:
 
 HEADER = ("method          over.  under. rise   rise₀  settle max|y| max|u|  |y|≤1.5 corners   | thesis: over. "
           "under. rise")
-
-
-def benchmark_plot(result, title: str = ""):
-    """The benchmark's windows (§4.2.2): every run's output, bands ±1.2 (dotted) and ±1.5 (dashed).
-
-    Parameters
-    ----------
-    result : BenchmarkResult or sequence of BenchmarkResult
-        One result: its output window and its plant input below.  Several (e.g. one per stress
-        level, as the benchmark asks): one output window each, side by side.
-    title : str
-
-    Returns
-    -------
-    matplotlib.figure.Figure
-    """
-    import matplotlib.pyplot as plt
-
-    results = [result] if not isinstance(result, (list, tuple)) else list(result)
-    if len(results) == 1:
-        fig, (ax_y, ax_u) = plt.subplots(2, 1, figsize=(8, 6), sharex=True, height_ratios=(2, 1))
-        _output_window(ax_y, results[0])
-        for u in results[0].u:
-            ax_u.plot(results[0].t, u, lw=0.6)
-        for sign in (1, -1):
-            ax_u.axhline(5 * sign, color="grey", ls="--", lw=0.8)
-        ax_u.set_ylabel("input u")
-        ax_u.set_xlabel("time (s)")
-        axes = [ax_y]
-    else:
-        fig, axes = plt.subplots(1, len(results), figsize=(4.5 * len(results), 3.8), sharey=True)
-        for ax, res in zip(axes, results):
-            _output_window(ax, res)
-            ax.set_xlabel("time (s)")
-    if title:
-        fig.suptitle(title)
-    fig.tight_layout()
-    return fig
-
-
-def _output_window(ax, result):
-    for y in result.y:
-        ax.plot(result.t, y, lw=0.7)
-    ax.plot(result.t, result.r[0], "k", lw=0.8)
-    for level, style in ((1.2, ":"), (1.5, "--")):
-        for sign in (1, -1):
-            ax.axhline(sign * level, color="grey", ls=style, lw=0.8)
-    ax.set_xlim(0, result.t[-1])
-    ax.set_ylim(-1.6, 1.6)
-    ax.set_ylabel("output y")
-    ax.set_title(f"stress level {result.stress}, {result.runs} runs", fontsize=10)
 
 
 def parametric_margin(controller, stress: int):

@@ -211,7 +211,7 @@ def simulate_benchmark(controller, stress: int, *, runs: int = 15, seed=0, durat
     steps = int(round(duration / dt))
     times = np.arange(steps) * dt
     r = np.where((times % 20.0) < 10.0, 1.0, -1.0)
-    from ...design.moi.cases import portable
+    from ..._parallel import portable
     job = (portable(K), stress, r, noise, extra_lag, oversample, variation_period, adaptive, adaptive_window, vary)
     mapper = map if executor is None else executor.map
     outputs = list(mapper(_seeded_run, seeds, [job] * runs))

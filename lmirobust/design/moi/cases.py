@@ -13,18 +13,14 @@ from __future__ import annotations
 import functools
 from dataclasses import dataclass, field
 
-import control
 import numpy as np
 
-from ...exceptions import AssumptionError, LmiRobustError
+from ..._parallel import from_portable, portable
+from ...exceptions import AssumptionError
 from ...sampled_data import closed_loop_at_samples, sampled_step
 from ...systems import spectral_radius
 
 __all__ = ["Design", "LoopCase", "StepFunctional", "DesignValue", "stability_functional", "on_step"]
-
-#: Exceptions of a design step that make a trial *rejected* (never a crash of the search).
-REJECTED = (LmiRobustError, np.linalg.LinAlgError, ArithmeticError, ValueError)
-
 
 @dataclass(frozen=True)
 class Design:
@@ -129,24 +125,6 @@ def evaluate_case(design, plant, functionals, duration, oversample) -> list:
     design, plant = from_portable(design), from_portable(plant)
     case = LoopCase(design, plant, duration, oversample)
     return [float(f(case)) for f in functionals]
-
-
-def portable(system):
-    """A system (or a :class:`Design`) as plain arrays, for a process pool: python-control's
-    ``StateSpace`` holds a lambda and does not pickle."""
-    if isinstance(system, Design):
-        return Design(portable(system.controller), system.values)
-    S = control.ss(system)
-    return ("ss", *(np.asarray(M, float) for M in (S.A, S.B, S.C, S.D)), S.dt)
-
-
-def from_portable(item):
-    """The inverse of :func:`portable` (anything else is returned as it is)."""
-    if isinstance(item, Design):
-        return Design(from_portable(item.controller), item.values)
-    if isinstance(item, tuple) and item and item[0] == "ss":
-        return control.StateSpace(*item[1:])
-    return item
 
 
 def worst_over_plants(design, plants, functionals, duration, oversample, executor=None) -> np.ndarray:

@@ -15,9 +15,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ... import _validation as V
+from ..._parallel import REJECTED
 from ..._progress import progress_bar
 from ...exceptions import AssumptionError, InputTypeError, InvalidOptionError
-from .cases import REJECTED, Design, stability_functional, worst_over_plants
+from .cases import Design, stability_functional, worst_over_plants
 from .inequalities import Inequality, ParameterBox
 from .search import MovingBoundaries, SearchStop, rosenbrock_search, simplex_search
 

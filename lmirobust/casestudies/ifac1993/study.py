@@ -1,0 +1,130 @@
+"""The IFAC 1993 study as one call: every method's row at a stress level, beside Tables 4.1–4.3.
+
+:func:`run_study` is what ``lmirobust ifac93`` runs: the stored (or redesigned) MOI controller of each
+method, its benchmark row (15 runs of 20 s), the thesis's own controllers where the OCR keeps them,
+and the real-μ margin over the level's box when asked.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from ...exceptions import InvalidOptionError
+from . import benchmark as B
+from .designs import METHODS
+
+__all__ = ["IfacStudy", "run_study", "table_methods"]
+
+
+def table_methods(stress: int) -> list[str]:
+    """The methods of the thesis's table at ``stress`` (μ has no level-3 design: Table 4.3 has no μ row)."""
+    return [m for m in METHODS if m != "mu" or stress < 3]
+
+
+@dataclass(frozen=True)
+class IfacStudy:
+    """Rows of one stress level.
+
+    Attributes
+    ----------
+    stress, runs, seed : int
+    redesign : bool
+        The MOI designs were rerun instead of loaded.
+    rows : list of dict
+        One row per method with a design (the ``--json`` layout: see :func:`~.benchmark.benchmark_row`).
+    results : dict
+        Method → :class:`~.simulation.BenchmarkResult` of its row.
+    lines : list of str
+        The report, in the order it was made (a method without a design is a line, not an error).
+    """
+
+    stress: int
+    runs: int
+    seed: int
+    redesign: bool
+    rows: list = field(default_factory=list)
+    results: dict = field(default_factory=dict)
+    lines: list = field(default_factory=list)
+
+    def report(self) -> list[str]:
+        """The lines ``lmirobust ifac93`` prints."""
+        return list(self.lines)
+
+    def to_json(self) -> dict:
+        """The ``--json`` payload: ``{"stress", "rows"}`` (keys read by tests outside this repository)."""
+        return {"stress": self.stress, "rows": self.rows}
+
+
+def _header(stress, runs, seed, redesign) -> list[str]:
+    return [f"IFAC 1993 benchmark, stress level {stress}: {runs} runs of 20 s, seed {seed}; MOI designs "
+            f"({'designed now' if redesign else 'stored'}); rise = thesis's −0.8→+0.8, rise₀ = (4.38) from the step",
+            B.HEADER]
+
+
+def _method_row(method, stress, runs, seed, redesign, margins):
+    """``(row, result)`` of one method; ``InvalidOptionError`` when it has no design at this level."""
+    K, adaptive, info = B.method_controller(method, stress, redesign=redesign, seed=seed)
+    row, result = B.benchmark_row(method, stress, K, adaptive=adaptive, runs=runs, seed=seed)
+    if margins:
+        margin = B.parametric_margin(K, stress)
+        row["real_mu_margin"] = [margin.margin, margin.margin_upper]
+    elif isinstance(info, dict) and "real_mu_margin" in info and not adaptive:
+        row["real_mu_margin"] = info["real_mu_margin"]
+    return row, result
+
+
+def _published_lines(stress, runs, seed, thesis) -> list[str]:
+    lines = [f"\nThe thesis's own controllers where the OCR keeps them (readings: {len(B.READINGS)} noted in "
+             "lmirobust.casestudies.ifac1993.benchmark.READINGS):"]
+    for method, (K, adaptive, eq) in B.published_controllers(stress).items():
+        row, _ = B.benchmark_row(method, stress, K, adaptive=adaptive, runs=runs, seed=seed)
+        lines.append(B.format_row({**row, "method": f"{method} ({eq})"[:15]}, thesis.get(method)))
+    return lines
+
+
+def run_study(stress: int, methods=None, *, runs: int = 15, seed: int = 0, redesign: bool = False,
+              margins: bool = False, published: bool | None = None, echo=None) -> IfacStudy:
+    """Every method's benchmark row at ``stress`` (Tables 4.1–4.3).
+
+    Parameters
+    ----------
+    stress : {1, 2, 3}
+    methods : sequence of str, optional
+        Default: the methods of the thesis's table (:func:`table_methods`).
+    runs, seed : int
+        20-s runs of the benchmark and the seed of their variations and noise.
+    redesign : bool
+        Rerun MOI instead of loading the stored designs (minutes per method).
+    margins : bool
+        Certify the real-μ margin over the box now (about 2 min per design) instead of reading it.
+    published : bool, optional
+        Also the rows of the thesis's own controllers (default: when ``methods`` is the whole table).
+    echo : callable, optional
+        Called with each report line as soon as it is made (the CLI passes ``print``).
+
+    Returns
+    -------
+    IfacStudy
+    """
+    table = methods is None
+    methods = table_methods(stress) if table else list(methods)
+    study = IfacStudy(stress, runs, seed, redesign)
+    say = (lambda line: (study.lines.append(line), echo(line) if echo else None))
+    for line in _header(stress, runs, seed, redesign):
+        say(line)
+    thesis = B.THESIS_TABLES[stress]
+    for method in methods:
+        try:
+            row, result = _method_row(method, stress, runs, seed, redesign, margins)
+        except InvalidOptionError as exc:            # no stored design for this level: reported, not fatal
+            say(f"{method:<15} no design: {exc}")
+            continue
+        study.rows.append(row)
+        study.results[method] = result
+        margin_text = ("   μ margin (bilinear family) [{:.3f}, {:.3f}]".format(*row["real_mu_margin"])
+                       if "real_mu_margin" in row else "")
+        say(B.format_row(row, thesis.get(method)) + margin_text)
+    if table if published is None else published:
+        for line in _published_lines(stress, runs, seed, thesis):
+            say(line)
+    return study
