@@ -58,7 +58,6 @@ def hinf_norm(sys, method: str = "pencil", tol: float = 1e-9, *, solver: str | N
     return hinf_norm_pencil(sys, tol=tol)
 
 
-hinf_norm.closed_form_method = "pencil"
 
 
 def h2_norm(sys, method: str = "gramian", *, solver: str | None = None) -> NormResult:
@@ -92,4 +91,3 @@ def h2_norm(sys, method: str = "gramian", *, solver: str | None = None) -> NormR
     return h2_norm_gramian(sys)
 
 
-h2_norm.closed_form_method = "gramian"

@@ -83,7 +83,6 @@ def _ncf_gamma_lmi(ss, solver):
                                                       "closed_form": closed_form}, "ncf", ss, result.solver)
 
 
-ncf_gamma_opt.closed_form_method = "riccati"
 
 
 def ncf_margin(G, K, sign: int = -1) -> float:

@@ -32,7 +32,7 @@ from .riccati.hinf import (NUMERICAL, Rejection, central_controller, gamma_itera
                             state_feedback)
 from .riccati.norms import h2_norm_gramian, hinf_norm_below, hinf_norm_pencil
 from .systems import GeneralizedPlant, generalized_plant, lft, spectral_radius
-from .verify import SYNTHESIS_TOL, enforce, relative_gap, verify
+from .verify import SYNTHESIS_TOL, compare_routes, enforce, verify
 
 __all__ = ["hinf_syn", "h2_syn", "hinf_state_feedback", "h2_state_feedback", "lqg"]
 
@@ -276,14 +276,7 @@ def _route_crosscheck(primary, other, tol, atol=0.0) -> CrossCheck:
     report says so instead of comparing γ with itself.
     """
     lmi, cf = (primary, other) if primary.method == "lmi" else (other, primary)
-    if lmi.gamma_opt is None and cf.gamma_opt is None:
-        return CrossCheck(lmi=lmi, closed_form=cf, gamma_lmi=lmi.gamma, gamma_closed_form=cf.gamma, rel_gap=0.0,
-                          agree=True, tol=tol, quantity="feasibility at the given γ", closed_form_route="Riccati")
-    ga = lmi.gamma_opt if lmi.gamma_opt is not None else lmi.gamma
-    gb = cf.gamma_opt if cf.gamma_opt is not None else cf.gamma
-    gap = relative_gap(ga, gb)
-    return CrossCheck(lmi=lmi, closed_form=cf, gamma_lmi=ga, gamma_closed_form=gb, rel_gap=gap,
-                      agree=gap <= tol or abs(ga - gb) <= atol, tol=tol, closed_form_route="Riccati", atol=atol)
+    return compare_routes(lmi, cf, tol=tol, atol=atol, prescribed=lmi.gamma_opt is None and cf.gamma_opt is None)
 
 
 def _finish(primary, run_other, method, check, tol, strict, verify_tol=None, atol=0.0):
@@ -370,7 +363,6 @@ def hinf_syn(P, nmeas: int | None = None, ncon: int | None = None, method: str =
     return _finish(primary, run[other], method, check, SYNTHESIS_TOL, strict, atol=1e-6 * gp.gamma_scale())
 
 
-hinf_syn.closed_form_method = "riccati"
 
 
 # --- H2 output feedback -----------------------------------------------------------------------------------
@@ -425,7 +417,6 @@ def h2_syn(P, nmeas: int | None = None, ncon: int | None = None, method: str = "
     return _finish(primary, run[other], method, check, H2_TOL, strict, verify_tol=1e-6, atol=1e-4 * gp.gamma_scale())
 
 
-h2_syn.closed_form_method = "riccati"
 
 
 def lqg(G, Q, R, W, V, method: str = "lmi", *, check=True, strict: bool = True, solver: str | None = None):
@@ -573,7 +564,6 @@ def hinf_state_feedback(P, ncon: int, method: str = "lmi", gamma: float | None =
     return _finish(primary, run[other], method, check, SYNTHESIS_TOL, strict)
 
 
-hinf_state_feedback.closed_form_method = "riccati"
 
 
 def h2_state_feedback(P, ncon: int, method: str = "lmi", *, check=True, strict: bool = True,
@@ -622,4 +612,3 @@ def h2_state_feedback(P, ncon: int, method: str = "lmi", *, check=True, strict: 
     return _finish(primary, run[other], method, check, H2_TOL, strict, verify_tol=1e-6)
 
 
-h2_state_feedback.closed_form_method = "riccati"

@@ -11,12 +11,23 @@
   residuals small.
 
 :func:`crosscheck` runs any public function by both routes and compares γ.
+
+The route registry
+------------------
+:data:`ROUTES` is the one table of which public function is solved by which two routes (the
+``method=`` values of each), what quantity the two must agree on and to what tolerance; a function
+with one route has an entry that says how it is verified instead.  :func:`crosscheck` reads it, and
+every :class:`~lmirobust.results.CrossCheck` of the library is built by :func:`compare_routes`.
+Adding a two-route problem is then: its LMI back-end in :mod:`lmirobust.lmi`, its closed form in
+:mod:`lmirobust.riccati`, and one :class:`Routes` entry here.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import numbers
 import warnings
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -26,12 +37,15 @@ from .results import CrossCheck, NormResult, SynthesisResult, VerificationReport
 from .riccati.norms import h2_norm_gramian, hinf_norm_pencil
 from .systems import spectral_radius
 
-__all__ = ["verify", "crosscheck", "relative_gap", "NORM_TOL", "SYNTHESIS_TOL", "enforce", "with_crosscheck"]
+__all__ = ["verify", "crosscheck", "compare_routes", "Routes", "ROUTES", "relative_gap", "NORM_TOL", "SYNTHESIS_TOL",
+           "MU_TOL", "enforce", "with_crosscheck"]
 
 #: Relative agreement required between the two routes for a norm.
 NORM_TOL = 1e-6
 #: Relative agreement required between the two routes for a synthesis γ.
 SYNTHESIS_TOL = 1e-4
+#: Relative agreement required between the two routes for a μ upper bound.
+MU_TOL = 1e-4
 #: Names of certificate matrices that must be positive semidefinite.
 PSD_CERTIFICATES = ("P", "X", "Y", "Wo", "W", "Q", "R", "S", "X_cl")
 
@@ -44,6 +58,53 @@ def relative_gap(a: float, b: float) -> float:
         return np.inf
     scale = max(abs(a), abs(b))
     return abs(a - b) / scale if scale > 0 else 0.0
+
+
+def _compared_value(result) -> float:
+    """The number two routes are compared on: a float as it is, ``gamma_opt`` when a result has one, else
+    ``gamma``, else ``value`` (norms, μ bounds)."""
+    if isinstance(result, numbers.Real):
+        return float(result)
+    opt = getattr(result, "gamma_opt", None)
+    if opt is not None:
+        return float(opt)
+    gamma = getattr(result, "gamma", None)
+    return float(result.value if gamma is None else gamma)
+
+
+def compare_routes(lmi, closed_form, *, tol: float, quantity: str = "optimal γ", route: str = "Riccati",
+                   atol: float = 0.0, prescribed: bool = False) -> CrossCheck:
+    """The cross-check of two routes' results: their compared values, relative gap and agreement.
+
+    Parameters
+    ----------
+    lmi, closed_form : result or float
+        What each route returned (a float for a closed form that is a number, such as γ_o).
+    tol : float
+        Relative agreement required.
+    quantity : str
+        What is compared, for messages (``"optimal γ"``, ``"H∞ norm"``, ``"μ upper bound"``, ...).
+    route : str
+        Name of the second route in messages.
+    atol : float
+        Absolute agreement floor, for problems whose optimum is 0.
+    prescribed : bool
+        The level was prescribed (no optimum to compare): the check is that both routes delivered a
+        result at that level; ``rel_gap`` is 0.
+
+    Returns
+    -------
+    CrossCheck
+    """
+    if prescribed:
+        return CrossCheck(lmi=lmi, closed_form=closed_form, gamma_lmi=lmi.gamma, gamma_closed_form=closed_form.gamma,
+                          rel_gap=0.0, agree=True, tol=tol, quantity="feasibility at the given γ",
+                          closed_form_route=route)
+    ga, gb = _compared_value(lmi), _compared_value(closed_form)
+    gap = relative_gap(ga, gb)
+    return CrossCheck(lmi=lmi, closed_form=closed_form, gamma_lmi=ga, gamma_closed_form=gb, rel_gap=gap,
+                      agree=bool(gap <= tol or abs(ga - gb) <= atol), tol=tol, quantity=quantity,
+                      closed_form_route=route, atol=atol)
 
 
 def _min_eig(certificates: dict) -> float | None:
@@ -93,8 +154,7 @@ def _verify_norm(result: NormResult, tol: float) -> VerificationReport:
     gap = relative_gap(result.value, other.value)
     min_eig, residual, messages = _norm_certificate(result)
     lmi, cf = (result, other) if result.method == "lmi" else (other, result)
-    check = CrossCheck(lmi=lmi, closed_form=cf, gamma_lmi=lmi.value, gamma_closed_form=cf.value, rel_gap=gap,
-                       agree=gap <= tol, tol=tol, quantity=_NORM_NAMES.get(result.norm, result.norm), closed_form_route=cf.method)
+    check = compare_routes(lmi, cf, tol=tol, quantity=_NORM_NAMES.get(result.norm, result.norm), route=cf.method)
     ok_cert = (min_eig is None or min_eig > -1e-9) and (residual is None or residual < 1e-6)
     failures = []
     if gap > tol:
@@ -201,36 +261,124 @@ def enforce(result, report: VerificationReport, strict: bool = True):
     return result
 
 
-def _optimum(result) -> float:
-    """The γ two routes are compared on: ``gamma_opt`` when the result has one, else ``gamma``."""
-    opt = getattr(result, "gamma_opt", None)
-    return float(result.gamma if opt is None else opt)
+@dataclass(frozen=True)
+class Routes:
+    """One entry of the route registry: how a public function is solved twice, or verified once.
+
+    Attributes
+    ----------
+    lmi, closed_form : str or None
+        The ``method=`` values of the two routes (``None`` for a function with one route).
+    route : str
+        Name of the closed-form route in messages (``"Riccati"``, ``"pencil"``, ``"fast"``, ...).
+    quantity : str
+        What the two routes must agree on.
+    tol : float
+        Their relative agreement.
+    verified_by : str
+        For a function with one route: how its result is checked instead.
+    options : tuple of (name, value)
+        Keyword arguments both routes are called with (``check=False`` where the function would
+        otherwise run both routes itself).
+    """
+
+    lmi: str | None = "lmi"
+    closed_form: str | None = "riccati"
+    route: str = "Riccati"
+    quantity: str = "optimal γ"
+    tol: float = SYNTHESIS_TOL
+    verified_by: str = ""
+    options: tuple = ()
+
+    @property
+    def two_routes(self) -> bool:
+        """Whether :func:`crosscheck` can run this function by two routes."""
+        return self.lmi is not None and self.closed_form is not None
+
+
+def _one_route(how: str) -> Routes:
+    return Routes(lmi=None, closed_form=None, route="", quantity="", tol=0.0, verified_by=how)
+
+
+_SYNTHESIS = Routes()
+#: The route registry: public function name → :class:`Routes` (module docstring).
+ROUTES = {
+    "hinf_norm": Routes("lmi", "pencil", "pencil", "H∞ norm", NORM_TOL),
+    "h2_norm": Routes("lmi", "gramian", "gramian", "H2 norm", NORM_TOL),
+    "ncf_gamma_opt": Routes("lmi", "riccati", "riccati", "optimal γ_o (3.55)", NORM_TOL),
+    "mu_upper_bound": Routes("lmi", "fast", "fast (Osborne + BFGS)", "μ upper bound", MU_TOL,
+                             options=(("check", False),)),
+    **dict.fromkeys(("hinf_syn", "h2_syn", "hinf_state_feedback", "h2_state_feedback", "lqg", "mixsyn", "ncfsyn",
+                     "lsdp_2dof", "imc_syn", "imc_ncfsyn", "imc_2dof", "lq_imf", "control_diagnostic_syn",
+                     "h2_control_diagnostic", "musyn"), _SYNTHESIS),
+    "mu_sweep": _one_route("each frequency's upper bound is cross-checked by both μ routes inside the sweep "
+                           "(mu_upper_bound, check=True); call crosscheck(lr.mu_upper_bound, M, blocks) on one "
+                           "frequency's matrix"),
+    "mu_lower_bound": _one_route("a lower bound is its own certificate: the returned Δ* has σ̄(Δ*) = 1/value and "
+                                 "MuResult.residual = σ_min(I − MΔ*) ≈ 0 (det(I − MΔ*) = 0); compare it with "
+                                 "mu_upper_bound, which has two routes"),
+    "hankel_singular_values": _one_route("a closed form (Hammarling Cholesky factors); tested against SLICOT AB09AD "
+                                         "and for invariance under state transformations"),
+    "balred": _one_route("the result's `error` is the achieved H∞ error recomputed by the pencil and checked "
+                         "against the a-priori bound 2·Σ tail σ (ReductionResult.error_bound)"),
+    "ncf_reduce": _one_route("the factor error is recomputed by the pencil and checked against the a-priori bound "
+                             "(ReductionResult.error, .error_bound)"),
+    "ncf": _one_route("CoprimeFactors.normalization_error() checks NN~ + MM~ = I; the Riccati solutions are "
+                      "cross-checked through ncf_gamma_opt"),
+    "ncf_margin": _one_route("b(G, K) = 1/‖lft(ncf_plant(G), K)‖∞ by the pencil; for a second route run "
+                             "crosscheck(lr.hinf_norm, lft(ncf_plant(G), K)) on that loop"),
+    "delay_factorization": _one_route("an exact construction from the cofactors of G and their relative degrees (no "
+                                      "numerical solve to check); tested on the thesis's example (8.2–8.4)"),
+    "robust_stability": _one_route("certified by μ on frequency arcs (both μ routes per arc) and the worst "
+                                   "parameters verified by a pole on the circle or a stability crossing"),
+    "worst_case_gain": _one_route("bracketed by a mixed-μ upper bound and a verified worst parameter point"),
+    "imc_fir_syn": _one_route("a convex FIR bound on the rational optimum, verified on its closed loop"),
+}
+
+
+def routes_of(fn) -> Routes:
+    """The registry entry of ``fn`` (a public lmirobust function, or its name).
+
+    Raises
+    ------
+    InvalidOptionError
+        ``fn`` is not in the registry.
+    """
+    name = fn if isinstance(fn, str) else getattr(fn, "__name__", repr(fn))
+    if name not in ROUTES:
+        raise InvalidOptionError(f"{name} is not in lmirobust's route registry (lmirobust.verify.ROUTES): it is "
+                                 "not a problem solved twice; registered: " + ", ".join(sorted(ROUTES)))
+    return ROUTES[name]
 
 
 def crosscheck(fn, *args, rtol: float | None = None, **kwargs) -> CrossCheck:
     """Run ``fn`` by the LMI route and by the closed-form route and compare their γ.
 
-    ``fn(*args, method="lmi", **kwargs)`` is compared with
-    ``fn(*args, method=fn.closed_form_method, **kwargs)`` (``"riccati"`` for
-    synthesis functions, ``"pencil"`` for :func:`hinf_norm`, ``"gramian"`` for
-    :func:`h2_norm`).  For syntheses the routes' optimum estimates
-    ``gamma_opt`` are compared (each controller's verified ``gamma`` may sit a
-    small back-off above it).
+    The two routes are those :data:`ROUTES` names for ``fn``: ``fn(*args, method="lmi", **kwargs)``
+    against ``fn(*args, method="riccati", **kwargs)`` for syntheses, ``"pencil"`` for
+    :func:`hinf_norm`, ``"gramian"`` for :func:`h2_norm`, ``"fast"`` for :func:`mu_upper_bound`.  For
+    syntheses the routes' optimum estimates ``gamma_opt`` are compared (each controller's verified
+    ``gamma`` may sit a small back-off above it).
 
     Parameters
     ----------
     fn : callable
-        A public lmirobust function with a ``method`` argument.
+        A public lmirobust function with two routes.
     *args, **kwargs
         Passed to ``fn`` by both routes.
     rtol : float, optional
-        Agreement tolerance (default :data:`NORM_TOL` for norms,
-        :data:`SYNTHESIS_TOL` otherwise).
+        Agreement tolerance (default: the registry's, :data:`NORM_TOL` for norms,
+        :data:`SYNTHESIS_TOL` for syntheses).
 
     Returns
     -------
     CrossCheck
         Both results, ``rel_gap`` and ``agree``.
+
+    Raises
+    ------
+    InvalidOptionError
+        ``fn`` has one route (the message says how it is verified instead) or is not registered.
 
     Examples
     --------
@@ -239,18 +387,14 @@ def crosscheck(fn, *args, rtol: float | None = None, **kwargs) -> CrossCheck:
     >>> cc.agree
     True
     """
-    closed_form = getattr(fn, "closed_form_method", "riccati")
-    a = fn(*args, method="lmi", **kwargs)
-    b = fn(*args, method=closed_form, **kwargs)
-    ga, gb = _optimum(a), _optimum(b)
-    if rtol is None:
-        rtol = NORM_TOL if isinstance(a, NormResult) else SYNTHESIS_TOL
-    gap = relative_gap(ga, gb)
-    if isinstance(a, NormResult):
-        return CrossCheck(lmi=a, closed_form=b, gamma_lmi=ga, gamma_closed_form=gb, rel_gap=gap, agree=gap <= rtol,
-                          tol=rtol, quantity=_NORM_NAMES.get(a.norm, a.norm), closed_form_route=closed_form)
-    quantity = "optimal γ"
-    if getattr(a, "gamma_opt", None) is None and getattr(b, "gamma_opt", None) is None:
-        quantity = "feasibility at the given γ"
-    return CrossCheck(lmi=a, closed_form=b, gamma_lmi=ga, gamma_closed_form=gb, rel_gap=gap, agree=gap <= rtol,
-                      tol=rtol, quantity=quantity, closed_form_route=_ROUTE_NAMES.get(closed_form, closed_form))
+    entry = routes_of(fn)
+    if not entry.two_routes:
+        raise InvalidOptionError(f"{fn.__name__} has one route, so there is nothing to cross-check: "
+                                 f"{entry.verified_by}")
+    kwargs = {**dict(entry.options), **kwargs}
+    a = fn(*args, method=entry.lmi, **kwargs)
+    b = fn(*args, method=entry.closed_form, **kwargs)
+    prescribed = (isinstance(a, SynthesisResult) and getattr(a, "gamma_opt", None) is None
+                  and getattr(b, "gamma_opt", None) is None)
+    return compare_routes(a, b, tol=entry.tol if rtol is None else rtol, quantity=entry.quantity, route=entry.route,
+                          prescribed=prescribed)

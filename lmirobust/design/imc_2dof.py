@@ -30,13 +30,13 @@ import numpy as np
 
 from .. import _validation as V
 from ..exceptions import AssumptionError, DimensionError, InfeasibleError, InvalidOptionError
-from ..results import CrossCheck, ImcResult, SynthesisResult
+from ..results import ImcResult, SynthesisResult
 from ..robust_stabilization import ncf_margin
 from ..riccati.hinf import _full_information
 from ..riccati.imc import df_controller, df_gamma_iteration
 from ..synthesis import hinf_syn
 from ..systems import GeneralizedPlant, discretize_weight, lft
-from ..verify import SYNTHESIS_TOL, enforce, relative_gap, verify
+from ..verify import SYNTHESIS_TOL, compare_routes, enforce, verify
 from .imc import feedback_from_imc, stable_model, static_gain, type2_correction
 from .imc_ncf import _shaped, ncf_imc_plant
 from .imc_syn import _minimum_phase_inverse, _static
@@ -139,11 +139,7 @@ def imc_2dof(Gm, W1, Mo, rho: float = 1.0, method: str = "lmi", gamma: float | N
     if check:
         other = routes["riccati" if method == "lmi" else "lmi"]()
         lmi, cf = (primary, other) if method == "lmi" else (other, primary)
-        ga, gb = (r.gamma_opt if r.gamma_opt is not None else r.gamma for r in (lmi, cf))
-        gap = relative_gap(ga, gb)
-        crosscheck = CrossCheck(lmi=lmi, closed_form=cf, gamma_lmi=ga, gamma_closed_form=gb, rel_gap=gap,
-                                agree=gap <= SYNTHESIS_TOL, tol=SYNTHESIS_TOL,
-                                quantity="optimal γ", closed_form_route="Riccati")
+        crosscheck = compare_routes(lmi, cf, tol=SYNTHESIS_TOL)
     primary = enforce(primary, verify(primary, crosscheck=crosscheck), strict)
     Qboth = primary.controller
     Q1 = rho * control.StateSpace(Qboth.A, Qboth.B[:, :p], Qboth.C, Qboth.D[:, :p], Gs.dt)

@@ -42,7 +42,7 @@ from ..riccati.imc import df_controller
 from ..robust_stabilization import ncf_margin
 from ..synthesis import hinf_syn
 from ..systems import lft
-from ..verify import SYNTHESIS_TOL, enforce, relative_gap, verify
+from ..verify import SYNTHESIS_TOL, compare_routes, enforce, verify
 from .imc import feedback_from_imc, stable_model
 from .imc_syn import _minimum_phase_inverse, _static
 from .loopshaping import suboptimality_factor
@@ -164,11 +164,7 @@ def _optimal(P, Gs) -> SynthesisResult:
 def _optimum_crosscheck(P, p, m, gamma_o) -> CrossCheck:
     """The LMI optimum of the IMC model-matching problem against the closed form γ_o (3.55)."""
     lmi = hinf_syn(P, p, m, method="lmi", check=False)
-    g_lmi = lmi.gamma_opt if lmi.gamma_opt is not None else lmi.gamma
-    gap = relative_gap(g_lmi, gamma_o)
-    return CrossCheck(lmi=lmi, closed_form=gamma_o, gamma_lmi=g_lmi, gamma_closed_form=gamma_o, rel_gap=gap,
-                      agree=gap <= SYNTHESIS_TOL, tol=SYNTHESIS_TOL,
-                      quantity="optimal γ_o", closed_form_route="closed form (3.55)")
+    return compare_routes(lmi, gamma_o, tol=SYNTHESIS_TOL, quantity="optimal γ_o", route="closed form (3.55)")
 
 
 def _riccati(P, Gs, factors, M_inv, gamma) -> SynthesisResult:

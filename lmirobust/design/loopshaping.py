@@ -28,7 +28,7 @@ from ..ncf import ncf_gamma_closed_form, ncf_plant
 from ..results import CrossCheck, LoopShapingResult, SynthesisResult, TwoDofResult
 from ..robust_stabilization import margin_on_plant, ncf_gamma_opt
 from ..systems import discretize_weight, feedback_loop, lft
-from ..verify import SYNTHESIS_TOL, enforce, relative_gap, verify, with_crosscheck
+from ..verify import SYNTHESIS_TOL, compare_routes, enforce, verify, with_crosscheck
 
 __all__ = ["ncfsyn", "lsdp_2dof", "lsdp_2dof_plant"]
 
@@ -107,7 +107,6 @@ def ncfsyn(G, W1=None, W2=None, method: str = "lmi", factor: float = 1.1, *, che
                              reference_gain)
 
 
-ncfsyn.closed_form_method = "riccati"
 
 
 def _reference_gain(loop, G):
@@ -146,10 +145,7 @@ def _gamma_o_crosscheck(shaped, gamma_o, solver) -> CrossCheck:
     exists at that level; what the result states that a second route can recompute is ``γ_o``.
     """
     lmi = ncf_gamma_opt(shaped, method="lmi", solver=solver)
-    gap = relative_gap(lmi.value, gamma_o)
-    return CrossCheck(lmi=lmi, closed_form=gamma_o, gamma_lmi=lmi.value, gamma_closed_form=gamma_o, rel_gap=gap,
-                      agree=gap <= SYNTHESIS_TOL, tol=SYNTHESIS_TOL, quantity="optimal γ_o",
-                      closed_form_route="closed form (3.55)")
+    return compare_routes(lmi, gamma_o, tol=SYNTHESIS_TOL, quantity="optimal γ_o", route="closed form (3.55)")
 
 
 def optimal_ncf_result(shaped, plant, check, strict, solver=None) -> SynthesisResult:
@@ -170,11 +166,8 @@ def optimal_ncf_result(shaped, plant, check, strict, solver=None) -> SynthesisRe
     crosscheck = None
     if check in (True, "full"):
         lmi = hinf_syn(plant, plant.ny, plant.nu, method="lmi", check=False, solver=solver)
-        g_lmi = lmi.gamma_opt if lmi.gamma_opt is not None else lmi.gamma
-        gap = relative_gap(g_lmi, gamma_o)
-        crosscheck = CrossCheck(lmi=lmi, closed_form=result, gamma_lmi=g_lmi, gamma_closed_form=gamma_o,
-                                rel_gap=gap, agree=gap <= SYNTHESIS_TOL, tol=SYNTHESIS_TOL,
-                                quantity="optimal γ_o", closed_form_route="closed form (3.55)")
+        crosscheck = compare_routes(lmi, result, tol=SYNTHESIS_TOL, quantity="optimal γ_o",
+                                    route="closed form (3.55)")
     return enforce(result, verify(result, crosscheck=crosscheck), strict)
 
 
@@ -303,4 +296,3 @@ def _block_diag_ss(D, W):
                               np.block([[D, np.zeros((p, W.ninputs))], [np.zeros((W.noutputs, p)), W.D]]), W.dt)
 
 
-lsdp_2dof.closed_form_method = "riccati"

@@ -120,4 +120,3 @@ def mixsyn(G, W1=None, W2=None, W3=None, method: str = "lmi", **options):
     return result
 
 
-mixsyn.closed_form_method = "riccati"
