@@ -7,7 +7,7 @@ import pytest
 import scipy.optimize
 
 import lmirobust as lr
-from lmirobust.mu.blocks import as_structure
+from lmirobust.blocks import as_structure
 
 
 def _rank_one_mu(a, b, blocks):

@@ -221,3 +221,37 @@ def test_cli_refuses_an_unknown_method_and_a_missing_stress(capsys):
         main(["ifac93", "--stress", "1", "--method", "fuzzy"])
     assert exc.value.code == 2
     assert main(["ifac93", "--method", "pi"]) == 2
+
+
+def _response(sys, theta):
+    return np.atleast_2d(sys(np.exp(1j * theta)))
+
+
+def test_ifac1993_lft_equals_the_transfer_function_4_1(rng):
+    from lmirobust.casestudies import ifac1993_nominal_continuous, ifac1993_uncertain
+
+    G = ifac1993_uncertain({"K": 0.2, "T1": 0.5, "T2": 0.05, "w0": 1.0, "zeta": 0.1}, dt=0.1)
+    assert set(G.repetitions) == {"K", "T1", "T2", "w0", "zeta"}
+    for _ in range(3):
+        values = {"K": rng.uniform(0.8, 1.2), "T1": rng.uniform(4.5, 5.5), "T2": rng.uniform(0.35, 0.45),
+                  "w0": rng.uniform(4, 6), "zeta": rng.uniform(0.2, 0.4)}
+        direct = control.sample_system(control.ss(ifac1993_nominal_continuous(**values)), 0.1, method="bilinear")
+        for theta in (0.01, 0.5, 2.0):
+            assert abs(_response(G.sample(values), theta) - _response(direct, theta)).max() < 1e-10
+    with pytest.raises(lr.InvalidOptionError, match="unknown parameters"):
+        ifac1993_uncertain({"gain": 0.1})
+
+
+def test_design_problem_refuses_an_unknown_method():
+    from lmirobust.casestudies.ifac1993.designs import design_problem
+
+    with pytest.raises(lr.InvalidOptionError, match="unknown method"):
+        design_problem("fuzzy", 1)
+
+
+def test_nominal_plant_is_the_transfer_function_4_1():
+    from conftest import resonant_lag_plant
+
+    from lmirobust.casestudies import ifac1993_nominal
+
+    np.testing.assert_allclose(lr.hinf_norm(ifac1993_nominal(0.1) - resonant_lag_plant(0.1)).value, 0.0, atol=1e-12)

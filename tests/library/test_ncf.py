@@ -7,13 +7,12 @@ import numpy as np
 import pytest
 
 import lmirobust as lr
-from lmirobust.casestudies import ifac1993_nominal
-from conftest import random_stable
+from conftest import random_stable, resonant_lag_plant
 
 
 def _plants():
     rng = np.random.default_rng(33)
-    plants = [ifac1993_nominal(0.1), control.ss(control.tf([1], [1, -1.5], 0.1))]
+    plants = [resonant_lag_plant(0.1), control.ss(control.tf([1], [1, -1.5], 0.1))]
     for k in range(20):
         n, m, p = int(rng.integers(1, 7)), int(rng.integers(1, 3)), int(rng.integers(1, 3))
         radius = (0.3, 0.95) if k % 3 == 0 else (1.02, 1.4)      # stable and unstable
@@ -105,7 +104,7 @@ s = control.tf("s")
 
 @pytest.mark.parametrize("method", ["riccati", "lmi"])
 def test_ncfsyn_on_the_ifac_plant(method):
-    G = ifac1993_nominal(0.1)
+    G = resonant_lag_plant(0.1)
     W1 = lr.discretize_weight(2 * (s + 1) / (s + 1e-3), 0.1)                 # thesis-style PI-like precompensator
     res = lr.ncfsyn(G, W1, method=method, factor=1.1)
     assert res.verification.passed
@@ -119,7 +118,7 @@ def test_ncfsyn_on_the_ifac_plant(method):
 
 def test_ncfsyn_with_integral_action_in_w1():
     # the thesis's PI form (4.46), W1 = 3.33 + a/s (a is garbled in the OCR; a = 1 here)
-    G = ifac1993_nominal(0.1)
+    G = resonant_lag_plant(0.1)
     res = lr.ncfsyn(G, W1=lr.c2d(3.33 + 1 / s, 0.1, method="bilinear"), method="riccati")
     loop = lr.feedback_loop(G, res.controller, sign=+1)
     assert res.verification.passed and loop.stable
@@ -128,7 +127,7 @@ def test_ncfsyn_with_integral_action_in_w1():
 
 
 def test_ncfsyn_bad_inputs():
-    G = ifac1993_nominal(0.1)
+    G = resonant_lag_plant(0.1)
     with pytest.raises(lr.InvalidOptionError, match="below the optimum"):
         lr.ncfsyn(G, factor=0.9)
     with pytest.raises(lr.AssumptionError, match="must be square 2x2"):
@@ -142,7 +141,7 @@ def test_ncfsyn_bad_inputs():
 # --- 2-DOF loop shaping (thesis §3.4) -------------------------------------------------------------------
 
 def test_lsdp_2dof_routes_agree_and_follow_the_model():
-    G = ifac1993_nominal(0.1)
+    G = resonant_lag_plant(0.1)
     W1 = lr.c2d(3.33 + 1 / s, 0.1, method="bilinear")
     Mo = 1 / (0.5 * s + 1) ** 2
     ric = lr.lsdp_2dof(G, W1, Mo, rho=1.0, method="riccati")
@@ -162,7 +161,7 @@ def test_lsdp_2dof_routes_agree_and_follow_the_model():
 
 
 def test_lsdp_2dof_rejects_gamma_below_condition_1i():
-    G = ifac1993_nominal(0.1)
+    G = resonant_lag_plant(0.1)
     res = lr.lsdp_2dof(G, lr.c2d(3.33 + 1 / s, 0.1, method="bilinear"), 1 / (0.5 * s + 1), method="riccati")
     with pytest.raises(lr.InfeasibleError, match="condition 1\\(i\\)"):
         lr.lsdp_2dof(G, lr.c2d(3.33 + 1 / s, 0.1, method="bilinear"), 1 / (0.5 * s + 1), method="riccati",
@@ -181,7 +180,7 @@ def test_optimal_controller_achieves_gamma_o_with_order_n_minus_r(rng):
                       1))
     g = control.ss(control.tf([0.2, 0.1], [1.0, -1.3, 0.4], 0.1))
     cases.append((control.append(g, g), 2))               # two identical channels: λmax(PQ) is double
-    cases.append((ifac1993_nominal(0.1), 1))
+    cases.append((resonant_lag_plant(0.1), 1))
     # D ≠ 0 (beyond the thesis): the plant is rotated to a strictly proper one with the same margins
     for k in range(4):
         n, m = 3 + k % 2, 1 + k % 2
@@ -189,7 +188,7 @@ def test_optimal_controller_achieves_gamma_o_with_order_n_minus_r(rng):
         A *= rng.uniform(0.5, 1.4) / np.max(np.abs(np.linalg.eigvals(A)))
         cases.append((control.ss(A, rng.standard_normal((n, m)), rng.standard_normal((m, n)),
                                  rng.standard_normal((m, m)), 0.1), 1))
-    G = ifac1993_nominal(0.1)
+    G = resonant_lag_plant(0.1)
     cases.append((control.ss(G.A, G.B, G.C, np.array([[0.3]]), G.dt), 1))
     for G, r in cases:
         res = lr.ncfsyn(G, factor=1, method="riccati")

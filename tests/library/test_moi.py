@@ -7,11 +7,11 @@ import numpy as np
 import pytest
 
 import lmirobust as lr
-from lmirobust.casestudies.ifac1993 import ifac1993_nominal, ifac1993_nominal_continuous, vertex_plants
 from lmirobust.design import functionals as F
 from lmirobust.design.moi import Inequality, moi, on_step
 from lmirobust.design.moi.parameterisations import PARAMETERISATIONS, PI, two_input
 from lmirobust.sampled_data import closed_loop_at_samples, error_feedback, sampled_step
+from conftest import resonant_lag_continuous, resonant_lag_corners, resonant_lag_plant
 
 S = control.tf("s")
 SCHEMES = ("simplex", "rosenbrock")
@@ -96,18 +96,15 @@ def test_bad_inputs_are_typed_errors():
         moi(ineq, {"x": 0.0, "y": 0.0}, {"x": (-1, 1), "y": (-1, 1)}, scheme="genetic")
     with pytest.raises(lr.InvalidOptionError, match="positive"):
         moi(ineq, {"x": 1.0, "y": 0.0}, {"x": (0, 2), "y": (-1, 1)}, log_scale=["x"])
-    from lmirobust.casestudies.ifac1993.designs import design_problem
-    with pytest.raises(lr.InvalidOptionError, match="unknown method"):
-        design_problem("fuzzy", 1)
 
 
 # ---------------------------------------------------------------- design mode
 
 def _pi_problem():
-    G = ifac1993_nominal(0.1)
+    G = resonant_lag_plant(0.1)
     ineqs = [Inequality("overshoot", on_step(F.overshoot), 1.2), Inequality("undershoot", on_step(F.undershoot), 1.3),
              Inequality("rise", on_step(F.rise_time), 6.0, rigid=False)]
-    return PI(G), ineqs, vertex_plants(1)[:3]
+    return PI(G), ineqs, resonant_lag_corners(1.0)
 
 
 def test_a_failing_design_step_is_a_rejected_trial():
@@ -155,10 +152,10 @@ def test_a_dask_client_works_through_the_executor_interface():
 
 @pytest.mark.parametrize("name", sorted(PARAMETERISATIONS))
 def test_every_parameterisation_gives_a_stabilising_two_input_controller_at_its_start(name):
-    par = PARAMETERISATIONS[name](ifac1993_nominal(0.1))
+    par = PARAMETERISATIONS[name](resonant_lag_plant(0.1))
     K = par(par.p0).controller
     assert K.ninputs == 2 and K.noutputs == 1 and K.dt == 0.1
-    G = ifac1993_nominal_continuous()
+    G = resonant_lag_continuous()
     loop = closed_loop_at_samples(G, K)
     assert max(abs(np.linalg.eigvals(loop.A))) < 1
     # zero steady-state error: r → y has unit gain at z = 1
@@ -187,7 +184,7 @@ def test_second_order_overshoot(zeta):
 
 
 def test_bandwidth_and_peaks_of_a_discrete_loop():
-    G = ifac1993_nominal(0.1)
+    G = resonant_lag_plant(0.1)
     K = lr.c2d(0.5 + 0.2 / S, 0.1, method="bilinear")
     loop = lr.feedback_loop(G, K)
     bw = F.bandwidth(loop.T)
@@ -199,7 +196,7 @@ def test_bandwidth_and_peaks_of_a_discrete_loop():
 # ---------------------------------------------------------------- the sampled-data simulator
 
 def test_sampled_step_equals_python_control_at_and_between_samples():
-    G = control.ss(ifac1993_nominal_continuous())
+    G = control.ss(resonant_lag_continuous())
     K = lr.c2d(2.3 + 0.52 / S, 0.1, method="bilinear")
     resp = sampled_step(G, error_feedback(K), duration=10, oversample=10)
     # sample instants: the ZOH-discretised loop (python-control)
@@ -244,8 +241,8 @@ def test_step_functionals_are_invariant_under_state_coordinates_of_plant_and_con
         Ti = np.linalg.inv(T)
         return control.StateSpace(Ti @ sys.A @ T, Ti @ sys.B, sys.C @ T, sys.D, sys.dt)
 
-    built = LQG(ifac1993_nominal(0.1))(LQG.p0)
-    plants = vertex_plants(2)[:3]
+    built = LQG(resonant_lag_plant(0.1))(LQG.p0)
+    plants = resonant_lag_corners(1.5)
     funcs = [on_step(F.overshoot), on_step(F.undershoot), on_step(F.rise_time), on_step(F.settling_time),
              on_step(F.max_abs_input), stability_functional]
     ref = worst_over_plants(built, plants, funcs, 30.0, 10)

@@ -5,8 +5,7 @@ import numpy as np
 import pytest
 
 import lmirobust as lr
-from conftest import random_stable
-from lmirobust.casestudies import ifac1993_nominal
+from conftest import random_stable, resonant_lag_plant
 
 
 def random_plant(rng, n, nw=2, nu=1, nz=2, ny=1, d22=False):
@@ -100,7 +99,7 @@ def test_state_feedback_routes_agree(index):
 @pytest.mark.parametrize("A", [1e-2, 1e-4, 1e-6])
 def test_mixed_sensitivity_with_near_integrator_weight(A):
     # W1 = (s/2 + 1)/(s + A) puts a pole within A·T of z = 1 (Skogestad: A = 1e-4; the thesis: 1e-6).
-    G = ifac1993_nominal(0.1)
+    G = resonant_lag_plant(0.1)
     W1 = lr.performance_weight(2.0, 1.0, A, 0.1)
     res = lr.mixsyn(G, W1, 0.1)
     assert res.verification.passed and res.verification.crosscheck.rel_gap <= 1e-4
@@ -110,7 +109,7 @@ def test_mixed_sensitivity_with_near_integrator_weight(A):
 
 
 def test_mixsyn_plant_layout():
-    G = ifac1993_nominal(0.1)
+    G = resonant_lag_plant(0.1)
     P = lr.mixsyn_plant(G, 2.0, 0.5, 3.0)
     K = control.ss([], [], [], [[0.3]], 0.1)
     closed = lr.lft(P, K)

@@ -7,8 +7,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import lmirobust as lr
-from lmirobust.demo import _matlab_mimo_example
-from conftest import random_stable, slycot_hinf
+from conftest import matlab_mimo_example, random_stable, slycot_hinf
 
 s = control.tf("s")
 
@@ -23,7 +22,7 @@ def test_matlab_first_order_zoh():
 
 
 def test_matlab_third_order_mimo():
-    G = _matlab_mimo_example()
+    G = matlab_mimo_example()
     assert lr.hinf_norm(G).value == pytest.approx(4.276759162964228, rel=1e-12)
     assert lr.h2_norm(G).value == pytest.approx(0.707434962289554, rel=1e-12)
     assert lr.hinf_norm(G, method="lmi").value == pytest.approx(4.276759162964228, rel=1e-6)

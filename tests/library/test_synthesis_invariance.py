@@ -16,8 +16,7 @@ import numpy as np
 import pytest
 
 import lmirobust as lr
-from conftest import random_stable
-from test_invariance import scaled_similarity, transformed
+from conftest import random_stable, scaled_similarity, transformed
 
 ZS = np.exp(1j * np.array([0.0, 0.05, 0.4, 1.3, 2.9]))
 

@@ -6,7 +6,7 @@ import nbformat
 import pytest
 from nbclient import NotebookClient
 
-NOTEBOOKS = sorted((Path(__file__).resolve().parents[1] / "docs" / "notebooks").glob("*.ipynb"))
+NOTEBOOKS = sorted((Path(__file__).resolve().parents[2] / "docs" / "notebooks").glob("*.ipynb"))
 #: Notebooks whose execution is left to ``-m slow``: 08 (110 s serial) spends most of it on three parametric
 #: margins, the first of which is the real-parameter row of ``lmirobust demo`` call for call (CI runs the
 #: demo); tests/test_uncertain.py checks the routine against brute force on 10 plants.  Its stored outputs

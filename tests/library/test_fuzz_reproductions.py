@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import lmirobust as lr
-from lmirobust.demo import synthesis_problems
+from conftest import unstable_hinf_plant
 
 
 def test_ncf_gamma_opt_lmi_on_a_badly_scaled_plant():
@@ -64,7 +64,7 @@ def test_ncfsyn_on_non_square_plants(shape, factor):
 
 
 def _plant():
-    return next(args[0] for fn, args in synthesis_problems().values() if fn is lr.hinf_syn)
+    return unstable_hinf_plant()
 
 
 @pytest.mark.parametrize("call, error, match", [

@@ -5,7 +5,7 @@ import re
 
 import lmirobust as lr
 
-README = pathlib.Path(__file__).resolve().parent.parent / "README.md"
+README = pathlib.Path(__file__).resolve().parent.parent.parent / "README.md"
 
 
 def test_readme_python_blocks_run():

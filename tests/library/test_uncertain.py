@@ -177,21 +177,6 @@ def test_worst_case_gain_brackets_a_grid_of_the_box():
         assert result.upper <= result.lower * 1.05
 
 
-def test_ifac1993_lft_equals_the_transfer_function_4_1(rng):
-    from lmirobust.casestudies import ifac1993_nominal_continuous, ifac1993_uncertain
-
-    G = ifac1993_uncertain({"K": 0.2, "T1": 0.5, "T2": 0.05, "w0": 1.0, "zeta": 0.1}, dt=0.1)
-    assert set(G.repetitions) == {"K", "T1", "T2", "w0", "zeta"}
-    for _ in range(3):
-        values = {"K": rng.uniform(0.8, 1.2), "T1": rng.uniform(4.5, 5.5), "T2": rng.uniform(0.35, 0.45),
-                  "w0": rng.uniform(4, 6), "zeta": rng.uniform(0.2, 0.4)}
-        direct = control.sample_system(control.ss(ifac1993_nominal_continuous(**values)), 0.1, method="bilinear")
-        for theta in (0.01, 0.5, 2.0):
-            assert abs(_response(G.sample(values), theta) - _response(direct, theta)).max() < 1e-10
-    with pytest.raises(lr.InvalidOptionError, match="unknown parameters"):
-        ifac1993_uncertain({"gain": 0.1})
-
-
 def _transformed(loop, T, S):
     """The same uncertain loop in state coordinates T and with the Δ channels scaled by S (commuting with Δ)."""
     M = loop.M

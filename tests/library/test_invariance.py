@@ -18,19 +18,7 @@ from hypothesis import strategies as st
 import lmirobust as lr
 from lmirobust._frequency import sigma_max
 
-from conftest import random_stable, slycot_hinf
-
-
-def scaled_similarity(rng, n, log2_cond):
-    """``(T, T⁻¹)`` with ``T = Q·diag(2^k)``, ``k`` spread over ``[0, log2_cond]``."""
-    Q, _ = np.linalg.qr(rng.standard_normal((n, n)))
-    k = np.round(rng.uniform(0, log2_cond, n))
-    return Q * np.exp2(k)[None, :], np.exp2(-k)[:, None] * Q.T
-
-
-def transformed(G, T, Ti, k=1.0):
-    """``(T⁻¹AT, k·T⁻¹B, CT/k, D)``: the same transfer function in other coordinates."""
-    return control.ss(Ti @ G.A @ T, k * (Ti @ G.B), (G.C @ T) / k, G.D, G.dt)
+from conftest import random_stable, scaled_similarity, slycot_hinf, transformed
 
 
 def grid_peak(G, points=4000):
@@ -185,7 +173,7 @@ def commuting_pair(rng, structure, log10_spread):
 
 def test_mu_upper_bound_with_a_repeated_scalar_block_under_a_commuting_scaling():
     # issue 12 item 4: upper(M) = 31.02 with upper(M₀) = lower(M) = 5.34 for M = D M₀ D⁻¹
-    from lmirobust.mu.blocks import as_structure
+    from lmirobust.blocks import as_structure
 
     blocks = [[2, 2], [1, 2], [2, 2], [3, 0]]
     structure = as_structure(blocks)
@@ -207,7 +195,7 @@ mu_structures = st.sampled_from([[[2, 2], [1, 2], [2, 2], [3, 0]], [[2, 0], [1, 
 @settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(st.integers(0, 2**32 - 1), mu_structures, st.floats(0.5, 3.0))
 def test_mu_bounds_are_invariant_under_commuting_scalings(seed, blocks, spread):
-    from lmirobust.mu.blocks import as_structure
+    from lmirobust.blocks import as_structure
 
     structure = as_structure(blocks)
     rng = np.random.default_rng(seed)

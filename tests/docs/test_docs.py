@@ -5,7 +5,7 @@ from pathlib import Path
 import pytest
 
 sphinx_cmd = pytest.importorskip("sphinx.cmd.build")
-DOCS = Path(__file__).resolve().parents[1] / "docs"
+DOCS = Path(__file__).resolve().parents[2] / "docs"
 
 
 def test_site_builds_with_the_user_guide(tmp_path):

@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 from lmirobust.casestudies.glasstube import designs, plant
-from test_invariance import scaled_similarity, transformed
+from conftest import scaled_similarity, transformed
 
 
 def _functionals(evaluation):

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-EXAMPLES = sorted((Path(__file__).resolve().parents[1] / "examples").glob("*.py"))
+EXAMPLES = sorted((Path(__file__).resolve().parents[2] / "examples").glob("*.py"))
 #: Examples whose computation a notebook the tests execute repeats call for call (run with ``-m slow``):
 #: mu_distillation.py is notebook 04's H∞ design, μ analysis and 4 D-K steps at T = 0.1 min (39 s);
 #: glasstube_study.py is ``run_study(1, 1, identify=True)``, whose identification and study notebook 10 and
