@@ -11,7 +11,7 @@ import numpy as np
 import lmirobust as lr
 from lmirobust.delays import delay_samples
 from lmirobust.design import imc
-from lmirobust.design.imc_fir import imc_fir_syn
+from lmirobust.design.imc.fir import imc_fir_syn
 
 T = 2.0
 DELAYS = np.array([[10, 8], [6, 4]])       # seconds (thesis Table 8.3, measure 1)

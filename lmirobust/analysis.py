@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from . import _validation as V
-from .lmi.analysis import h2_norm_lmi, hinf_norm_lmi
+from .lmi.norms import h2_norm_lmi, hinf_norm_lmi
 from .results import NormResult
 from .riccati.norms import h2_norm_gramian, hinf_norm_pencil
 

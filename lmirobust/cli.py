@@ -104,14 +104,13 @@ def _ifac93(args) -> int:
     return 0
 
 
-def _jetengine(args) -> int:
+def _write_study(study, args, write_figures, *, one_line: bool = False) -> int:
+    """Print a study's report (and its one-line form) and write its ``--json`` and ``--plot`` outputs."""
     import json
 
-    from .casestudies.jet_engine.figures import write_figures
-    from .casestudies.jet_engine.study import run_study
-
-    study = run_study(args.method, args.order)
     print("\n".join(study.report()))
+    if one_line:
+        print(study)
     if args.json:
         Path(args.json).write_text(json.dumps(study.to_json(), indent=1) + "\n")
         print(f"wrote {args.json}")
@@ -121,22 +120,19 @@ def _jetengine(args) -> int:
     return 0
 
 
-def _glasstube(args) -> int:
-    import json
+def _jetengine(args) -> int:
+    from .casestudies.jet_engine.figures import write_figures
+    from .casestudies.jet_engine.study import run_study
 
+    return _write_study(run_study(args.method, args.order), args, write_figures)
+
+
+def _glasstube(args) -> int:
     from .casestudies.glasstube.figures import write_figures
     from .casestudies.glasstube.study import run_study
 
     study = run_study(args.measure, args.type, identify=args.identify, seed=args.seed, margin=args.margin)
-    print("\n".join(study.report()))
-    print(study)
-    if args.json:
-        Path(args.json).write_text(json.dumps(study.to_json(), indent=1) + "\n")
-        print(f"wrote {args.json}")
-    if args.plot:
-        for path in write_figures(study, Path(args.plot)):
-            print(f"wrote {path}")
-    return 0
+    return _write_study(study, args, write_figures, one_line=True)
 
 
 def build_parser() -> argparse.ArgumentParser:

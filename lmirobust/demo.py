@@ -196,7 +196,7 @@ def run_loop_shaping_rows() -> list[DemoRow]:
 def run_imc_rows() -> list[DemoRow]:
     """IMC model matching (thesis 5.54–5.57) and NCF-IMC (5.64–5.67): closed form against LMI."""
     from .design import imc_ncfsyn, imc_syn, performance_weight
-    from .design.imc_ncf import ncf_imc_plant
+    from .design.imc.ncf import ncf_imc_plant
     from .synthesis import hinf_syn
 
     dt = 0.1

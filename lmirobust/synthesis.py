@@ -268,7 +268,7 @@ def _hinf_lmi(gp, gamma, solver):
                       "SDP solver at this accuracy: use method='riccati'")
 
 
-def _route_crosscheck(primary, other, tol, atol=0.0) -> CrossCheck:
+def route_crosscheck(primary, other, tol, atol=0.0) -> CrossCheck:
     """Compare the routes' optimum estimates; ``atol`` covers problems whose optimal γ is 0.
 
     At a prescribed γ neither route estimates an optimum: the check is that both deliver a
@@ -282,7 +282,7 @@ def _route_crosscheck(primary, other, tol, atol=0.0) -> CrossCheck:
 def _finish(primary, run_other, method, check, tol, strict, verify_tol=None, atol=0.0):
     crosscheck = None
     if (check is True and method == "lmi") or check == "full":
-        crosscheck = _route_crosscheck(primary, run_other(), tol, atol)
+        crosscheck = route_crosscheck(primary, run_other(), tol, atol)
     return enforce(primary, verify(primary, tol=verify_tol, crosscheck=crosscheck), strict)
 
 

@@ -32,7 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .exceptions import InvalidOptionError, VerificationError, VerificationWarning
-from .lmi.analysis import brl_matrix, h2_norm_lmi, hinf_norm_lmi
+from .lmi.norms import brl_matrix, h2_norm_lmi, hinf_norm_lmi
 from .results import CrossCheck, NormResult, SynthesisResult, VerificationReport
 from .riccati.norms import h2_norm_gramian, hinf_norm_pencil
 from .systems import spectral_radius

@@ -2,13 +2,13 @@
 
 from .loopshaping import lsdp_2dof, ncfsyn
 from .mixsyn import mixsyn, mixsyn_plant
-from .dk_iteration import musyn
+from .musyn import musyn
 from .imc import feedback_from_imc, imc_from_feedback, imc_loop, simulate_imc
-from .imc_2dof import imc_2dof
-from .imc_fir import imc_fir_syn
-from .imc_lqimf import lq_imf
-from .imc_ncf import imc_ncfsyn
-from .imc_syn import imc_syn
+from .imc.two_dof import imc_2dof
+from .imc.fir import imc_fir_syn
+from .imc.lqimf import lq_imf
+from .imc.ncf import imc_ncfsyn
+from .imc.syn import imc_syn
 from .moi import Inequality, MoiResult, moi
 from .weights import performance_weight
 

@@ -1,7 +1,7 @@
 """Convex Youla-Q (IMC) design: an FIR Q = Σ_k Q_k z^{−k} whose weighted H∞ criterion is one SDP.
 
 For a stable model the IMC criteria are affine in Q, F(Q) = T₁ + T₂ Q T₃
-(:mod:`lmirobust.design.imc_syn`). With Q FIR of length L, write
+(:mod:`lmirobust.design.imc.syn`). With Q FIR of length L, write
 Q = Σ_{k,i,j} θ_{kij} z^{−k} eᵢeⱼᵀ; then
 
     F(Q) = T₁ + Σ_{k,i,j} θ_{kij} · z^{−k} Hᵢⱼ,   Hᵢⱼ = (T₂eᵢ)(eⱼᵀT₃),

@@ -21,12 +21,9 @@ from __future__ import annotations
 
 import cvxpy as cp
 import numpy as np
-import scipy.linalg
 
-from ..exceptions import IterationLimitError
 from ..blocks import BlockStructure, dg_bound
-from ._core import ParametricProblem
-from .mu import RTOL, _commutant, _regularised
+from .mu import DinkelbachSdp, _regularised
 
 __all__ = ["MixedMuLmi", "G_BOUND"]
 
@@ -34,24 +31,22 @@ __all__ = ["MixedMuLmi", "G_BOUND"]
 G_BOUND = 1e3
 
 
-class MixedMuLmi:
+class MixedMuLmi(DinkelbachSdp):
     """The compiled Dinkelbach SDP of the D-G bound for one mixed structure; :meth:`solve` takes any M."""
 
     def __init__(self, structure: BlockStructure, *, solver: str | None = None):
-        self.structure = structure
-        nr, nc = structure.m_rows, structure.m_cols
-        self.M = cp.Parameter((nr, nc), complex=True, name="M")
-        self.t = cp.Parameter(nonneg=True, name="t")
-        self.B = cp.Parameter((nc, nc), hermitian=True, name="B")
-        s = cp.Variable(name="s")
-        X_left, X_right, self.block_vars = _commutant(structure)
-        self.g_vars, Gc = _g_variables(structure)
-        skew = 1j * (Gc @ self.M - (Gc @ self.M).H)
-        lmi = cp.bmat([[self.t * X_right + s * self.B - skew, self.M.H @ X_left],
-                       [X_left @ self.M, X_left]])
+        super().__init__(structure, solver=solver, what="mixed-μ D-G scaling LMI", skew=self._skew,
+                         extra=self._bounds)
+
+    def _skew(self, M):
+        """``j(G_cM − MᴴG_cᴴ)`` with the G variables of the real blocks (made after the commutant's X)."""
+        self.g_vars, Gc = _g_variables(self.structure)
+        return 1j * (Gc @ M - (Gc @ M).H)
+
+    def _bounds(self, s, t):
         # s ≥ −t: where the D-G bound is 0 (a real structure that no real Δ destabilises) F(t) is unbounded
         # below as G grows; the floor keeps a finite certificate, and is inactive near a positive optimum
-        constraints = [(lmi + lmi.H) / 2 >> 0, cp.real(cp.trace(X_right)) == nc, s >= -self.t]
+        constraints = [s >= -t]
         # |G| ≤ G_BOUND on the unit-norm data keeps the SDP bounded where the bound is approached only as G
         # grows (clarabel failed outright on such frequencies of the IFAC five-parameter loop, measured)
         for var in self.g_vars:
@@ -60,13 +55,10 @@ class MixedMuLmi:
             else:
                 eye = np.eye(var.shape[0])
                 constraints += [var << G_BOUND * eye, var >> -G_BOUND * eye]
-        self._s = s
-        self.problem = ParametricProblem(cp.Problem(cp.Minimize(s), constraints),
-                                         {"M": self.M, "t": self.t, "B": self.B}, solver=solver,
-                                         what="mixed-μ D-G scaling LMI")
+        return constraints
 
     def _certificate(self):
-        X = _regularised([np.atleast_2d(np.asarray(v.value)).astype(complex) for v in self.block_vars])
+        X = _regularised(self.x_blocks())
         structure = self.structure
         XL = np.zeros((structure.m_rows, structure.m_rows), dtype=complex)
         XR = np.zeros((structure.m_cols, structure.m_cols), dtype=complex)
@@ -90,24 +82,13 @@ class MixedMuLmi:
         certificate : tuple
             ``(X_left, X_right, G_c)``.
         info : dict
-            ``iterations``, ``gap``, the last ``SolverInfo``.
+            ``iterations``, ``gap``, ``inaccurate_solves``, the last ``SolverInfo``.
         """
-        t, B = float(t0), np.eye(self.structure.m_cols, dtype=complex)
-        best, gap = None, np.inf
-        for k in range(1, max_iter + 1):
-            info = self.problem.solve(M=M, t=t, B=B)
+        def certify():
             XL, XR, Gc = self._certificate()
-            beta = dg_bound(M, self.structure, XL, XR, Gc)
-            if best is None or beta < best[0]:
-                best = (beta, (XL, XR, Gc))
-            gain = scipy.linalg.eigvalsh(B, XR)[0]
-            gap = max(-float(self._s.value), 0.0) * gain / max(t, 1e-300)
-            if gap <= RTOL or beta ** 2 >= t * (1 - RTOL) or beta == 0:
-                return best[0], best[1], {"iterations": k, "gap": gap, "solver": info}
-            t, B = beta ** 2, XR / np.trace(XR).real * self.structure.m_cols
-        raise IterationLimitError(
-            f"the mixed-μ D-G LMI did not settle in {max_iter} Dinkelbach steps (last relative gap {gap:.2e}); "
-            "the bound so far is valid but not optimal; raise max_iter or rescale M")
+            return dg_bound(M, self.structure, XL, XR, Gc), (XL, XR, Gc), XR
+
+        return self.iterate(M, t0, certify, max_iter)
 
 
 def _g_variables(structure: BlockStructure):

@@ -26,7 +26,6 @@ every iteration and every frequency of a sweep. Clarabel has no warm start, so
 
 from __future__ import annotations
 
-
 import cvxpy as cp
 import numpy as np
 import scipy.linalg
@@ -35,16 +34,21 @@ from ..exceptions import IterationLimitError
 from ..blocks import BlockStructure
 from ._core import ParametricProblem
 
-__all__ = ["MuLmi", "scaled_norm_from_x"]
+__all__ = ["DinkelbachSdp", "MuLmi", "scaled_norm_from_x"]
 
 #: Stop when the SDP certifies that β² cannot improve by more than RTOL relative.
 RTOL = 1e-8
 
 
-class MuLmi:
-    """The compiled Dinkelbach SDP for one block structure; :meth:`solve` takes any M of that shape."""
+class DinkelbachSdp:
+    """The compiled SDP ``F(t) = min s`` of Dinkelbach's iteration (module docstring), for one block structure.
 
-    def __init__(self, structure: BlockStructure, *, solver: str | None = None):
+    ``[[t X_R + s B − S, Mᴴ X_L], [X_L M, X_L]] ⪰ 0``, ``tr X_R = Σc`` with ``M``, ``t``, ``B`` as
+    Parameters.  ``skew(M)`` gives the term ``S`` (None: 0, the complex bound; the D-G bound of mixed μ
+    passes its ``j(G_cM − MᴴG_cᴴ)``); ``extra(s, t)`` gives constraints added after those two.
+    """
+
+    def __init__(self, structure: BlockStructure, *, solver: str | None, what: str, skew=None, extra=None):
         self.structure = structure
         nr, nc = structure.m_rows, structure.m_cols
         self.M = cp.Parameter((nr, nc), complex=True, name="M")
@@ -52,17 +56,51 @@ class MuLmi:
         self.B = cp.Parameter((nc, nc), hermitian=True, name="B")
         s = cp.Variable(name="s")
         X_left, X_right, self.block_vars = _commutant(structure)
-        lmi = cp.bmat([[self.t * X_right + s * self.B, self.M.H @ X_left],
-                       [X_left @ self.M, X_left]])
+        corner = self.t * X_right + s * self.B
+        if skew is not None:
+            corner = corner - skew(self.M)
+        lmi = cp.bmat([[corner, self.M.H @ X_left], [X_left @ self.M, X_left]])
         constraints = [(lmi + lmi.H) / 2 >> 0, cp.real(cp.trace(X_right)) == nc]
-        problem = cp.Problem(cp.Minimize(s), constraints)
+        constraints += list(extra(s, self.t)) if extra is not None else []
         self._s = s
-        self.problem = ParametricProblem(problem, {"M": self.M, "t": self.t, "B": self.B}, solver=solver,
-                                         what="μ D-scaling LMI")
+        self.what = what
+        self.problem = ParametricProblem(cp.Problem(cp.Minimize(s), constraints),
+                                         {"M": self.M, "t": self.t, "B": self.B}, solver=solver, what=what)
 
     def x_blocks(self) -> list[np.ndarray]:
         """The current per-block X matrices (1×1 for full blocks)."""
         return [np.atleast_2d(np.asarray(v.value)).astype(complex) for v in self.block_vars]
+
+    def iterate(self, M: np.ndarray, t0: float, certify, max_iter: int) -> tuple:
+        """Dinkelbach's iteration from ``t0`` ≥ β*²; ``certify()`` reads the solution as ``(β, certificate, X_R)``.
+
+        Returns ``(β, certificate, info)`` of the best iterate, β recomputed by ``certify``; stops when the SDP
+        certifies no relative improvement of β² above :data:`RTOL` (or β = 0).
+        """
+        t, B = float(t0), np.eye(self.structure.m_cols, dtype=complex)
+        best, inaccurate, gap = None, 0, np.inf
+        for k in range(1, max_iter + 1):
+            info = self.problem.solve(M=M, t=t, B=B)
+            inaccurate += info.status != "optimal"
+            beta, certificate, X_right = certify()
+            if best is None or beta < best[0]:
+                best = (beta, certificate)
+            gain = scipy.linalg.eigvalsh(B, X_right)[0]
+            gap = max(-float(self._s.value), 0.0) * gain / max(t, 1e-300)
+            if gap <= RTOL or beta ** 2 >= t * (1 - RTOL) or beta == 0:
+                return best[0], best[1], {"iterations": k, "gap": gap, "solver": info,
+                                          "inaccurate_solves": inaccurate}
+            t, B = beta ** 2, X_right / np.trace(X_right).real * self.structure.m_cols
+        raise IterationLimitError(
+            f"the {self.what} did not settle in {max_iter} Dinkelbach steps (last relative gap {gap:.2e}); "
+            "the bound so far is valid but not optimal; raise max_iter or rescale M")
+
+
+class MuLmi(DinkelbachSdp):
+    """The compiled Dinkelbach SDP for one block structure; :meth:`solve` takes any M of that shape."""
+
+    def __init__(self, structure: BlockStructure, *, solver: str | None = None):
+        super().__init__(structure, solver=solver, what="μ D-scaling LMI")
 
     def solve(self, M: np.ndarray, t0: float, *, max_iter: int = 30) -> tuple[float, list[np.ndarray], dict]:
         """Run Dinkelbach's iteration from the upper level t0 ≥ β*².
@@ -74,28 +112,14 @@ class MuLmi:
         X : list of ndarray
             Per-block scalings Xᵢ = DᵢᴴDᵢ.
         info : dict
-            ``iterations``, ``solves``, ``gap`` (the last −F(t)/t), the last ``SolverInfo``.
+            ``iterations``, ``gap`` (the last −F(t)/t), ``inaccurate_solves``, the last ``SolverInfo``.
         """
-        t, B = float(t0), np.eye(self.structure.m_cols, dtype=complex)
-        best, inaccurate = None, 0
-        for k in range(1, max_iter + 1):
-            info = self.problem.solve(M=M, t=t, B=B)
-            inaccurate += info.status != "optimal"
+        def certify():
             X = _regularised(self.x_blocks())
-            beta = scaled_norm_from_x(M, self.structure, X)
-            if best is None or beta < best[0]:
-                best = (beta, X)
             X_right = self.structure.scalings(factors_from_x(X))[1]
-            X_right = X_right.conj().T @ X_right
-            gain = scipy.linalg.eigvalsh(B, X_right)[0]
-            gap = max(-float(self._s.value), 0.0) * gain / max(t, 1e-300)
-            if gap <= RTOL or beta ** 2 >= t * (1 - RTOL):
-                return best[0], best[1], {"iterations": k, "gap": gap, "solver": info,
-                                          "inaccurate_solves": inaccurate}
-            t, B = beta ** 2, X_right / np.trace(X_right).real * self.structure.m_cols
-        raise IterationLimitError(
-            f"the μ D-scaling LMI did not settle in {max_iter} Dinkelbach steps (last relative gap {gap:.2e}); "
-            "the bound so far is valid but not optimal; raise max_iter or rescale M")
+            return scaled_norm_from_x(M, self.structure, X), X, X_right.conj().T @ X_right
+
+        return self.iterate(M, t0, certify, max_iter)
 
 
 def scaled_norm_from_x(M: np.ndarray, structure: BlockStructure, X: list[np.ndarray]) -> float:

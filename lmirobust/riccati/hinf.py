@@ -92,7 +92,7 @@ def _fail(gamma, reason, **certificates) -> CentralController:
     return CentralController(gamma=gamma, ok=False, reason=reason, certificates=certificates)
 
 
-def _full_information(A, B1, B2, C1, D11, D12, gamma, tol):
+def full_information(A, B1, B2, C1, D11, D12, gamma, tol):
     """Step 1: X, F1, F2, Δ22, ∇ or a reason."""
     nw = B1.shape[1]
     B = np.hstack([B1, B2])
@@ -212,7 +212,7 @@ def central_controller(gp, gamma: float, *, tol: float = _DEF_TOL) -> CentralCon
     """
     A, B1, B2, C1, C2, D11, D12, D21 = gp.A, gp.B1, gp.B2, gp.C1, gp.C2, gp.D11, gp.D12, gp.D21
     ny, nu = gp.ny, gp.nu
-    fi, reason = _full_information(A, B1, B2, C1, D11, D12, gamma, tol)
+    fi, reason = full_information(A, B1, B2, C1, D11, D12, gamma, tol)
     if fi is None:
         return _fail(gamma, reason)
     F1, F2, D22h = fi["F1"], fi["F2"], sqrtm_psd(fi["D22"])
@@ -288,7 +288,7 @@ def state_feedback(A, B1, B2, C1, D11, D12, gamma: float, *, tol: float = _DEF_T
     ``K_full_information = [Kx, Kw]``.
     """
     nw = B1.shape[1]
-    fi, reason = _full_information(A, B1, B2, C1, D11, D12, gamma, tol)
+    fi, reason = full_information(A, B1, B2, C1, D11, D12, gamma, tol)
     if fi is None:
         return StateFeedback(gamma, False, reason)
     D11h = fi["Delta"][:nw, :nw]

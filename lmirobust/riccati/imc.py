@@ -26,7 +26,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .hinf import _full_information, gamma_iteration
+from .hinf import full_information, gamma_iteration
 from .norms import hinf_norm_pencil
 
 __all__ = ["disturbance_feedforward", "df_gamma_iteration", "df_controller", "is_disturbance_feedforward",
@@ -110,7 +110,7 @@ def df_output_feedback(A, B1, B2, C1, C2, D11, D12, D21, gamma: float, tol: floa
     the algebra is the same.)
     The module's :func:`disturbance_feedforward` is the case C₂ = 0, D₂₁ = I.
     """
-    fi, reason = _full_information(A, B1, B2, C1, D11, D12, gamma, tol)
+    fi, reason = full_information(A, B1, B2, C1, D11, D12, gamma, tol)
     if fi is None:
         return None, reason
     nw = B1.shape[1]

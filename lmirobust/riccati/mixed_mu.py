@@ -28,7 +28,7 @@ import scipy.optimize
 
 from ..blocks import (BlockStructure, dg_bound, g_blocks_from_params, g_embedding, hermitian_parts, n_g_params,
                       transformed)
-from .mu import fast_upper_bound
+from .mu import fast_upper_bound, scaling_gradient
 
 __all__ = ["mixed_fast_upper_bound"]
 
@@ -65,21 +65,8 @@ def _objective(M, structure: BlockStructure, params):
 def _gradient(M, structure: BlockStructure, params, factors, value, x):
     """The gradient of the eigenvalue ``value`` with eigenvector ``x`` (xᴴX_Rx = 1) in ``params``."""
     y = M @ x
-    grad, k = np.zeros(params.size), 0
-    for b, L, rs, cs in zip(structure.blocks, factors, structure.row_slices, structure.col_slices):
-        yi, xi = y[rs], x[cs]
-        if not b.scalar:
-            grad[k] = 2 * L[0, 0].real ** 2 * (np.vdot(yi, yi).real - value * np.vdot(xi, xi).real)
-            k += 1
-            continue
-        r = b.rows
-        Hb = (np.outer(yi, yi.conj()) - value * np.outer(xi, xi.conj())) @ L
-        grad[k:k + r] = 2 * np.real(np.diag(Hb)) * np.real(np.diag(L))
-        low = np.tril_indices(r, -1)
-        n_low = len(low[0])
-        grad[k + r:k + r + n_low] = 2 * Hb[low].real
-        grad[k + r + n_low:k + r + 2 * n_low] = 2 * Hb[low].imag
-        k += b.n_params
+    grad = np.zeros(params.size)
+    k = scaling_gradient(structure, factors, x, y, value, grad)
     for b, rs, cs in zip(structure.blocks, structure.row_slices, structure.col_slices):
         if not b.real:
             continue

@@ -1,6 +1,7 @@
-"""The non-LMI route of the μ upper bound: Osborne balancing, then quasi-Newton on log-scalings.
+"""The second route of the μ upper bound (``method="fast"``): Osborne balancing, then BFGS on log-scalings.
 
-μ has no Riccati formula; this module is the non-SDP half of the lmi/ ↔ riccati/ mirror.
+The ``riccati/`` package holds every non-SDP route; for μ that is this smooth optimisation of the same
+bound the SDP of :mod:`lmirobust.lmi.mu` solves (there is no Riccati formula for μ).
 Any commuting scaling D gives a valid bound μ(M) ≤ σ̄(D_L M D_R⁻¹), so this route
 can only be conservative, never wrong; :mod:`lmirobust.lmi.mu` gives the optimum
 and checks it.
@@ -70,23 +71,33 @@ def scaled_sigma(M: np.ndarray, structure: BlockStructure, params: np.ndarray, *
     U, s, Vh = np.linalg.svd(N)
     sigma, v = s[0], Vh[0].conj()
     x = np.linalg.solve(D_right, v)
-    y = M @ x
-    grad, k = np.zeros(structure.n_params), 0
+    grad = np.zeros(structure.n_params)
+    scaling_gradient(structure, factors, x, M @ x, sigma ** 2, grad)
+    return sigma, grad, (D_left, D_right)
+
+
+def scaling_gradient(structure: BlockStructure, factors, x, y, value: float, grad: np.ndarray) -> int:
+    """Fill ``grad[:k]`` with the derivative of the eigenvalue ``value`` of ``(MᴴX_LM, X_R)`` in the D parameters.
+
+    ``x`` is its eigenvector (``xᴴX_Rx = 1``) and ``y = Mx`` (module docstring: ``dσ² = yᴴdX_Ly − σ²xᴴdX_Rx``);
+    returns ``k``, the number of D parameters, where the D-G bound's G parameters start.
+    """
+    k = 0
     for b, L, rs, cs in zip(structure.blocks, factors, structure.row_slices, structure.col_slices):
         yi, xi = y[rs], x[cs]
         if not b.scalar:
-            grad[k] = 2 * L[0, 0].real ** 2 * (np.vdot(yi, yi).real - sigma ** 2 * np.vdot(xi, xi).real)
+            grad[k] = 2 * L[0, 0].real ** 2 * (np.vdot(yi, yi).real - value * np.vdot(xi, xi).real)
             k += 1
             continue
         r = b.rows
-        H = (np.outer(yi, yi.conj()) - sigma ** 2 * np.outer(xi, xi.conj())) @ L
+        H = (np.outer(yi, yi.conj()) - value * np.outer(xi, xi.conj())) @ L
         grad[k:k + r] = 2 * np.real(np.diag(H)) * np.real(np.diag(L))
         low = np.tril_indices(r, -1)
         n_low = len(low[0])
         grad[k + r:k + r + n_low] = 2 * H[low].real
         grad[k + r + n_low:k + r + 2 * n_low] = 2 * H[low].imag
         k += b.n_params
-    return sigma, grad, (D_left, D_right)
+    return k
 
 
 def _scaled_sigma_diagonal(M, structure: BlockStructure, params, scalings: bool):

@@ -9,7 +9,7 @@ import lmirobust as lr
 from conftest import random_stable
 from lmirobust.delays import add_delays, delay_factorization, delay_samples
 from lmirobust.design import imc
-from lmirobust.design.imc_syn import imc_syn
+from lmirobust.design.imc.syn import imc_syn
 
 ZS = np.exp(1j * np.linspace(0, np.pi, 60))
 
@@ -224,7 +224,7 @@ def siso_model():
 
 
 def test_fir_gamma_decreases_to_the_rational_optimum(siso_model):
-    from lmirobust.design.imc_fir import imc_fir_syn
+    from lmirobust.design.imc.fir import imc_fir_syn
 
     G, Wo = siso_model
     for problem, L_close in (("sensitivity", 10), ("mixed", 20)):
@@ -248,7 +248,7 @@ def test_imc_routes_agree_with_a_near_integrator_weight(siso_model, problem):
 
 
 def test_fir_step_constraints_hold_in_simulation(siso_model):
-    from lmirobust.design.imc_fir import imc_fir_syn
+    from lmirobust.design.imc.fir import imc_fir_syn
 
     G, Wo = siso_model
     free = imc_fir_syn(G, Wo, None, "mixed", 10)
@@ -262,7 +262,7 @@ def test_fir_step_constraints_hold_in_simulation(siso_model):
 
 # -- NCF-IMC -----------------------------------------------------------------------------------------
 def test_ncf_imc_matches_closed_form_and_feedback_design(rng):
-    from lmirobust.design.imc_ncf import imc_ncfsyn
+    from lmirobust.design.imc.ncf import imc_ncfsyn
 
     for n, m, p in ((3, 2, 2), (2, 1, 1), (4, 1, 2)):
         G = random_stable(rng, n, m, p, radius=(0.3, 0.9))
@@ -276,7 +276,7 @@ def test_ncf_imc_matches_closed_form_and_feedback_design(rng):
 
 
 def test_ncf_imc_with_weights_gives_the_final_controller(rng):
-    from lmirobust.design.imc_ncf import imc_ncfsyn
+    from lmirobust.design.imc.ncf import imc_ncfsyn
 
     G = random_stable(rng, 3, 2, 2, radius=(0.3, 0.9))
     W1 = lr.discretize_weight(control.tf([1.0, 0.5], [1.0, 1e-3]), G.dt)
@@ -293,7 +293,7 @@ def test_ncf_imc_with_weights_gives_the_final_controller(rng):
 
 
 def test_optimal_ncf_imc_attains_gamma_o(rng):
-    from lmirobust.design.imc_ncf import imc_ncfsyn
+    from lmirobust.design.imc.ncf import imc_ncfsyn
 
     for n, m, feedthrough in ((3, 2, False), (2, 1, False), (4, 1, False), (3, 2, True), (2, 1, True)):
         G = random_stable(rng, n, m, m, radius=(0.3, 0.9), feedthrough=feedthrough)
@@ -307,7 +307,7 @@ def test_optimal_ncf_imc_attains_gamma_o(rng):
 def test_optimal_ncf_imc_is_the_thesis_realisation_5_73_to_5_76(rng):
     """Q's state-space matrices (not only its transfer function) are (5.73–5.76): states (ζ, x_G),
     with Ω = (Λ + γo²BBᵀQ)⁻¹, N = (I + PCᵀC)⁻¹, Λ = (γo² − 1)I − PQ = U₁Σ₁V₁ᵀ (rank n − r)."""
-    from lmirobust.design.imc_ncf import imc_ncfsyn
+    from lmirobust.design.imc.ncf import imc_ncfsyn
 
     G = random_stable(rng, 4, 2, 2, radius=(0.3, 0.9), feedthrough=False)
     res = imc_ncfsyn(G, method="riccati", factor=1)
@@ -333,7 +333,7 @@ def test_optimal_ncf_imc_is_the_thesis_realisation_5_73_to_5_76(rng):
 
 def test_conjecture_5_4_1_holds(rng):
     """X∞ = diag(X∞11, 0) in the thesis's split, on 20 stable plants (SISO and MIMO, orders 1-6)."""
-    from lmirobust.design.imc_ncf import conjecture_5_4_1
+    from lmirobust.design.imc.ncf import conjecture_5_4_1
 
     worst = 0.0
     for k in range(20):
@@ -355,7 +355,7 @@ def _two_dof_case(rng, n=2, size=1):
 
 
 def test_imc_2dof_equals_lsdp_2dof_and_tracks_with_unit_gain(rng):
-    from lmirobust.design.imc_2dof import imc_2dof
+    from lmirobust.design.imc.two_dof import imc_2dof
 
     G, W1, Mo = _two_dof_case(rng, n=2, size=1)
     res = imc_2dof(G, W1, Mo, 1.0, method="riccati")           # LMI route as the check
@@ -372,7 +372,7 @@ def test_imc_2dof_equals_lsdp_2dof_and_tracks_with_unit_gain(rng):
 
 def test_imc_2dof_output_weight_is_the_design_on_the_shaped_plant(rng):
     """W2 (Fig. 8.18): the design runs on W2 G W1; Q2,m = W1 Q2 W2, Q1,m = W1 Q1 S W2; unit r → y gain kept."""
-    from lmirobust.design.imc_2dof import imc_2dof
+    from lmirobust.design.imc.two_dof import imc_2dof
 
     G, W1, Mo = _two_dof_case(rng, n=3, size=2)
     W2 = np.diag([3.0, 0.2])
@@ -394,7 +394,7 @@ def test_imc_2dof_output_weight_is_the_design_on_the_shaped_plant(rng):
 
 def test_imc_2dof_type2_rejects_ramp_disturbances_and_tracks_ramps(rng):
     """§8.4: W1 with a stable approximation of double integral action, then (5.12) imposed exactly."""
-    from lmirobust.design.imc_2dof import imc_2dof
+    from lmirobust.design.imc.two_dof import imc_2dof
 
     dt = 0.1
     G = random_stable(rng, 2, 1, 1, radius=(0.3, 0.9))
@@ -435,7 +435,7 @@ def test_imc_2dof_type2_correction_for_a_loop_model_with_output_delays(rng):
     """The loop holds G̃ = D_out G_m: a correction made on G_m leaves a ramp error of slope·τ in each
     delayed output (H'(1) = −diag(τ)); ``internal_model=G̃`` removes it, for a perturbed plant too."""
     from lmirobust.delays import add_delays
-    from lmirobust.design.imc_2dof import imc_2dof
+    from lmirobust.design.imc.two_dof import imc_2dof
 
     dt, delays, slope = 0.1, [4, 0], np.array([0.01, -0.004])
     G = random_stable(rng, 3, 2, 2, radius=(0.3, 0.9))
@@ -470,7 +470,7 @@ def test_imc_2dof_type2_correction_for_a_loop_model_with_output_delays(rng):
 
 
 def test_conjecture_5_5_1_holds(rng):
-    from lmirobust.design.imc_2dof import conjecture_5_5_1
+    from lmirobust.design.imc.two_dof import conjecture_5_5_1
 
     worst = 0.0
     for k in range(6):
@@ -483,7 +483,7 @@ def test_conjecture_5_5_1_holds(rng):
 
 # -- LQ implicit model following (baseline) ---------------------------------------------------------
 def test_lq_imf_equals_dlqr_and_follows_the_implicit_model(rng):
-    from lmirobust.design.imc_lqimf import lq_imf
+    from lmirobust.design.imc.lqimf import lq_imf
 
     G = random_stable(rng, 4, 2, 2, feedthrough=False, radius=(0.3, 0.9))
     Ar, R = np.diag([0.8, 0.7]), 1e-8 * np.eye(2)

@@ -6,7 +6,7 @@ import pytest
 
 import lmirobust as lr
 from lmirobust.lmi import _core
-from lmirobust.lmi.analysis import lyapunov_stability_lmi
+from lmirobust.lmi.norms import lyapunov_stability_lmi
 
 
 def test_optimal_problem_fills_solver_info():

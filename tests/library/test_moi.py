@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import lmirobust as lr
-from lmirobust.design import functionals as F
+from lmirobust.design.moi import functionals as F
 from lmirobust.design.moi import Inequality, moi, on_step
 from lmirobust.design.moi.parameterisations import PARAMETERISATIONS, PI, two_input
 from lmirobust.sampled_data import closed_loop_at_samples, error_feedback, sampled_step

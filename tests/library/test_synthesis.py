@@ -239,7 +239,7 @@ def test_riccati_route_on_disturbance_feedforward_plants():
     the two-Riccati iteration used to stop far above the optimum (measured up to 10³×); the
     disturbance-feedforward fallback gives the LMI optimum."""
     
-    from lmirobust.design.imc_syn import imc_plant
+    from lmirobust.design.imc.syn import imc_plant
 
     rng = np.random.default_rng(7)
     routes = []

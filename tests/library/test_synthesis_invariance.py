@@ -105,7 +105,7 @@ def test_loop_shaping_is_invariant_under_state_coordinates(seed):
 
 
 def test_imc_2dof_is_invariant_under_state_coordinates_of_the_model():
-    from lmirobust.design.imc_2dof import imc_2dof
+    from lmirobust.design.imc.two_dof import imc_2dof
 
     rng = np.random.default_rng(30)
     dt = 0.1

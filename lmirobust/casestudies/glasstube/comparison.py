@@ -22,7 +22,7 @@ import control
 import numpy as np
 
 from ...design.imc import imc_loop
-from ...design.imc_lqimf import lq_imf
+from ...design.imc.lqimf import lq_imf
 from . import plant, specs
 from .designs import bank, step_responses
 

@@ -1,6 +1,6 @@
 """2-DOF IMC designs of the glass-tube process (thesis §8.4–8.5, Fig. 8.18), their loops and their MOI.
 
-**The controller** (Fig. 8.18): Q = [Q₁ Q₂] from :func:`lmirobust.design.imc_2dof.imc_2dof` on the
+**The controller** (Fig. 8.18): Q = [Q₁ Q₂] from :func:`lmirobust.design.imc.two_dof.imc_2dof` on the
 shaped model G_s = W₂ G_d W₁, cascaded with the weights, u = Q₁,m r + Q₂,m d̂ with
 d̂ = y − G̃ u (positive IMC sign, as in imc_2dof).  The weights have the thesis's structure, in
 the units of the identification data (§7.4: unit-variance signals, :func:`scalings`):
@@ -63,7 +63,7 @@ import numpy as np
 from ...delays import add_delays, delay_factorization
 from ...design.imc import imc_loop
 from ... import _validation as V
-from ...design.imc_2dof import imc_2dof
+from ...design.imc.two_dof import imc_2dof
 from ..._parallel import from_portable, portable
 from ...exceptions import InvalidOptionError, LmiRobustError
 from ...systems import discretize_weight

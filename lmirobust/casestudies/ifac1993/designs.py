@@ -41,7 +41,7 @@ from importlib import resources
 
 import numpy as np
 
-from ...design import functionals as F
+from ...design.moi import functionals as F
 from ...design.moi import DesignValue, Inequality, moi, on_step
 from ...design.moi.parameterisations import PARAMETERISATIONS
 from ...exceptions import InvalidOptionError, VerificationError

@@ -89,7 +89,7 @@ class StepFunctional:
 
 
 def on_step(function, **options) -> StepFunctional:
-    """Wrap a functional of :mod:`lmirobust.design.functionals` for a :class:`LoopCase`.
+    """Wrap a functional of :mod:`lmirobust.design.moi.functionals` for a :class:`LoopCase`.
 
     Parameters
     ----------

@@ -259,7 +259,7 @@ class MuSynthesis(_Parameterisation):
 
     def __call__(self, p):
         from ...systems import GeneralizedPlant
-        from ..dk_iteration import musyn
+        from ..musyn import musyn
         from ..weights import performance_weight
         dt = self.dt
         Wp = performance_weight(M=p["M"], wb=p["wb"], A=1e-3, dt=dt)

@@ -29,11 +29,11 @@ import control
 import numpy as np
 import scipy.linalg as sla
 
-from .. import _validation as V
-from ..exceptions import AssumptionError, DimensionError
-from ..results import ImcResult
-from ..synthesis import h2_state_feedback
-from .imc import detuning_filter, feedback_from_imc, stable_model
+from ... import _validation as V
+from ...exceptions import AssumptionError, DimensionError
+from ...results import ImcResult
+from ...synthesis import h2_state_feedback
+from .loop import detuning_filter, feedback_from_imc, stable_model
 
 __all__ = ["lq_imf"]
 

@@ -28,18 +28,18 @@ from __future__ import annotations
 import control
 import numpy as np
 
-from .. import _validation as V
-from .._frequency import frequency_response, not_stable
-from ..exceptions import AssumptionError, DimensionError, InvalidOptionError
-from ..results import ImcLoop
-from ..systems import lft, spectral_radius
+from ... import _validation as V
+from ..._frequency import frequency_response, not_stable
+from ...exceptions import AssumptionError, DimensionError, InvalidOptionError
+from ...results import ImcLoop
+from ...systems import lft, spectral_radius
 
 __all__ = ["imc_from_feedback", "feedback_from_imc", "imc_loop", "static_gain", "type1_scaling",
            "system_type", "type2_correction", "detuning_filter", "imc_robust_stability", "stable_model",
            "simulate_imc"]
 
 
-def _sign(sign) -> int:
+def feedback_sign(sign) -> int:
     if sign not in (-1, 1):
         raise InvalidOptionError(f"sign must be +1 (positive feedback, u = Q·d̂) or -1 (u = Q·(r − d̂)), "
                                  f"got {sign!r}")
@@ -79,7 +79,7 @@ def imc_from_feedback(K, Gm, sign: int = 1) -> control.StateSpace:
     AssumptionError
         Unstable G_m, or a K that does not stabilise G_m (Q would be unstable).
     """
-    sign = _sign(sign)
+    sign = feedback_sign(sign)
     G = stable_model(Gm)
     K = _fitting(K, G, "K")
     Q = control.feedback(K, G, sign=sign)
@@ -106,7 +106,7 @@ def feedback_from_imc(Q, Gm, sign: int = 1) -> control.StateSpace:
     StateSpace
         ``K``, the inverse map of :func:`imc_from_feedback`.
     """
-    sign = _sign(sign)
+    sign = feedback_sign(sign)
     G = stable_model(Gm)
     Q = _fitting(Q, G, "Q")
     return control.feedback(Q, G, sign=-sign)
@@ -145,7 +145,7 @@ def imc_loop(Q, Gm, Gp=None, Q1=None, sign: int = 1) -> ImcLoop:
         Maps from ``r``, ``d``, ``n`` to ``y`` and ``u`` and the whole ``system`` (inputs
         [r; d; n], outputs [y; u; d̂]), with its stability.
     """
-    sign = _sign(sign)
+    sign = feedback_sign(sign)
     G = stable_model(Gm)
     Q = _fitting(Q, G, "Q")
     P = G if Gp is None else V.discrete_system(Gp, "Gp")
@@ -213,7 +213,7 @@ def type1_scaling(Q, Gm, sign: int = 1) -> np.ndarray:
     For a 2-DOF prefilter pass ``sign=None``: then S₀ = (G_m(1) Q₁(1))⁻¹ and G_m(1) Q₁(1) S₀ = I.
     """
     G = stable_model(Gm)
-    factor = 1.0 if sign is None else -_sign(sign)
+    factor = 1.0 if sign is None else -feedback_sign(sign)
     loop = factor * static_gain(G) @ static_gain(Q)
     if loop.shape[0] != loop.shape[1] or np.linalg.cond(loop) > 1e12:
         raise AssumptionError("G_m(1)·Q(1) is not square and invertible: no static scaling gives zero steady-state "
@@ -228,7 +228,7 @@ def system_type(Q, Gm, sign: int = 1, *, Q1=None, tol: float = 1e-8) -> int:
     T = −sign·G_m Q for 1-DOF and G_m Q₁ for 2-DOF.
     """
     G = stable_model(Gm)
-    T = (-_sign(sign)) * (G * V.discrete_system(Q, "Q")) if Q1 is None else G * V.discrete_system(Q1, "Q1")
+    T = (-feedback_sign(sign)) * (G * V.discrete_system(Q, "Q")) if Q1 is None else G * V.discrete_system(Q1, "Q1")
     T = control.ss(T)
     A, B, C, D = (np.asarray(M, dtype=float) for M in (T.A, T.B, T.C, T.D))
     eye = np.eye(T.noutputs)
@@ -272,7 +272,7 @@ def type2_correction(Q, Gm, sign: int = 1, *, Q1=None, return_filter: bool = Fal
     """
     G = stable_model(Gm)
     target = V.discrete_system(Q if Q1 is None else Q1, "Q" if Q1 is None else "Q1")
-    H = control.ss((-_sign(sign)) * (G * target) if Q1 is None else G * target)
+    H = control.ss((-feedback_sign(sign)) * (G * target) if Q1 is None else G * target)
     A, B, C, D = (np.asarray(M, dtype=float) for M in (H.A, H.B, H.C, H.D))
     H1 = frequency_response(A, B, C, D, 0.0).real
     if H1.shape[0] != H1.shape[1] or np.linalg.cond(H1) > 1e12:
@@ -311,7 +311,7 @@ def imc_robust_stability(Q, Gm, Gp=None, omega=None) -> dict:
     ``spectral_radius_test`` (max ρ(Δ_a Q) — sufficient when < 1, 5.23) and ``stable`` (the
     actual closed loop with G_p).
     """
-    from ..analysis import hinf_norm
+    from ...analysis import hinf_norm
 
     G = stable_model(Gm)
     Qs = _fitting(Q, G, "Q")

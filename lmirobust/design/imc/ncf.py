@@ -32,20 +32,20 @@ import dataclasses
 import control
 import numpy as np
 
-from .. import _validation as V
-from .._frequency import not_stable
-from ..exceptions import AssumptionError, DimensionError, InfeasibleError
-from ..ncf import ncf
-from ..results import CrossCheck, ImcResult, SynthesisResult
-from ..riccati.hinf import _full_information
-from ..riccati.imc import df_controller
-from ..robust_stabilization import ncf_margin
-from ..synthesis import hinf_syn
-from ..systems import lft
-from ..verify import SYNTHESIS_TOL, compare_routes, enforce, verify
-from .imc import feedback_from_imc, stable_model
-from .imc_syn import _minimum_phase_inverse, _static
-from .loopshaping import suboptimality_factor
+from ... import _validation as V
+from ..._frequency import not_stable
+from ...exceptions import AssumptionError, DimensionError, InfeasibleError
+from ...ncf import ncf
+from ...results import CrossCheck, ImcResult, SynthesisResult
+from ...riccati.hinf import full_information
+from ...riccati.imc import df_controller
+from ...robust_stabilization import ncf_margin
+from ...synthesis import hinf_syn
+from ...systems import lft
+from ...verify import SYNTHESIS_TOL, compare_routes, enforce, verify
+from ..loopshaping import suboptimality_factor
+from .loop import feedback_from_imc, stable_model
+from .syn import biproper_inverse, gain_system
 
 __all__ = ["imc_ncfsyn", "ncf_imc_plant", "conjecture_5_4_1"]
 
@@ -59,18 +59,18 @@ def _gamma_o(factors) -> float:
 def _weight_or_gain(W, size: int, dt, name: str):
     """A weight as a discrete system: ``None`` → I, a scalar → scalar·I, a vector → diag, a matrix → static gain."""
     if W is None:
-        return _static(np.eye(size), dt)
+        return gain_system(np.eye(size), dt)
     if np.isscalar(W) or isinstance(W, (list, tuple, np.ndarray)):
         D = np.asarray(W, dtype=float)
         D = D * np.eye(size) if D.ndim == 0 else (np.diag(D) if D.ndim == 1 else D)
         if D.shape[0 if name == "W1" else 1] != size:
             raise DimensionError(f"{name} is {D.shape[0]}×{D.shape[1]}; the plant side it weights has {size} channels "
                                  f"(W1: {size} rows, W2: {size} columns)")
-        return _static(D, dt)
+        return gain_system(D, dt)
     return V.discrete_system(W, name)
 
 
-def _shaped(Gm, W1, W2):
+def shaped_model(Gm, W1, W2):
     G = stable_model(Gm)
     dt = G.dt
     W1s = _weight_or_gain(W1, G.ninputs, dt, "W1")
@@ -86,13 +86,13 @@ def _shaped(Gm, W1, W2):
 def ncf_imc_plant(Gs):
     """The model-matching plant (5.64–5.66) of the NCF-IMC problem, with M̃⁻¹ and the factors."""
     factors = ncf(Gs)
-    M_inv = _minimum_phase_inverse(factors.M)
+    M_inv = biproper_inverse(factors.M)
     p, m, dt = Gs.noutputs, Gs.ninputs, Gs.dt
     Z, I = np.zeros, np.eye
     # outputs [u; M̃⁻¹w + Gs u; M̃⁻¹w] from inputs [w; u]
-    left = _static(np.vstack([Z((m, p)), I(p), I(p)]), dt) * M_inv * _static(np.hstack([I(p), Z((p, m))]), dt)
-    right = _static(np.vstack([Z((m, p)), I(p), Z((p, p))]), dt) * Gs * _static(np.hstack([Z((m, p)), I(m)]), dt)
-    direct = _static(np.vstack([np.hstack([Z((m, p)), I(m)]), Z((2 * p, p + m))]), dt)
+    left = gain_system(np.vstack([Z((m, p)), I(p), I(p)]), dt) * M_inv * gain_system(np.hstack([I(p), Z((p, m))]), dt)
+    right = gain_system(np.vstack([Z((m, p)), I(p), Z((p, p))]), dt) * Gs * gain_system(np.hstack([Z((m, p)), I(m)]), dt)
+    direct = gain_system(np.vstack([np.hstack([Z((m, p)), I(m)]), Z((2 * p, p + m))]), dt)
     return left + right + direct, factors, M_inv
 
 
@@ -131,7 +131,7 @@ def imc_ncfsyn(Gm, W1=None, W2=None, method: str = "lmi", factor: float = 1.1, *
     """
     factor = suboptimality_factor(factor, "5.72–5.76", allow_optimal=True)
     V.choice(method, "method", ("lmi", "riccati"))
-    G, W1s, W2s, Gs = _shaped(Gm, W1, W2)
+    G, W1s, W2s, Gs = shaped_model(Gm, W1, W2)
     P, factors, M_inv = ncf_imc_plant(Gs)
     gamma_o = _gamma_o(factors)
     gamma = factor * gamma_o
@@ -153,7 +153,7 @@ def imc_ncfsyn(Gm, W1=None, W2=None, method: str = "lmi", factor: float = 1.1, *
 
 def _optimal(P, Gs) -> SynthesisResult:
     """Q of the reduced-order optimal NCF controller (3.73–3.81): Q = K_o (I − G_s K_o)⁻¹, ‖·‖ = γ_o."""
-    from ..riccati.ncf import optimal_ncf_controller
+    from ...riccati.ncf import optimal_ncf_controller
 
     (Ak, Bk, Ck, Dk), gamma_o, removed, _ = optimal_ncf_controller(Gs.A, Gs.B, Gs.C, Gs.D)
     Q = control.feedback(control.ss(Ak, Bk, Ck, Dk, Gs.dt), Gs, sign=1)
@@ -178,9 +178,9 @@ def _df_matrices(Gs, M_inv):
     """z = [u; M̃⁻¹w + Gs u] with y = w, states [x_M; x_G]."""
     p, m, dt = Gs.noutputs, Gs.ninputs, Gs.dt
     Z, I = np.zeros, np.eye
-    H = (_static(np.vstack([Z((m, p)), I(p)]), dt) * M_inv * _static(np.hstack([I(p), Z((p, m))]), dt)
-         + _static(np.vstack([Z((m, p)), I(p)]), dt) * Gs * _static(np.hstack([Z((m, p)), I(m)]), dt)
-         + _static(np.vstack([np.hstack([Z((m, p)), I(m)]), Z((p, p + m))]), dt))
+    H = (gain_system(np.vstack([Z((m, p)), I(p)]), dt) * M_inv * gain_system(np.hstack([I(p), Z((p, m))]), dt)
+         + gain_system(np.vstack([Z((m, p)), I(p)]), dt) * Gs * gain_system(np.hstack([Z((m, p)), I(m)]), dt)
+         + gain_system(np.vstack([np.hstack([Z((m, p)), I(m)]), Z((p, p + m))]), dt))
     A, B, C, D = (np.asarray(M, dtype=float) for M in (H.A, H.B, H.C, H.D))
     return A, B[:, :p], B[:, p:], C, D[:, :p], D[:, p:]
 
@@ -204,7 +204,7 @@ def conjecture_5_4_1(Gs, factor: float = 1.1) -> dict:
     _, factors, M_inv = ncf_imc_plant(Gs)
     gamma = factor * _gamma_o(factors)
     A, B1, B2, C1, D11, D12 = _df_matrices(Gs, M_inv)
-    fi, reason = _full_information(A, B1, B2, C1, D11, D12, gamma, 1e-10)
+    fi, reason = full_information(A, B1, B2, C1, D11, D12, gamma, 1e-10)
     if fi is None:
         raise InfeasibleError(f"no X∞ at γ = {gamma:.6g}: {reason}", gamma=gamma, status="riccati")
     X = fi["X"]

@@ -28,19 +28,19 @@ import dataclasses
 import control
 import numpy as np
 
-from .. import _validation as V
-from ..exceptions import AssumptionError, DimensionError, InfeasibleError, InvalidOptionError
-from ..results import ImcResult, SynthesisResult
-from ..robust_stabilization import ncf_margin
-from ..riccati.hinf import _full_information
-from ..riccati.imc import df_controller, df_gamma_iteration
-from ..synthesis import hinf_syn
-from ..systems import GeneralizedPlant, discretize_weight, lft
-from ..verify import SYNTHESIS_TOL, compare_routes, enforce, verify
-from .imc import feedback_from_imc, stable_model, static_gain, type2_correction
-from .imc_ncf import _shaped, ncf_imc_plant
-from .imc_syn import _minimum_phase_inverse, _static
-from .loopshaping import lsdp_2dof_plant
+from ... import _validation as V
+from ...exceptions import AssumptionError, DimensionError, InfeasibleError, InvalidOptionError
+from ...results import ImcResult, SynthesisResult
+from ...robust_stabilization import ncf_margin
+from ...riccati.hinf import full_information
+from ...riccati.imc import df_controller, df_gamma_iteration
+from ...synthesis import hinf_syn
+from ...systems import GeneralizedPlant, discretize_weight, lft
+from ...verify import SYNTHESIS_TOL, compare_routes, enforce, verify
+from ..loopshaping import lsdp_2dof_plant
+from .loop import feedback_from_imc, stable_model, static_gain, type2_correction
+from .ncf import shaped_model, ncf_imc_plant
+from .syn import biproper_inverse, gain_system
 
 __all__ = ["imc_2dof", "imc_2dof_plant", "conjecture_5_5_1"]
 
@@ -127,7 +127,7 @@ def imc_2dof(Gm, W1, Mo, rho: float = 1.0, method: str = "lmi", gamma: float | N
     if prefilter_type > tracking_type:
         raise InvalidOptionError("prefilter_type=2 needs tracking_type=2 (the prefilter's correction is built on the "
                                  "Type-2 feedback)")
-    G, W1s, W2s, Gs = _shaped(Gm, W1, W2)
+    G, W1s, W2s, Gs = shaped_model(Gm, W1, W2)
     loop_model = G if internal_model is None else _internal_model(internal_model, G)
     Mo_d = discretize_weight(Mo, Gs.dt, name="Mo")
     p = Gs.noutputs
@@ -145,7 +145,7 @@ def imc_2dof(Gm, W1, Mo, rho: float = 1.0, method: str = "lmi", gamma: float | N
     Q1 = rho * control.StateSpace(Qboth.A, Qboth.B[:, :p], Qboth.C, Qboth.D[:, :p], Gs.dt)
     Q2 = control.StateSpace(Qboth.A, Qboth.B[:, p:], Qboth.C, Qboth.D[:, p:], Gs.dt)
     S = np.linalg.inv(static_gain(Gs) @ static_gain(Q1))
-    maps = (control.ss(_static(S, Gs.dt) * W2s), W2s)               # Q₁,m = W₁Q₁F₁, Q₂,m = W₁Q₂F₂
+    maps = (control.ss(gain_system(S, Gs.dt) * W2s), W2s)               # Q₁,m = W₁Q₁F₁, Q₂,m = W₁Q₂F₂
     if tracking_type == 2:
         C2 = type2_correction(W1s * Q2 * W2s, loop_model, sign=1, return_filter=True)
         F1 = maps[0]
@@ -179,8 +179,8 @@ def _internal_model(internal_model, G):
 def _riccati(gp: GeneralizedPlant, Gs, rho, gamma) -> SynthesisResult:
     _, factors, M_inv = ncf_imc_plant(Gs)
     p = Gs.noutputs
-    W = control.append(_static(rho * np.eye(p), Gs.dt), M_inv)       # [β; d̂] = W [r; φ]
-    W_inv = _minimum_phase_inverse(W)
+    W = control.append(gain_system(rho * np.eye(p), Gs.dt), M_inv)       # [β; d̂] = W [r; φ]
+    W_inv = biproper_inverse(W)
     Q_tilde, level, fi, history = df_controller(gp.A, gp.B1, gp.B2, gp.C1, gp.D11, gp.D12, gp.dt, gamma)
     Q = Q_tilde * W_inv
     return SynthesisResult(Q, lft(gp, Q), level, "riccati", {"X": fi["X"]}, norm="hinf", gamma_opt=level,
@@ -195,11 +195,11 @@ def conjecture_5_5_1(Gm, W1, Mo, rho: float = 1.0, factor: float = 1.1) -> dict:
     ``x12`` and ``x22`` (relative to ‖X∞‖) at round-off mean the conjecture holds, and
     ``hidden_states`` is the dimension of that block (the on-line model copy: the order of G_s).
     """
-    G, W1s, _, Gs = _shaped(Gm, W1, None)
+    G, W1s, _, Gs = shaped_model(Gm, W1, None)
     gp = imc_2dof_plant(Gs, discretize_weight(Mo, Gs.dt, name="Mo"), V.positive_float(rho, "rho"))
     g_opt = df_gamma_iteration(gp.A, gp.B1, gp.B2, gp.C1, gp.D11, gp.D12, gp.dt).gamma
     gamma = factor * g_opt
-    fi, reason = _full_information(gp.A, gp.B1, gp.B2, gp.C1, gp.D11, gp.D12, gamma, 1e-10)
+    fi, reason = full_information(gp.A, gp.B1, gp.B2, gp.C1, gp.D11, gp.D12, gamma, 1e-10)
     if fi is None:
         raise InfeasibleError(f"no X∞ at γ = {gamma:.6g}: {reason}", gamma=gamma, status="riccati")
     X, A, C1 = fi["X"], gp.A, gp.C1

@@ -20,16 +20,16 @@ import dataclasses
 import control
 import numpy as np
 
-from .. import _validation as V
-from ..analysis import hinf_norm
-from ..exceptions import DimensionError, InvalidOptionError
-from ..lmi.imc_fir import fir_model_matching
-from ..reduction import balred
-from ..results import ImcResult, SynthesisResult
-from ..systems import lft
-from ..verify import enforce, verify
-from .imc import _sign, feedback_from_imc, static_gain, stable_model
-from .imc_syn import imc_plant
+from ... import _validation as V
+from ...analysis import hinf_norm
+from ...exceptions import DimensionError, InvalidOptionError
+from ...lmi.imc_fir import fir_model_matching
+from ...reduction import balred
+from ...results import ImcResult, SynthesisResult
+from ...systems import lft
+from ...verify import enforce, verify
+from .loop import feedback_sign, feedback_from_imc, static_gain, stable_model
+from .syn import imc_plant
 
 __all__ = ["imc_fir_syn", "fir_system"]
 
@@ -81,7 +81,7 @@ def imc_fir_syn(Gm, Wo=None, Wi=None, problem: str = "mixed", length: int = 20, 
         ``controller`` = the FIR Q, ``gamma`` = its verified criterion, ``gamma_opt`` = the SDP
         optimum, ``extras["taps"]`` (L×m×p).
     """
-    sign = _sign(sign)
+    sign = feedback_sign(sign)
     G = stable_model(Gm)
     if not isinstance(length, (int, np.integer)) or length < 1:
         raise InvalidOptionError(f"length must be a positive integer, got {length!r}")

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..sampled_data import SampledResponse
+from ...sampled_data import SampledResponse
 
 __all__ = ["overshoot", "undershoot", "rise_time", "settling_time", "max_abs_input", "iae", "max_abs_output",
            "bandwidth", "peak_sensitivity", "peak_complementary_sensitivity"]
@@ -215,7 +215,7 @@ def peak_sensitivity(loop) -> float:
     -------
     float
     """
-    from ..riccati.norms import hinf_norm_pencil
+    from ...riccati.norms import hinf_norm_pencil
     return float(hinf_norm_pencil(loop.S).value) if loop.stable else np.inf
 
 
@@ -230,5 +230,5 @@ def peak_complementary_sensitivity(loop) -> float:
     -------
     float
     """
-    from ..riccati.norms import hinf_norm_pencil
+    from ...riccati.norms import hinf_norm_pencil
     return float(hinf_norm_pencil(loop.T).value) if loop.stable else np.inf

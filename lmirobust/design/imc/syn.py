@@ -31,23 +31,23 @@ import dataclasses
 import control
 import numpy as np
 
-from .. import _validation as V
-from .._frequency import not_stable
-from ..analysis import hinf_norm
-from ..exceptions import AssumptionError, DimensionError
-from ..results import ImcResult, SynthesisResult
-from ..riccati.imc import df_controller
-from ..synthesis import _route_crosscheck, hinf_syn
-from ..systems import discretize_weight, lft
-from ..verify import SYNTHESIS_TOL, enforce, verify
-from .imc import _sign, feedback_from_imc, stable_model
+from ... import _validation as V
+from ..._frequency import not_stable
+from ...analysis import hinf_norm
+from ...exceptions import AssumptionError, DimensionError
+from ...results import ImcResult, SynthesisResult
+from ...riccati.imc import df_controller
+from ...synthesis import route_crosscheck, hinf_syn
+from ...systems import discretize_weight, lft
+from ...verify import SYNTHESIS_TOL, enforce, verify
+from .loop import feedback_sign, feedback_from_imc, stable_model
 
 __all__ = ["imc_plant", "imc_syn"]
 
 _PROBLEMS = ("sensitivity", "mixed", "four_block")
 
 
-def _static(M, dt, rows_offset: int = 0) -> control.StateSpace:
+def gain_system(M, dt, rows_offset: int = 0) -> control.StateSpace:
     """A static gain (with ``rows_offset`` zero rows on top)."""
     M = np.atleast_2d(np.asarray(M, dtype=float))
     if rows_offset:
@@ -57,7 +57,7 @@ def _static(M, dt, rows_offset: int = 0) -> control.StateSpace:
 
 def _weight(W, dt, size, name):
     if W is None:
-        return _static(np.eye(size), dt)
+        return gain_system(np.eye(size), dt)
     Wd = discretize_weight(W, dt, name=name)
     if Wd.ninputs == 1 and Wd.noutputs == 1 and size > 1:
         Wd = control.append(*([Wd] * size))
@@ -76,7 +76,7 @@ def imc_plant(Gm, Wo=None, Wi=None, problem: str = "mixed", sign: int = 1, epsil
     nmeas, ncon : int
     """
     V.choice(problem, "problem", _PROBLEMS)
-    sign = _sign(sign)
+    sign = feedback_sign(sign)
     G = stable_model(Gm)
     p, m, dt = G.noutputs, G.ninputs, G.dt
     if problem == "sensitivity" and p != m:
@@ -91,20 +91,20 @@ def imc_plant(Gm, Wo=None, Wi=None, problem: str = "mixed", sign: int = 1, epsil
         # inputs [W_i w1; w2; u] → outputs [d̂ + G(w2 + sign·u) ; u ; d̂ + G w2], d̂ = W_i w1
         G_twice = control.append(G, G)
         left = np.array([[1, 0], [0, 0], [0, 1]])
-        H = (_static(np.kron(left, Ip), dt) * G_twice
-             * _static(np.block([[np.zeros((m, p)), Im, sign * Im], [np.zeros((m, p)), Im, np.zeros((m, m))]]), dt)
-             + _static(np.block([[Ip, np.zeros((p, 2 * m))], [np.zeros((m, p + m)), Im], [Ip, np.zeros((p, 2 * m))]]),
+        H = (gain_system(np.kron(left, Ip), dt) * G_twice
+             * gain_system(np.block([[np.zeros((m, p)), Im, sign * Im], [np.zeros((m, p)), Im, np.zeros((m, m))]]), dt)
+             + gain_system(np.block([[Ip, np.zeros((p, 2 * m))], [np.zeros((m, p + m)), Im], [Ip, np.zeros((p, 2 * m))]]),
                        dt))
-        P = control.append(W_o, _static(Im, dt), _static(Ip, dt)) * H * control.append(W_i, _static(np.eye(2 * m), dt))
+        P = control.append(W_o, gain_system(Im, dt), gain_system(Ip, dt)) * H * control.append(W_i, gain_system(np.eye(2 * m), dt))
         return P, p, m
     eps = 1.0
     if problem == "sensitivity":
         eps = _default_epsilon(W_o, W_i) if epsilon is None else V.positive_float(epsilon, "epsilon", allow_zero=True)
     # inputs [W_i w; u] → outputs [W_i w + sign·G u; eps·u; W_i w]
-    H = (_static(np.vstack([Ip, np.zeros((m, p)), np.zeros((p, p))]), dt) * G * _static(np.hstack([np.zeros((m, p)),
+    H = (gain_system(np.vstack([Ip, np.zeros((m, p)), np.zeros((p, p))]), dt) * G * gain_system(np.hstack([np.zeros((m, p)),
                                                                                                      sign * Im]), dt)
-         + _static(np.block([[Ip, np.zeros((p, m))], [np.zeros((m, p)), eps * Im], [Ip, np.zeros((p, m))]]), dt))
-    P = control.append(W_o, _static(Im, dt), _static(Ip, dt)) * H * control.append(W_i, _static(Im, dt))
+         + gain_system(np.block([[Ip, np.zeros((p, m))], [np.zeros((m, p)), eps * Im], [Ip, np.zeros((p, m))]]), dt))
+    P = control.append(W_o, gain_system(Im, dt), gain_system(Ip, dt)) * H * control.append(W_i, gain_system(Im, dt))
     return P, p, m
 
 
@@ -168,7 +168,7 @@ def imc_syn(Gm, Wo=None, Wi=None, problem: str = "mixed", method: str = "lmi", *
     crosscheck = None
     if check:
         other = routes["riccati" if method == "lmi" else "lmi"]()
-        crosscheck = _route_crosscheck(primary, other, SYNTHESIS_TOL)
+        crosscheck = route_crosscheck(primary, other, SYNTHESIS_TOL)
     primary = enforce(primary, verify(primary, crosscheck=crosscheck), strict)
     fields = {f.name: getattr(primary, f.name) for f in dataclasses.fields(primary)}
     return ImcResult(**fields, feedback=feedback_from_imc(primary.controller, G, sign), problem=problem, sign=sign,
@@ -184,12 +184,12 @@ def _riccati_route(G, Wo, Wi, problem, sign, eps, P, gamma) -> SynthesisResult:
         return hinf_syn(P, G.noutputs, G.ninputs, method="riccati", gamma=gamma, check=False)
     dt, p, m = G.dt, G.noutputs, G.ninputs
     W_o, W_i = _weight(Wo, dt, p, "Wo"), _weight(Wi, dt, p, "Wi")
-    W_i_inv = _minimum_phase_inverse(W_i)
+    W_i_inv = biproper_inverse(W_i)
     # z = [W_o (W_i w + sign·G u); eps·u], measurement y = w (Q̃ = Q W_i)
     second = 1.0 if eps is None else eps
-    H = (_static(np.vstack([np.eye(p), np.zeros((m, p))]), dt) * W_o * (W_i * _static(np.hstack([np.eye(p),
-         np.zeros((p, m))]), dt) + sign * G * _static(np.hstack([np.zeros((m, p)), np.eye(m)]), dt))
-         + _static(np.hstack([np.zeros((m, p)), second * np.eye(m)]), dt, rows_offset=p))
+    H = (gain_system(np.vstack([np.eye(p), np.zeros((m, p))]), dt) * W_o * (W_i * gain_system(np.hstack([np.eye(p),
+         np.zeros((p, m))]), dt) + sign * G * gain_system(np.hstack([np.zeros((m, p)), np.eye(m)]), dt))
+         + gain_system(np.hstack([np.zeros((m, p)), second * np.eye(m)]), dt, rows_offset=p))
     A, B, C, D = (np.asarray(M, dtype=float) for M in (H.A, H.B, H.C, H.D))
     B1, B2, D11, D12 = B[:, :p], B[:, p:], D[:, :p], D[:, p:]
     Q_tilde, level, fi, history = df_controller(A, B1, B2, C, D11, D12, dt, gamma)
@@ -199,7 +199,7 @@ def _riccati_route(G, Wo, Wi, problem, sign, eps, P, gamma) -> SynthesisResult:
                            history=history)
 
 
-def _minimum_phase_inverse(W) -> control.StateSpace:
+def biproper_inverse(W) -> control.StateSpace:
     D = np.asarray(W.D, dtype=float)
     if np.linalg.cond(D) > 1e12:
         raise AssumptionError("Wi must be biproper (invertible feedthrough): the IMC controller is Q = Q̃·Wi⁻¹")
