@@ -20,6 +20,7 @@ import control
 import numpy as np
 
 from . import _validation as checks
+from ._coordinates import StateSimilarity, preconditioning
 from ._balance import lqg_balancing_transform
 from ._assumptions import check_hinf_plant, check_rank, check_stabilizable, check_unit_circle_rank
 from .exceptions import AssumptionError, DimensionError, InfeasibleError, InvalidOptionError, SolverError
@@ -46,30 +47,6 @@ def _without_d22(gp: GeneralizedPlant) -> GeneralizedPlant:
                                         np.zeros_like(gp.D22), gp.dt)
 
 
-def _preconditioned(gp: GeneralizedPlant):
-    """The plant with balanced states and unit-norm control and measurement channels, and the map back.
-
-    Exact transformations: a diagonal state similarity (``scipy.linalg.matrix_balance``),
-    ``u = S_u ũ`` with ``S_u`` normalising the columns of ``[B2; D12]`` and ``ỹ = S_y y``
-    normalising the rows of ``[C2 D21]``.  ``z`` and ``w`` are left alone (only a common
-    factor would keep γ).  A controller ``K̃`` of the scaled plant gives ``K = S_u K̃ S_y``.
-    """
-    import scipy.linalg as sla
-
-    _, (t, _) = sla.matrix_balance(gp.A, permute=False, separate=True) if gp.nx else (None, (np.ones(0), None))
-    col = np.linalg.norm(np.vstack([gp.B2, gp.D12]), axis=0)
-    row = np.linalg.norm(np.hstack([gp.C2, gp.D21]), axis=1)
-    Su = np.diag(1.0 / np.where(col > 0, col, 1.0))
-    Sy = np.diag(1.0 / np.where(row > 0, row, 1.0))
-    Ti, T = np.diag(1.0 / t), np.diag(t)
-    scaled = GeneralizedPlant.from_blocks(Ti @ gp.A @ T, Ti @ gp.B1, Ti @ gp.B2 @ Su, gp.C1 @ T, Sy @ gp.C2 @ T,
-                                          gp.D11, gp.D12 @ Su, Sy @ gp.D21, Sy @ gp.D22 @ Su, gp.dt)
-
-    def unscale(K):
-        return control.StateSpace(K.A, K.B @ Sy, Su @ K.C, Su @ K.D @ Sy, K.dt)
-    return scaled, unscale
-
-
 def _in_lmi_coordinates(route, gp, *args):
     """Run an LMI ``route`` on ``gp``; if the SDP fails, again in LQG-balanced state coordinates.
 
@@ -91,17 +68,16 @@ def _in_lmi_coordinates(route, gp, *args):
         found = lqg_balancing_transform(gp.A, gp.B1, gp.B2, gp.C1, gp.C2)
         if found is None:
             raise
-    T, Ti = found
-    balanced = GeneralizedPlant.from_blocks(Ti @ gp.A @ T, Ti @ gp.B1, Ti @ gp.B2, gp.C1 @ T, gp.C2 @ T, gp.D11,
-                                            gp.D12, gp.D21, gp.D22, gp.dt)
-    result = route(balanced, *args)
-    return dataclasses.replace(result, closed_loop=lft(gp, result.controller),
-                               certificates={**result.certificates, "lqg_balancing": T})
+    similarity = StateSimilarity(*found)
+    result = route(similarity.apply(gp), *args)
+    K = similarity.invert(result.controller)
+    return dataclasses.replace(result, controller=K, closed_loop=lft(gp, K),
+                               certificates={**result.certificates, "lqg_balancing": similarity.T})
 
 
-def _in_original(result, gp, unscale):
-    """A result designed on the preconditioned plant, expressed for the plant as given."""
-    K = unscale(result.controller)
+def _in_original(result, gp, transform):
+    """A result designed on ``transform.apply(gp)``, expressed for the plant as given."""
+    K = transform.invert(result.controller)
     return dataclasses.replace(result, controller=K, closed_loop=lft(gp, K))
 
 
@@ -203,7 +179,7 @@ def _closed_loop(design, Ak, Bk, Ck, Dk):
 
 def _hinf_riccati(gp, gamma, rtol, max_iter, progress, scale):
     """``scale``: the *unpreconditioned* plant's gamma_scale (the state balancing of
-    :func:`_preconditioned` changes B1/C1 norms by up to 1e11 on delay chains, measured, and with
+    :func:`lmirobust._coordinates.preconditioning` changes B1/C1 norms by up to 1e11 on delay chains, measured, and with
     them any floor derived from the balanced plant)."""
     design = _without_d22(gp)
     if gamma is not None:
@@ -354,10 +330,11 @@ def hinf_syn(P, nmeas: int | None = None, ncon: int | None = None, method: str =
     gamma = _check_options(method, check, gamma)
     rtol, max_iter = _check_iteration(rtol, max_iter)
     check_hinf_plant(gp)
-    scaled, unscale = _preconditioned(gp)
+    transform = preconditioning(gp)
+    scaled = transform.apply(gp)
     run = {"riccati": lambda: _in_original(_hinf_riccati(scaled, gamma, rtol, max_iter, progress, gp.gamma_scale()),
-                                           gp, unscale),
-           "lmi": lambda: _in_original(_in_lmi_coordinates(_hinf_lmi, scaled, gamma, solver), gp, unscale)}
+                                           gp, transform),
+           "lmi": lambda: _in_original(_in_lmi_coordinates(_hinf_lmi, scaled, gamma, solver), gp, transform)}
     primary = run[method]()
     other = "riccati" if method == "lmi" else "lmi"
     return _finish(primary, run[other], method, check, SYNTHESIS_TOL, strict, atol=1e-6 * gp.gamma_scale())
@@ -406,9 +383,10 @@ def h2_syn(P, nmeas: int | None = None, ncon: int | None = None, method: str = "
     gp = generalized_plant(P, nmeas, ncon, "h2_syn")
     _check_options(method, check, None)
     check_hinf_plant(gp)
-    scaled, unscale = _preconditioned(gp)
-    run = {"riccati": lambda: _in_original(_h2_riccati(scaled), gp, unscale),
-           "lmi": lambda: _in_original(_in_lmi_coordinates(_h2_lmi, scaled, solver), gp, unscale)}
+    transform = preconditioning(gp)
+    scaled = transform.apply(gp)
+    run = {"riccati": lambda: _in_original(_h2_riccati(scaled), gp, transform),
+           "lmi": lambda: _in_original(_in_lmi_coordinates(_h2_lmi, scaled, solver), gp, transform)}
     primary = run[method]()
     other = "riccati" if method == "lmi" else "lmi"
     # The LMI minimises trace W = ‖T_zw‖₂² to the solver's absolute accuracy (~1e-9 for unit data), so an

@@ -74,6 +74,7 @@ import cvxpy as cp
 import numpy as np
 import scipy.linalg as sla
 
+from .._coordinates import StateSimilarity
 from ..exceptions import InfeasibleError, SolverError
 from ._core import negdef, solve, sym
 
@@ -424,8 +425,6 @@ def _lmi_balanced(gp, R, S):
     high on a random 5-state plant); the same SDP in balanced coordinates
     reaches the Riccati optimum to 1e-8.
     """
-    from ..systems import GeneralizedPlant
-
     if not (np.all(np.isfinite(R)) and np.all(np.isfinite(S))):
         return gp
     w, V = np.linalg.eigh(R)
@@ -436,9 +435,7 @@ def _lmi_balanced(gp, R, S):
     T = L @ U * s2[None, :] ** -0.25
     if not np.all(np.isfinite(T)) or np.linalg.cond(T) > 1e10:
         return gp
-    Ti = np.linalg.inv(T)
-    return GeneralizedPlant.from_blocks(Ti @ gp.A @ T, Ti @ gp.B1, Ti @ gp.B2, gp.C1 @ T, gp.C2 @ T, gp.D11,
-                                        gp.D12, gp.D21, gp.D22, gp.dt)
+    return StateSimilarity(T, np.linalg.inv(T)).apply(gp)
 
 
 def _small_solution(gp, gamma, solver, margin, t_star):
