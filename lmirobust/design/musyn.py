@@ -98,7 +98,24 @@ def musyn(P, nmeas: int | None, ncon: int | None, blocks, omega=None, *, order: 
         Repeated scalar blocks (their D is a matrix function; fit not implemented).
     """
     gp = generalized_plant(P, nmeas, ncon, "musyn")
-    nmeas, ncon = gp.ny, gp.nu
+    structure = _full_block_structure(gp, blocks)
+    if not isinstance(order, (int, np.integer)) or order < 0:
+        raise InvalidOptionError(f"order must be a non-negative integer, got {order!r}")
+    if not isinstance(max_iter, (int, np.integer)) or max_iter < 1:
+        raise InvalidOptionError(f"max_iter must be a positive integer, got {max_iter!r}")
+    omega = frequency_grid(gp.system) if omega is None else np.asarray(omega, dtype=float)
+    bar = progress_bar(progress, total=max_iter, desc="D-K iteration", unit="it")
+    try:
+        best, history, stop_reason = _dk_iteration(gp, structure, omega, order=order, max_iter=max_iter, rtol=rtol,
+                                                   method=method, check=check, bar=bar)
+    finally:
+        bar.total = bar.n   # stopped early: the bar ends full
+        bar.close()
+    return _result(best, history, stop_reason, structure, omega, method)
+
+
+def _full_block_structure(gp, blocks):
+    """The block structure, if the D-step can fit it (full complex blocks) and it fits ``gp``'s w and z."""
     structure = as_structure(blocks)
     if structure.has_real:
         raise UnsupportedError("musyn's D-step fits complex D-scalings only; real parameter blocks [-r, 0] need "
@@ -112,49 +129,45 @@ def musyn(P, nmeas: int | None, ncon: int | None, blocks, omega=None, *, order: 
         raise DimensionError(f"P has {gp.nz} performance outputs and {gp.nw} disturbance inputs, but the block "
                              f"structure {structure.as_array().tolist()} needs {structure.m_rows} and "
                              f"{structure.m_cols} (z = Σ block columns, w = Σ block rows)")
-    if not isinstance(order, (int, np.integer)) or order < 0:
-        raise InvalidOptionError(f"order must be a non-negative integer, got {order!r}")
-    if not isinstance(max_iter, (int, np.integer)) or max_iter < 1:
-        raise InvalidOptionError(f"max_iter must be a positive integer, got {max_iter!r}")
-    omega = frequency_grid(gp.system) if omega is None else np.asarray(omega, dtype=float)
+    return structure
+
+
+def _dk_iteration(gp, structure, omega, *, order, max_iter, rtol, method, check, bar):
+    """K-steps and D-steps until the peak μ stops decreasing: ``(best, history, stop_reason)``.
+
+    ``best`` = ``(K-step result, peak μ, scalings, N)`` of the lowest peak; a failed K-step after a first
+    success ends the iteration with a warning (the best so far is kept).
+    """
     dt = sample_time(gp.system)
     theta = omega * dt
     scalings = [_unit(dt)] * len(structure)
-    history, best, previous, stop_reason = [], None, np.inf, ""
-    bar = progress_bar(progress, total=max_iter, desc="D-K iteration", unit="it")
-    try:
-        for it in range(1, max_iter + 1):
-            try:
-                step = hinf_syn(_scaled_plant(gp, structure, scalings), nmeas, ncon, method=method, check=check,
-                                progress=False)
-            except (VerificationError, InfeasibleError, SolverError) as exc:
-                if best is None:
-                    raise
-                first_line = str(exc).splitlines()[0]
-                stop_reason = (f"the K-step of iteration {it} failed ({type(exc).__name__}: {first_line}); "
-                               "the best controller so far is returned (a lower scaling order may help)")
-                warnings.warn(f"musyn: {stop_reason}", LmiRobustWarning, stacklevel=2)
-                break
-            N = lft(gp.system, step.controller, nmeas, ncon)
-            mu_peak, d_total = _d_step(N, structure, scalings, theta)
-            history.append({"iteration": it, "gamma": step.gamma, "mu_peak": mu_peak,
-                            "scaling_order": sum(s.nstates for s in scalings),
-                            "controller_order": step.controller.nstates})
-            if best is None or mu_peak < best[1]:
-                best = (step, mu_peak, tuple(scalings), N)
-            if mu_peak > previous * (1 - rtol):
-                stop_reason = (f"peak μ decreased by less than rtol={rtol:g} at iteration {it} ({mu_peak:.6g} after "
-                               f"{previous:.6g}); the best controller is returned")
-                break
-            previous = mu_peak
-            scalings = [fit_magnitude(theta, d, order, dt) for d in d_total[:-1]] + [_unit(dt)]
-        else:
-            stop_reason = f"iteration bound max_iter={max_iter} reached while the peak μ was still decreasing"
-            warnings.warn(f"musyn: {stop_reason}; raise max_iter for a lower peak", LmiRobustWarning, stacklevel=2)
-    finally:
-        bar.total = bar.n   # stopped early: the bar ends full
-        bar.close()
-    return _result(best, history, stop_reason, structure, omega, method)
+    history, best, previous = [], None, np.inf
+    for it in range(1, max_iter + 1):
+        try:
+            step = hinf_syn(_scaled_plant(gp, structure, scalings), gp.ny, gp.nu, method=method, check=check,
+                            progress=False)
+        except (VerificationError, InfeasibleError, SolverError) as exc:
+            if best is None:
+                raise
+            stop_reason = (f"the K-step of iteration {it} failed ({type(exc).__name__}: {str(exc).splitlines()[0]}); "
+                           "the best controller so far is returned (a lower scaling order may help)")
+            warnings.warn(f"musyn: {stop_reason}", LmiRobustWarning, stacklevel=3)
+            return best, history, stop_reason
+        N = lft(gp.system, step.controller, gp.ny, gp.nu)
+        mu_peak, d_total = _d_step(N, structure, scalings, theta)
+        history.append({"iteration": it, "gamma": step.gamma, "mu_peak": mu_peak,
+                        "scaling_order": sum(s.nstates for s in scalings), "controller_order": step.controller.nstates})
+        bar.update(1)
+        if best is None or mu_peak < best[1]:
+            best = (step, mu_peak, tuple(scalings), N)
+        if mu_peak > previous * (1 - rtol):
+            return best, history, (f"peak μ decreased by less than rtol={rtol:g} at iteration {it} ({mu_peak:.6g} "
+                                   f"after {previous:.6g}); the best controller is returned")
+        previous = mu_peak
+        scalings = [fit_magnitude(theta, d, order, dt) for d in d_total[:-1]] + [_unit(dt)]
+    stop_reason = f"iteration bound max_iter={max_iter} reached while the peak μ was still decreasing"
+    warnings.warn(f"musyn: {stop_reason}; raise max_iter for a lower peak", LmiRobustWarning, stacklevel=3)
+    return best, history, stop_reason
 
 
 def _result(best, history, stop_reason, structure, omega, method) -> MusynResult:
