@@ -52,12 +52,8 @@ def _in_lmi_coordinates(route, gp, *args):
 
     The similarity ``x = T x̃`` is :func:`lmirobust._balance.lqg_balancing_transform`; it is unique up to
     the signs of the states, so the retry sees the same numbers whatever coordinates the plant came in.
-    Measured on the random plants of ``tests/test_synthesis_invariance.py`` in coordinates of condition
-    8·10³: the H∞ LMI route raised ``SolverError`` on 4 of 6, and in LQG-balanced coordinates it was within
-    10⁻⁵–1.1·10⁻⁴ of the Riccati optimum on all six (1–2·10⁻⁵ in the plants' own coordinates); the H2 LMI
-    failed on 4 of 6 and the retry solves 2 of them.  It is a retry, not the first attempt, because on
-    plants with weights near z = 1 the balanced coordinates were less accurate (measured on the demo's
-    rows: NCF-IMC 3.2·10⁻⁶ instead of 1.9·10⁻⁷, mixsyn 8·10⁻⁷ instead of 3·10⁻⁷); a failed SDP costs its
+    It is a retry, not the first attempt: on plants with weights near z = 1 the balanced coordinates are
+    less accurate (the measurements are on the "How verification works" page); a failed SDP costs its
     time twice.  A state similarity leaves every controller as it is; the retried
     result's LMI certificates (``R``, ``S``, ``X_cl``) are those of the balanced coordinates, and ``T`` is
     added as the certificate ``lqg_balancing``.

@@ -1,4 +1,4 @@
-"""Uncertain real parameters, LFT models of parameter boxes, and robust analysis over them (issue 17).
+"""Uncertain real parameters, LFT models of parameter boxes, and robust analysis over them.
 
 * :mod:`lmirobust.uncertain.lft` — :class:`ureal`, :class:`UncertainMatrix` (LFT algebra), :func:`affine`;
 * :mod:`lmirobust.uncertain.system` — :func:`uss`, :class:`UncertainSystem` (bilinear discretisation, sampling,

@@ -59,7 +59,7 @@ __all__ = ["perturbation_cover"]
 
 
 def _balanced_m11(A, B, C, D, dt, rel_tail: float):
-    """``(A_r, B_r, C_r, D_r, ε_t)``: the balanced truncation of M₁₁ and a bound of its error (item 1)."""
+    """``(A_r, B_r, C_r, D_r, ε_t)``: the balanced truncation of M₁₁ and a bound of its error."""
     import control
 
     from ..reduction import balred

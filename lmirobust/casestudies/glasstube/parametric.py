@@ -1,4 +1,4 @@
-"""How far the four element gains of the glass-tube process can move before a design's loop goes unstable (issue 17).
+"""How far the four element gains of the glass-tube process can move before a design's loop goes unstable.
 
 The model bank varies the gains by ±5 % and the dynamics by ±10 %.  Only the gains enter the
 ZOH model as an exact LFT (:func:`~lmirobust.casestudies.glasstube.plant.uncertain_process`), so

@@ -1,6 +1,6 @@
-"""Convex Youla-Q IMC design with an FIR controller (issue 5, item 3); the SDP is in :mod:`lmirobust.lmi.imc_fir`.
+"""Convex Youla-Q IMC design with an FIR controller; the SDP is in :mod:`lmirobust.lmi.imc_fir`.
 
-The criteria are those of :func:`lmirobust.design.imc_syn.imc_syn` (without the
+The criteria are those of :func:`lmirobust.design.imc.syn.imc_syn` (without the
 1-block regularisation, which an FIR Q does not need). Because the optimum over
 FIR controllers of length L is computed *exactly* (a convex problem), γ(L) is a
 certified upper bound on the rational optimum that decreases with L — a check on
@@ -63,7 +63,7 @@ def imc_fir_syn(Gm, Wo=None, Wi=None, problem: str = "mixed", length: int = 20, 
     Parameters
     ----------
     Gm, Wo, Wi, problem, sign
-        As in :func:`lmirobust.design.imc_syn.imc_syn`.
+        As in :func:`lmirobust.design.imc.syn.imc_syn`.
     length : int
         Number of taps L (Q = Σ_{k<L} Q_k z^{−k}).
     overshoot, undershoot, u_max : float, optional
