@@ -1,4 +1,4 @@
-"""Differential fuzzing of the norm routes (issue 12): families of hard discrete systems, both routes.
+"""Differential fuzzing of the norm routes: families of hard discrete systems, both routes.
 
 Run on demand:  python benchmarks/fuzz_norms.py [--seeds 300] [--families ...]
 
@@ -61,7 +61,21 @@ FAMILIES = {
     "non-minimal": lambda rng: _nonminimal(rng),
     "entries over 8 decades": lambda rng: _graded(rng),
     "coordinates B→kB, C→C/k, cond 1e8": lambda rng: _transformed(rng),
+    "lightly damped (AB13DD doc modes), ZOH": lambda rng: _lightly_damped(rng),
 }
+
+
+def _lightly_damped(rng):
+    """Three resonances: the two modes of the example in SLICOT's AB13DD documentation (ω² = 0.5 and 1, damping
+    coefficients 2e-4 and 2e-5, ζ = 1.4e-4 and 1e-5) and one at ω² = 2, ζ = 1e-4; random B, C, D; ZOH at a random
+    period in [0.05, 0.5] s (poles at radius 1 − 5e-7 … 1 − 7e-5)."""
+    A = np.zeros((6, 6))
+    for k, (w2, c) in enumerate(((0.5, 2e-4), (1.0, 2e-5), (2.0, 2e-4 * np.sqrt(2.0)))):
+        A[2 * k:2 * k + 2, 2 * k:2 * k + 2] = [[0.0, 1.0], [-w2, -c]]
+    m, p = rng.integers(1, 3), rng.integers(1, 3)
+    G = control.sample_system(control.ss(A, rng.standard_normal((6, m)), rng.standard_normal((p, 6)),
+                                         rng.standard_normal((p, m))), rng.uniform(0.05, 0.5), method="zoh")
+    return tuple(np.asarray(M, dtype=float) for M in (G.A, G.B, G.C, G.D))
 
 
 def _transformed(rng):

@@ -45,6 +45,10 @@ class StateSimilarity:
         """A controller of the new plant is one of the old: returned as it is."""
         return K
 
+    def apply_abc(self, A, B, C):
+        """``(T⁻¹AT, T⁻¹B, CT)`` of a plain realization."""
+        return self.Ti @ A @ self.T, self.Ti @ B, C @ self.T
+
 
 @dataclass(frozen=True)
 class Preconditioning:

@@ -35,7 +35,31 @@ certificates - are the Hankel singular values.  States with Hankel value below
 ``1e-12·σ₁`` are removed; their H∞ contribution ``2·Σσ_tail`` is *added* to the
 reported bound, so the value stays an upper bound for the system as given.
 Stability is decided from the eigenvalues of ``A`` (``|λ| < 1 − 1e-10``; the
-LMIs are feasible exactly for stable systems).  The certificate is checked by
+LMIs are feasible exactly for stable systems).
+
+Lyapunov coordinates for the bounded-real LMI
+---------------------------------------------
+Balancing is not enough near the unit circle.  In balanced form a mode at radius ``ρ``
+has certificate entries of unit size, so the decrease block ``AᵀPA − P`` of the LMI is
+only about ``−2(1 − ρ)`` along it: the solver has to resolve a margin of ``1 − ρ``
+relative to its data, and with ``ρ = 1 − 1e-6`` that is below what an interior-point
+method reaches (clarabel refused 28 of 30 such plants).  The SDP is therefore posed in
+the coordinates ``x = T x̃``, ``T = X^{1/2}``, where ``X`` solves the Stein equation
+``X − AᵀXA = I`` (``X ≻ 0`` for stable ``A``; its eigenvalues grow like ``1/(1 − ρ²)``
+along slow modes).  In them a certificate ``P̃ = TᵀPT`` is stretched by ``X`` along the
+slow modes, and the same decrease ``T ᵀ(AᵀPA − P)T`` has the size of the stretched
+certificate instead of ``1 − ρ`` (measured at ``ρ = 1 − 1e-4``: the smallest eigenvalue of
+``AᵀPA − P`` relative to its largest went from 1e-4 to 3e-2–9e-2, and the LMI's own margin
+at a level 0.1 % above the optimum from 1e-7 to 2e-5).  A similarity changes neither the
+feasible set nor γ; the certificate returned is ``P̃`` with the realization it holds for.
+
+Certified near the attained σ̄
+------------------------------
+The value returned must lie within :data:`HINF_BRACKET` above the largest σ̄ that a frequency sweep attains
+(:func:`frequency_lower_bound`, independent of the SDP), and never below it.  When the γ-minimisation stops
+short of that (several resonances of very different sharpness), the level ``σ̄(1 + δ)`` is known, and one
+feasibility SDP there — minimise λ with ``BRL(P, σ̄(1 + δ)) ⪯ λI`` — finds a certificate
+(:func:`_certified_near`).  Either way the value is what the returned ``P`` proves by ``eigvalsh``.  The certificate is checked by
 ``eigvalsh`` before the value is returned; a solution that does not certify
 its γ raises ``SolverError`` instead of being returned.
 """
@@ -52,6 +76,7 @@ import scipy.optimize
 from .. import _validation as V
 from .._frequency import balanced_matrices, max_sigma_over, not_stable, peak_candidates, sigma_max, sigma_max_batch
 from .._balance import balanced_realization
+from .._coordinates import StateSimilarity
 from ..exceptions import SolverError
 from ..results import NormResult
 from ._core import ParametricProblem, negdef, posdef, solve
@@ -156,27 +181,112 @@ def hinf_norm_lmi(sys, *, solver: str | None = None, margin: float = 0.0) -> Nor
         value = (float(np.linalg.norm(D, 2)) + tail) * scale
         return NormResult(value, None, "lmi", {"P": np.zeros((0, 0)), "realization": (A, B, C * scale, D * scale),
                                                "truncation_bound": tail * scale, "gamma": value}, "hinf", ss)
-    try:
-        level, P, info = _minimise_brl(A, B, C, D, solver, margin)
-    except SolverError:
-        # The dual realization (Aᵀ, Cᵀ, Bᵀ, Dᵀ) has the same norm and an equivalent, differently rounded SDP;
-        # with poles within 1e-5 of the circle the solver fails on one of a pair of realizations that
-        # differ only in signs (measured), so one retry on the dual is worth it.
-        A, B, C, D = A.T, C.T, B.T, D.T
-        level, P, info = _minimise_brl(A, B, C, D, solver, margin)
-    # Multiplying the LMI for G/s by s shows that s·P certifies ‖G_r‖ < s·level.
-    value = (level + tail) * scale
     lower, theta = frequency_lower_bound(*prepared.exact)
-    if lower < value * (1 - HINF_BRACKET):
+    found = _minimised(A, B, C, D, scale, tail, lower, solver, margin)
+    if found is None:
+        found = _certified_near(A, B, C, D, scale, tail, lower, solver)
+    if found is None:
         rho = float(np.max(np.abs(np.linalg.eigvals(A))))
-        raise SolverError(f"the bounded-real LMI certifies γ = {value:.10g}, but σ̄ reaches only {lower:.10g} "
-                          f"(θ = {theta:.6g}): not within {HINF_BRACKET:.0e}; the SDP did not reach its optimum "
-                          f"(spectral radius {rho:.10g}); use hinf_norm(method='pencil')")
+        raise SolverError(f"the bounded-real LMI certifies no γ within {HINF_BRACKET:.0e} of σ̄ = {lower:.10g} "
+                          f"(θ = {theta:.6g}): the SDP did not reach its optimum (spectral radius {rho:.10g}); use "
+                          "hinf_norm(method='pencil')")
+    value, (A, B, C, D), P, info = found
     certificate = {"P": P * scale, "realization": (A, B, C * scale, D * scale),
                    "truncation_bound": tail * scale, "gamma": value, "lower": lower, "theta": theta}
     return NormResult(value, None, "lmi", certificate, "hinf", ss, info)
 
 
+def _minimised(A, B, C, D, scale, tail, lower, solver, margin):
+    """``(value, realization, P, info)`` of the γ-minimisation in Lyapunov coordinates, or None if it is not
+    within :data:`HINF_BRACKET` of ``lower`` (or the solver fails on the realization and on its dual)."""
+    A, B, C = lyapunov_coordinates(A).apply_abc(A, B, C)
+    realization = (A, B, C, D)
+    try:
+        level, P, info = _minimise_brl(*realization, solver, margin)
+    except SolverError:
+        # The dual realization (Aᵀ, Cᵀ, Bᵀ, Dᵀ) has the same norm and an equivalent, differently rounded SDP;
+        # with poles within 1e-5 of the circle the solver fails on one of a pair of realizations that
+        # differ only in signs, so one retry on the dual is worth it.
+        realization = (A.T, C.T, B.T, D.T)
+        try:
+            level, P, info = _minimise_brl(*realization, solver, margin)
+        except SolverError:
+            return None
+    # Multiplying the LMI for G/s by s shows that s·P certifies ‖G_r‖ < s·level.
+    value = _checked_value((level + tail) * scale, lower)
+    return None if lower < value * (1 - HINF_BRACKET) else (value, realization, P, info)
+
+
+def _certified_near(A, B, C, D, scale, tail, lower, solver):
+    """``(value, realization, P, info)`` certified at ``σ̄·(1 + δ)`` by a feasibility SDP, or None.
+
+    When the γ-minimisation stops short of the optimum (several resonances of very different sharpness: a
+    minimisation 3e-2 above σ̄, measured), the level the frequency sweep attains is known; one SDP that minimises
+    the largest eigenvalue of the bounded-real matrix at ``σ̄(1 + δ)`` then finds a certificate there, in the
+    balanced realization or its dual (in Lyapunov coordinates this feasibility SDP stops at λ ≈ 0.1: the
+    coordinates that condition the minimisation do not condition it, measured).
+    """
+    for realization in ((A, B, C, D), (A.T, C.T, B.T, D.T)):
+        for delta in (5e-7, 1e-6):
+            level = lower * (1 + delta) / scale - tail
+            try:
+                P, info = _feasible_brl(*realization, level, solver)
+                certified = _certified_level(*realization, P, level)
+            except SolverError:
+                continue
+            value = _checked_value((certified + tail) * scale, lower)
+            if lower >= value * (1 - HINF_BRACKET):
+                return value, realization, P, info
+    return None
+
+
+def _feasible_brl(A, B, C, D, level, solver):
+    """``(P, info)`` minimising λ with ``BRL(P, level) ⪯ λI``, ``P ⪰ 0``: a certificate at ``level`` when λ ≤ 0."""
+    n = A.shape[0]
+    P = cp.Variable((n, n), symmetric=True)
+    lam = cp.Variable()
+    M = brl_matrix(A, B, C, D, P, level)
+    constraints = [(M + M.T) / 2 << lam * np.eye(M.shape[0]), P >> 0]
+    info = solve(cp.Problem(cp.Minimize(lam), constraints), solver=solver, margin=0.0,
+                 what="discrete bounded-real LMI at a fixed level")
+    return sym_np(P.value), info
+
+
+def _checked_value(value, lower):
+    """``value`` unless it is below the attained σ̄: by rounding (``max``), or by a wrong certificate (error)."""
+    if value < lower * (1 - CERTIFICATE_ROUNDING):
+        raise SolverError(f"the bounded-real LMI 'certifies' γ = {value:.10g} below the attained σ̄ = {lower:.10g}: "
+                          "the certificate is wrong (an ill-posed SDP); use hinf_norm(method='pencil')")
+    # below σ̄ by less than the eigvalsh rounding of the check: the bound is σ̄ itself (attained, so exact)
+    return max(value, lower)
+
+
+def lyapunov_coordinates(A):
+    """The state similarity ``T = X^{1/2}``, ``X − AᵀXA = I`` (module docstring), or the identity if it is ill-posed."""
+    n = A.shape[0]
+    try:
+        X = sla.solve_discrete_lyapunov(A.T, np.eye(n))
+        T = psd_sqrt(X)
+        Ti = np.linalg.inv(T)
+    except (np.linalg.LinAlgError, ValueError):
+        return StateSimilarity(np.eye(n), np.eye(n))
+    if not (np.all(np.isfinite(T)) and np.all(np.isfinite(Ti))) or np.linalg.cond(T) > 1e12:
+        return StateSimilarity(np.eye(n), np.eye(n))
+    return StateSimilarity(T, Ti)
+
+
+def psd_sqrt(X) -> np.ndarray:
+    """The symmetric square root of a symmetric positive definite ``X`` (eigendecomposition)."""
+    w, V = np.linalg.eigh(sym_np(X))
+    if w[0] <= 0:
+        raise np.linalg.LinAlgError("not positive definite")
+    return (V * np.sqrt(w)) @ V.T
+
+
+#: A certified γ below the attained σ̄ by less than this (relative) is the rounding of the eigvalsh check of
+#: the certificate (measured: 2e-9 at γ = 1e6 on the bilinear image of 1/(s + 1e-6)); the value returned is
+#: then σ̄.  By more, the certificate is wrong and the value is refused.
+CERTIFICATE_ROUNDING = 1e-7
 #: The LMI's certified γ is returned only when σ̄ reaches it to within this (relative).
 HINF_BRACKET = 2e-6
 

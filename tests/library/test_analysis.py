@@ -183,3 +183,41 @@ def test_hinf_norm_below_agrees_with_the_norm(rng):
         assert not hinf_norm_below(A, B, C, D, value * (1 - 1e-6))
     unstable = control.ss([[1.01]], [[1.0]], [[1.0]], [[0.0]], 1.0)
     assert not hinf_norm_below(unstable.A, unstable.B, unstable.C, unstable.D, 1e6)
+
+
+# --- the LMI route near the unit circle (Lyapunov coordinates, certified near the attained σ̄) --------------
+
+def _pole_pair_near_circle(rng, margin):
+    A = rng.standard_normal((5, 5))
+    A *= rng.uniform(0.1, 0.95) / np.max(np.abs(np.linalg.eigvals(A)))
+    th = rng.uniform(0.05, 3.1)
+    A[:2, :2] = (1 - margin) * np.array([[np.cos(th), -np.sin(th)], [np.sin(th), np.cos(th)]])
+    A[:2, 2:] = 0
+    return control.ss(A, rng.standard_normal((5, 2)), rng.standard_normal((2, 5)), rng.standard_normal((2, 2)), 1)
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_hinf_lmi_with_a_pole_pair_within_1e_6_of_the_circle(seed):
+    # before the Lyapunov coordinates the SDP was refused on 28 of 30 such plants
+    G = _pole_pair_near_circle(np.random.default_rng(seed), 1e-6)
+    lmi, pencil = lr.hinf_norm(G, method="lmi"), lr.hinf_norm(G)
+    assert pencil.value * (1 - 1e-9) <= lmi.value <= pencil.value * (1 + 2e-6)      # 1e-9: the rounding of σ̄
+    assert lr.verify(lmi).passed
+
+
+def test_hinf_lmi_on_sharp_resonances_is_certified_at_the_attained_level():
+    # three resonances of damping 1e-5..1.4e-4, ZOH: the γ-minimisation stops 3 % above the norm, and the
+    # certificate is found by the feasibility SDP at the level the frequency sweep attains
+    A = np.zeros((6, 6))
+    for k, (w2, c) in enumerate(((0.5, 2e-4), (1.0, 2e-5), (2.0, 2e-4 * np.sqrt(2.0)))):
+        A[2 * k:2 * k + 2, 2 * k:2 * k + 2] = [[0.0, 1.0], [-w2, -c]]
+    rng = np.random.default_rng(8)
+    G = control.sample_system(control.ss(A, rng.standard_normal((6, 1)), rng.standard_normal((1, 6)), [[0.3]]),
+                              0.2, method="zoh")
+    lmi, pencil = lr.hinf_norm(G, method="lmi"), lr.hinf_norm(G)
+    assert pencil.value * (1 - 1e-9) <= lmi.value <= pencil.value * (1 + 2e-6)      # 1e-9: the rounding of σ̄
+    P = lmi.certificate["P"]
+    Ar, Br, Cr, Dr = lmi.certificate["realization"]
+    from lmirobust.lmi.norms import brl_matrix
+    M = brl_matrix(Ar, Br, Cr, Dr, P, lmi.value - lmi.certificate["truncation_bound"])
+    assert np.max(np.linalg.eigvalsh((M + M.T) / 2)) <= 0
