@@ -116,6 +116,9 @@ class DelayFactorization:
 def delay_factorization(G) -> DelayFactorization:
     """Diagonal delay factorization G = G₊G₋ of a square discrete plant (thesis 8.2–8.4).
 
+    One route, verified independently: an exact construction from the cofactors of G and their relative
+    degrees (no numerical solve to check); tested on the thesis's example (8.2–8.4).
+
     ``G₊ = diag(z^{−τ_j})`` with the smallest ``τ_j`` that make ``G₋⁻¹ = G⁻¹G₊`` proper:
     ``τ_j = max(0, maxᵢ rᵢⱼ)`` where ``z^{rᵢⱼ}`` is the prediction each entry of ``G⁻¹`` needs.
 

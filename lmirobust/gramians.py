@@ -168,6 +168,9 @@ def _scaled(ss):
 def hankel_singular_values(sys) -> np.ndarray:
     """Hankel singular values of a stable discrete system, descending (square-root method, no ``BBᵀ``/``CᵀC``).
 
+    One route, verified independently: a closed form (Hammarling Cholesky factors); tested against
+    SLICOT AB09AD and for invariance under state transformations.
+
     Parameters
     ----------
     sys : system

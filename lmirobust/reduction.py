@@ -213,6 +213,9 @@ def balred(sys, order: int | None = None, method: str = "spa", *, tol: float | N
            rtol: float | None = None, output_weight=None, input_weight=None) -> ReductionResult:
     """Balanced reduction of a stable discrete system: singular perturbation (default) or truncation.
 
+    One route, verified independently: the result's ``error`` is the achieved H∞ error recomputed by the
+    pencil and checked against the a-priori bound 2·Σ tail σ (ReductionResult.error_bound).
+
     Parameters
     ----------
     sys : system
@@ -282,6 +285,9 @@ def _weighted_error(ss, reduced, output_weight, input_weight) -> float:
 
 def ncf_reduce(sys, order: int | None = None, method: str = "spa", *, tol: float | None = None) -> ReductionResult:
     """Reduce any discrete system (stable or not, minimal or not) through its normalized left coprime factors.
+
+    One route, verified independently: the factor error is recomputed by the pencil and checked against
+    the a-priori bound (ReductionResult.error, .error_bound).
 
     Parameters
     ----------

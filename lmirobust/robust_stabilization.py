@@ -88,6 +88,9 @@ def _ncf_gamma_lmi(ss, solver):
 def ncf_margin(G, K, sign: int = -1) -> float:
     """Normalized-coprime-factor stability margin ``b(G, K)`` of the feedback loop ``u = sign·K y``.
 
+    One route, verified independently: b(G, K) = 1/‖lft(ncf_plant(G), K)‖∞ by the pencil; for a second
+    route run crosscheck(lr.hinf_norm, lft(ncf_plant(G), K)) on that loop.
+
     ``b(G, K) = 1/‖[K_+; I](I − G K_+)⁻¹M⁻¹‖∞`` with ``K_+ = sign·K`` the controller of the
     equivalent positive-feedback loop and ``G = M⁻¹N`` the normalized left coprime factors
     (thesis 3.45–3.47).  ``b`` does not depend on which way the loop is written once the sign is

@@ -73,7 +73,7 @@ def _compared_value(result) -> float:
 
 
 def compare_routes(lmi, closed_form, *, tol: float, quantity: str = "optimal γ", route: str = "Riccati",
-                   atol: float = 0.0, prescribed: bool = False) -> CrossCheck:
+                   atol: float = 0.0, prescribed: bool = False, value: str = "") -> CrossCheck:
     """The cross-check of two routes' results: their compared values, relative gap and agreement.
 
     Parameters
@@ -91,6 +91,8 @@ def compare_routes(lmi, closed_form, *, tol: float, quantity: str = "optimal γ"
     prescribed : bool
         The level was prescribed (no optimum to compare): the check is that both routes delivered a
         result at that level; ``rel_gap`` is 0.
+    value : str
+        The attribute to compare (default: :func:`_compared_value`'s choice).
 
     Returns
     -------
@@ -100,7 +102,8 @@ def compare_routes(lmi, closed_form, *, tol: float, quantity: str = "optimal γ"
         return CrossCheck(lmi=lmi, closed_form=closed_form, gamma_lmi=lmi.gamma, gamma_closed_form=closed_form.gamma,
                           rel_gap=0.0, agree=True, tol=tol, quantity="feasibility at the given γ",
                           closed_form_route=route)
-    ga, gb = _compared_value(lmi), _compared_value(closed_form)
+    read = (lambda r: float(getattr(r, value))) if value else _compared_value
+    ga, gb = read(lmi), read(closed_form)
     gap = relative_gap(ga, gb)
     return CrossCheck(lmi=lmi, closed_form=closed_form, gamma_lmi=ga, gamma_closed_form=gb, rel_gap=gap,
                       agree=bool(gap <= tol or abs(ga - gb) <= atol), tol=tol, quantity=quantity,
@@ -280,6 +283,9 @@ class Routes:
     options : tuple of (name, value)
         Keyword arguments both routes are called with (``check=False`` where the function would
         otherwise run both routes itself).
+    value : str
+        The attribute of the results that is compared (default: ``gamma_opt``, else ``gamma``, else
+        ``value``).
     """
 
     lmi: str | None = "lmi"
@@ -289,6 +295,7 @@ class Routes:
     tol: float = SYNTHESIS_TOL
     verified_by: str = ""
     options: tuple = ()
+    value: str = ""
 
     @property
     def two_routes(self) -> bool:
@@ -311,15 +318,14 @@ ROUTES = {
     **dict.fromkeys(("hinf_syn", "h2_syn", "hinf_state_feedback", "h2_state_feedback", "lqg", "mixsyn", "ncfsyn",
                      "lsdp_2dof", "imc_syn", "imc_ncfsyn", "imc_2dof", "lq_imf", "control_diagnostic_syn",
                      "h2_control_diagnostic", "musyn"), _SYNTHESIS),
-    "mu_sweep": _one_route("each frequency's upper bound is cross-checked by both μ routes inside the sweep "
-                           "(mu_upper_bound, check=True); call crosscheck(lr.mu_upper_bound, M, blocks) on one "
-                           "frequency's matrix"),
+    "mu_sweep": Routes("lmi", "fast", "fast (Osborne + BFGS)", "peak μ upper bound", MU_TOL,
+                       options=(("check", False),), value="peak_upper"),
     "mu_lower_bound": _one_route("a lower bound is its own certificate: the returned Δ* has σ̄(Δ*) = 1/value and "
                                  "MuResult.residual = σ_min(I − MΔ*) ≈ 0 (det(I − MΔ*) = 0); compare it with "
                                  "mu_upper_bound, which has two routes"),
     "hankel_singular_values": _one_route("a closed form (Hammarling Cholesky factors); tested against SLICOT AB09AD "
                                          "and for invariance under state transformations"),
-    "balred": _one_route("the result's `error` is the achieved H∞ error recomputed by the pencil and checked "
+    "balred": _one_route("the result's ``error`` is the achieved H∞ error recomputed by the pencil and checked "
                          "against the a-priori bound 2·Σ tail σ (ReductionResult.error_bound)"),
     "ncf_reduce": _one_route("the factor error is recomputed by the pencil and checked against the a-priori bound "
                              "(ReductionResult.error, .error_bound)"),
@@ -329,8 +335,9 @@ ROUTES = {
                              "crosscheck(lr.hinf_norm, lft(ncf_plant(G), K)) on that loop"),
     "delay_factorization": _one_route("an exact construction from the cofactors of G and their relative degrees (no "
                                       "numerical solve to check); tested on the thesis's example (8.2–8.4)"),
-    "robust_stability": _one_route("certified by μ on frequency arcs (both μ routes per arc) and the worst "
-                                   "parameters verified by a pole on the circle or a stability crossing"),
+    "robust_stability": _one_route("certified by one D-G upper bound of mixed μ per frequency arc (the arcs "
+                                   "cover the whole circle) and the worst parameters verified by a pole on the "
+                                   "circle or a stability crossing"),
     "worst_case_gain": _one_route("bracketed by a mixed-μ upper bound and a verified worst parameter point"),
     "imc_fir_syn": _one_route("a convex FIR bound on the rational optimum, verified on its closed loop"),
 }
@@ -397,4 +404,4 @@ def crosscheck(fn, *args, rtol: float | None = None, **kwargs) -> CrossCheck:
     prescribed = (isinstance(a, SynthesisResult) and getattr(a, "gamma_opt", None) is None
                   and getattr(b, "gamma_opt", None) is None)
     return compare_routes(a, b, tol=entry.tol if rtol is None else rtol, quantity=entry.quantity, route=entry.route,
-                          prescribed=prescribed)
+                          prescribed=prescribed, value=entry.value)

@@ -94,6 +94,10 @@ def mu_upper_bound(M, blocks, *, method: str = "lmi", check: bool = True, start=
 def mu_lower_bound(M, blocks, *, n_random: int = 4, seed: int = 0, max_iter: int = 300) -> MuResult:
     """Lower bound of μ from the power iteration (Packard, Fan & Doyle), with the Δ that achieves it.
 
+    One route, verified independently: a lower bound is its own certificate: the returned Δ* has σ̄(Δ*)
+    = 1/value and MuResult.residual = σ_min(I − MΔ*) ≈ 0 (det(I − MΔ*) = 0); compare it with
+    mu_upper_bound, which has two routes.
+
     Parameters
     ----------
     M, blocks

@@ -91,6 +91,9 @@ def normalized_lcf(sys):
 def ncf(G) -> CoprimeFactors:
     """Normalized left (and right) coprime factorization of a discrete system (3.28–3.35).
 
+    One route, verified independently: CoprimeFactors.normalization_error() checks NN~ + MM~ = I; the
+    Riccati solutions are cross-checked through ncf_gamma_opt.
+
     Parameters
     ----------
     G : system

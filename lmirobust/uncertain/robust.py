@@ -304,6 +304,10 @@ def _destabilising_pole(loop: UncertainSystem, worst_norm: dict) -> tuple[comple
 def robust_stability(M, blocks=None, omega=None, **kwargs):
     """Robust stability of a loop: over a box of real parameters, or of M–Δ for a block structure.
 
+    One route, verified independently: certified by one D-G upper bound of mixed μ per frequency arc (the
+    arcs cover the whole circle) and the worst parameters verified by a pole on the circle or a stability
+    crossing.
+
     For an :class:`~lmirobust.UncertainSystem` (a loop whose uncertainty is a box of real
     parameters) the margin over the box is returned, with certified bounds over all frequencies
     and the worst parameters verified: :func:`parametric_stability_margin` (``blocks`` and
@@ -514,6 +518,9 @@ def _gain_test(loop: UncertainSystem):
 def worst_case_gain(loop: UncertainSystem, *, tol: float = 2e-2, arcs: int = 8, min_arc: float = 1e-3,
                     max_tests: int = 2000, seed: int = 0) -> WorstCaseGain:
     """The largest H∞ gain of a discrete uncertain system over its parameter box, bracketed.
+
+    One route, verified independently: bracketed by a mixed-μ upper bound and a verified worst
+    parameter point.
 
     The lower bound is the gain of the worst parameters a vertex-and-coordinate search finds
     (each a pencil H∞ norm of the sampled system).  The upper bound is certified on every

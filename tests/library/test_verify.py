@@ -72,3 +72,41 @@ def test_result_reprs_are_one_line(rng):
     res = lr.hinf_norm(random_stable(rng, 3, 1, 1), method="lmi")
     assert "\n" not in repr(res) and "<array" in repr(res)
     assert "H-infinity norm" in res.summary()
+
+
+# --- the route registry ---------------------------------------------------------------------------------
+
+def test_every_public_function_with_a_method_is_in_the_route_registry():
+    import inspect
+
+    from lmirobust.verify import ROUTES
+
+    with_method = {name for name in lr.__all__ if inspect.isfunction(getattr(lr, name))
+                   and "method" in inspect.signature(getattr(lr, name)).parameters}
+    # c2d and discretize_weight take a discretisation method, not a route
+    assert with_method - {"c2d", "discretize_weight", "balred", "ncf_reduce"} <= {n for n, e in ROUTES.items()
+                                                                                 if e.two_routes}
+
+
+@pytest.mark.parametrize("name", ["balred", "ncf_reduce", "hankel_singular_values", "ncf_margin", "mu_lower_bound",
+                                  "delay_factorization", "ncf", "robust_stability", "worst_case_gain"])
+def test_crosscheck_of_a_one_route_function_says_how_it_is_verified(name):
+    from lmirobust.verify import ROUTES
+
+    with pytest.raises(lr.InvalidOptionError, match="has one route") as info:
+        lr.crosscheck(getattr(lr, name), control.tf([1], [1, -0.5], 0.1))
+    assert ROUTES[name].verified_by in str(info.value)
+    assert "One route, verified independently" in getattr(lr, name).__doc__
+
+
+def test_crosscheck_of_mu_bounds_runs_both_routes():
+    M = control.ss(control.tf([[[0.5], [0.2]], [[0.1], [0.4]]], [[[1, -0.3], [1, -0.3]], [[1, -0.3], [1, -0.3]]], 0.1))
+    sweep = lr.crosscheck(lr.mu_sweep, M, [[1, 1], [1, 1]], np.logspace(-1, 1.4, 8))
+    assert sweep.agree and sweep.lmi.method == "lmi" and sweep.closed_form.method == "fast"
+    one = lr.crosscheck(lr.mu_upper_bound, np.array([[1.0, 2.0], [0.5j, 1.0]]), [[1, 1], [1, 1]])
+    assert one.agree and one.quantity == "μ upper bound"
+
+
+def test_crosscheck_refuses_a_function_it_does_not_know():
+    with pytest.raises(lr.InvalidOptionError, match="route registry"):
+        lr.crosscheck(np.linalg.norm, np.eye(2))

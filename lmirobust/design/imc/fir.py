@@ -60,6 +60,9 @@ def imc_fir_syn(Gm, Wo=None, Wi=None, problem: str = "mixed", length: int = 20, 
                 horizon: int | None = None, solver: str | None = None, strict: bool = True) -> ImcResult:
     """The H∞-optimal FIR IMC controller of ``length`` taps for an IMC criterion (one SDP).
 
+    One route, verified independently: a convex FIR bound on the rational optimum, verified on its
+    closed loop.
+
     Parameters
     ----------
     Gm, Wo, Wi, problem, sign
