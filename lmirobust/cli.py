@@ -88,7 +88,7 @@ def _ifac93(args) -> int:
         return 2
     stress = args.table or args.stress
     study = run_study(stress, None if args.table is not None else [args.method], runs=args.runs, seed=args.seed,
-                      redesign=args.redesign, margins=args.margins, echo=print)
+                      redesign=args.redesign, margins=args.margins, crosscheck=args.crosscheck, echo=print)
     if args.json:
         Path(args.json).write_text(json.dumps(study.to_json(), indent=1) + "\n")
         print(f"wrote {args.json}")
@@ -163,6 +163,9 @@ def build_parser() -> argparse.ArgumentParser:
                       "(minutes per method)")
     ifac.add_argument("--margins", action="store_true", help="compute the real-μ stability margin over the "
                       "parameter box now (stored designs carry theirs; about 2 min per design, measured 127–141 s)")
+    ifac.add_argument("--crosscheck", action="store_true", help="solve each design's synthesis step again by the "
+                      "LMI and the Riccati route now and print both levels and the gap (stored designs carry theirs; "
+                      "about a second per design)")
     ifac.add_argument("--plot", metavar="FILE", help="write the runs' outputs and inputs to FILE (PNG)")
     ifac.add_argument("--json", metavar="FILE", help="write the rows and controllers to FILE")
     ifac.set_defaults(func=_ifac93)

@@ -255,3 +255,36 @@ def test_nominal_plant_is_the_transfer_function_4_1():
     from lmirobust.casestudies import ifac1993_nominal
 
     np.testing.assert_allclose(lr.hinf_norm(ifac1993_nominal(0.1) - resonant_lag_plant(0.1)).value, 0.0, atol=1e-12)
+
+
+# --- the LMI route on the stored designs (--crosscheck) ---------------------------------------------------
+
+def test_every_stored_synthesis_step_is_solved_by_both_routes_within_1e_4():
+    for method, records in stored_designs().items():
+        for stress, record in records.items():
+            check = record["crosscheck"]
+            if method in ("pi", "pid"):
+                assert check is None, (method, stress)
+            else:
+                assert set(check) == {"lmi_gamma", "riccati_gamma", "rel_gap", "seconds"}
+                assert check["rel_gap"] <= 1e-4, (method, stress, check)
+
+
+def test_one_stored_crosscheck_is_recomputed():
+    from lmirobust.casestudies.ifac1993.designs import synthesis_crosscheck
+
+    stored = stored_designs()["mixsyn"]["1"]["crosscheck"]
+    now = synthesis_crosscheck("mixsyn", 1)
+    assert now["riccati_gamma"] == pytest.approx(stored["riccati_gamma"], rel=1e-7)
+    assert now["lmi_gamma"] == pytest.approx(stored["lmi_gamma"], rel=1e-6)
+    assert now["rel_gap"] <= 1e-4
+
+
+def test_cli_crosscheck_prints_both_levels_and_stores_them_in_the_rows(tmp_path, capsys):
+    out = tmp_path / "cc.json"
+    assert main(["ifac93", "--stress", "1", "--method", "lsdp", "--runs", "2", "--crosscheck", "--json",
+                 str(out)]) == 0
+    text = capsys.readouterr().out
+    assert "LMI 2.28603" in text and "Riccati 2.28603" in text and "gap" in text
+    row = json.loads(out.read_text())["rows"][0]
+    assert row["crosscheck"]["rel_gap"] <= 1e-4 and row["crosscheck"]["seconds"] > 0

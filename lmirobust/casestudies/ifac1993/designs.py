@@ -344,3 +344,29 @@ def stored_design(method: str, stress: int):
         raise VerificationError(f"the stored {method} design at stress {stress} no longer gives its stored "
                                 f"functionals (now, stored): {moved}; regenerate it")
     return built, record
+
+
+def synthesis_crosscheck(method: str, stress: int) -> dict | None:
+    """The stored design's synthesis step solved now by the LMI and the Riccati route.
+
+    Returns
+    -------
+    dict or None
+        ``{"lmi_gamma", "riccati_gamma", "rel_gap", "seconds"}``
+        (:func:`lmirobust.design.moi.parameterisations.design_crosscheck`); ``None`` for PI and PID, which
+        have no synthesis step.
+
+    Raises
+    ------
+    InvalidOptionError
+        No stored design for this method and level.
+    """
+    from ...design.moi.parameterisations import design_crosscheck
+
+    record = stored_designs().get(_method(method), {}).get(str(stress))
+    if record is None:
+        raise InvalidOptionError(f"no stored {method} design for stress level {stress}; run with --redesign")
+    bounds = record["bounds"]
+    problem = design_problem(method, stress, rise_time=bounds["rise_time"], peak=bounds["overshoot"],
+                             settling_time=bounds["settling_time"])
+    return design_crosscheck(problem["parameterisation"], record["parameters"])

@@ -7,7 +7,8 @@ and 3 from the design of the level below (:func:`lmirobust.casestudies.ifac1993.
 with ``--levels`` only those levels are redesigned, a level above 1 starting from the stored design
 of the level below.  Each record keeps the result of the validation runs
 (:func:`~lmirobust.casestudies.ifac1993.designs.validate`); the real-μ margins of a redesigned level
-must be recomputed (``--margins``).
+must be recomputed (``--margins``), and so must the cross-check of its synthesis step by the LMI route
+(``--crosscheck``: each record's ``crosscheck``, which ``lmirobust ifac93`` shows in its ``--json`` rows).
 Methods run in parallel processes with ``--jobs``; the file is updated, not replaced, so methods
 can be regenerated one at a time.
 """
@@ -22,7 +23,7 @@ import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
-from .designs import METHODS, design, stored_designs, validate
+from .designs import METHODS, design, stored_designs, synthesis_crosscheck, validate
 
 DATA = Path(__file__).with_name("data") / "designs.json"
 #: Budgets (evaluations per MOI run, tightenings); μ trials cost a D-K iteration each (≈ 3 s).
@@ -73,6 +74,15 @@ def margins(method: str, levels=None) -> dict:
     return out
 
 
+def crosschecks(method: str, levels=None) -> dict:
+    """``{stress: crosscheck}``: the synthesis steps of a method's stored designs by both routes."""
+    out = {}
+    for stress in [s for s in LEVELS.get(method, (1, 2, 3)) if levels is None or s in levels]:
+        out[str(stress)] = synthesis_crosscheck(method, stress)
+        print(f"{method} stress {stress}: {out[str(stress)]}", flush=True)
+    return out
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--methods", nargs="+", default=[m for m in METHODS if m != "adaptive"])
@@ -82,23 +92,27 @@ def main(argv=None):
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--margins", action="store_true", help="only (re)compute the real-μ stability margins "
                         "of the stored designs over their parameter boxes")
+    parser.add_argument("--crosscheck", action="store_true", help="only (re)compute the cross-check of the stored "
+                        "designs' synthesis steps by the LMI route")
     args = parser.parse_args(argv)
+    only = "real_mu_margin" if args.margins else "crosscheck" if args.crosscheck else None
     # one BLAS thread per worker: OpenBLAS threads of several processes on few cores spin against each other
     # (measured: a 15-run benchmark simulation 0.9 s alone, 37 s beside two busy workers)
     os.environ["OPENBLAS_NUM_THREADS"] = os.environ["OMP_NUM_THREADS"] = "1"
     with ProcessPoolExecutor(args.jobs, mp_context=multiprocessing.get_context("spawn")) as pool:
-        work = margins if args.margins else design_method
-        futures = {pool.submit(work, m, *((args.levels,) if args.margins else (args.seed, args.levels))): m
+        work = {"real_mu_margin": margins, "crosscheck": crosschecks, None: design_method}[only]
+        futures = {pool.submit(work, m, *((args.levels,) if only else (args.seed, args.levels))): m
                    for m in args.methods}
         for future in as_completed(futures):          # each method is saved as soon as it is done
-            _save(futures[future], future.result(), args.margins)
+            _save(futures[future], future.result(), only)
 
 
-def _save(method, result, only_margins):
+def _save(method, result, only=None):
+    """Update ``data/designs.json``: a method's new records, or only the field ``only`` of its records."""
     stored = json.loads(DATA.read_text()) if DATA.exists() else {"designs": {}}
-    if only_margins:
-        for stress, bounds in result.items():
-            stored["designs"][method][stress]["real_mu_margin"] = bounds
+    if only:
+        for stress, value in result.items():
+            stored["designs"][method][stress][only] = value
     else:
         stored["designs"].setdefault(method, {}).update(result)
     stored["note"] = ("MOI designs of lmirobust.casestudies.ifac1993.designs; regenerate with "

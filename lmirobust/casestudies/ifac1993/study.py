@@ -11,7 +11,8 @@ from dataclasses import dataclass, field
 
 from ...exceptions import InvalidOptionError
 from . import benchmark as B
-from .designs import METHODS
+from ...design.moi.parameterisations import design_crosscheck
+from .designs import METHODS, design_problem, synthesis_crosscheck
 
 __all__ = ["IfacStudy", "run_study", "table_methods"]
 
@@ -31,7 +32,9 @@ class IfacStudy:
     redesign : bool
         The MOI designs were rerun instead of loaded.
     rows : list of dict
-        One row per method with a design (the ``--json`` layout: see :func:`~.benchmark.benchmark_row`).
+        One row per method with a design (the ``--json`` layout: see :func:`~.benchmark.benchmark_row`), with
+        ``crosscheck`` ``{"lmi_gamma", "riccati_gamma", "rel_gap", "seconds"}`` of its synthesis step (``None``
+        for PI and PID).
     results : dict
         Method → :class:`~.simulation.BenchmarkResult` of its row.
     lines : list of str
@@ -61,7 +64,7 @@ def _header(stress, runs, seed, redesign) -> list[str]:
             B.HEADER]
 
 
-def _method_row(method, stress, runs, seed, redesign, margins):
+def _method_row(method, stress, runs, seed, redesign, margins, crosscheck):
     """``(row, result)`` of one method; ``InvalidOptionError`` when it has no design at this level."""
     K, adaptive, info = B.method_controller(method, stress, redesign=redesign, seed=seed)
     row, result = B.benchmark_row(method, stress, K, adaptive=adaptive, runs=runs, seed=seed)
@@ -70,7 +73,23 @@ def _method_row(method, stress, runs, seed, redesign, margins):
         row["real_mu_margin"] = [margin.margin, margin.margin_upper]
     elif isinstance(info, dict) and "real_mu_margin" in info and not adaptive:
         row["real_mu_margin"] = info["real_mu_margin"]
+    if crosscheck and redesign:
+        parameterisation = design_problem(method, stress)["parameterisation"]
+        row["crosscheck"] = design_crosscheck(parameterisation, info.parameters)
+    elif crosscheck:
+        row["crosscheck"] = synthesis_crosscheck(method, stress)
+    elif isinstance(info, dict) and "crosscheck" in info:
+        row["crosscheck"] = info["crosscheck"]
     return row, result
+
+
+def _crosscheck_text(row) -> str:
+    """``LMI γ …, Riccati γ …, gap …`` of a row's cross-check, for the ``--crosscheck`` table."""
+    check = row.get("crosscheck")
+    if check is None:
+        return "   no synthesis step to cross-check"
+    return (f"   LMI {check['lmi_gamma']:.8g}, Riccati {check['riccati_gamma']:.8g}, gap {check['rel_gap']:.1e} "
+            f"({check['seconds']:.2f} s)")
 
 
 def _published_lines(stress, runs, seed, thesis) -> list[str]:
@@ -83,7 +102,8 @@ def _published_lines(stress, runs, seed, thesis) -> list[str]:
 
 
 def run_study(stress: int, methods=None, *, runs: int = 15, seed: int = 0, redesign: bool = False,
-              margins: bool = False, published: bool | None = None, echo=None) -> IfacStudy:
+              margins: bool = False, crosscheck: bool = False, published: bool | None = None,
+              echo=None) -> IfacStudy:
     """Every method's benchmark row at ``stress`` (Tables 4.1–4.3).
 
     Parameters
@@ -97,6 +117,9 @@ def run_study(stress: int, methods=None, *, runs: int = 15, seed: int = 0, redes
         Rerun MOI instead of loading the stored designs (minutes per method).
     margins : bool
         Certify the real-μ margin over the box now (about 2 min per design) instead of reading it.
+    crosscheck : bool
+        Solve each design's synthesis step again now by the LMI and the Riccati route (about a second per
+        design) instead of reading the stored cross-check; the report shows both levels and the gap.
     published : bool, optional
         Also the rows of the thesis's own controllers (default: when ``methods`` is the whole table).
     echo : callable, optional
@@ -115,7 +138,7 @@ def run_study(stress: int, methods=None, *, runs: int = 15, seed: int = 0, redes
     thesis = B.THESIS_TABLES[stress]
     for method in methods:
         try:
-            row, result = _method_row(method, stress, runs, seed, redesign, margins)
+            row, result = _method_row(method, stress, runs, seed, redesign, margins, crosscheck)
         except InvalidOptionError as exc:            # no stored design for this level: reported, not fatal
             say(f"{method:<15} no design: {exc}")
             continue
@@ -123,7 +146,7 @@ def run_study(stress: int, methods=None, *, runs: int = 15, seed: int = 0, redes
         study.results[method] = result
         margin_text = ("   μ margin (bilinear family) [{:.3f}, {:.3f}]".format(*row["real_mu_margin"])
                        if "real_mu_margin" in row else "")
-        say(B.format_row(row, thesis.get(method)) + margin_text)
+        say(B.format_row(row, thesis.get(method)) + margin_text + (_crosscheck_text(row) if crosscheck else ""))
     if table if published is None else published:
         for line in _published_lines(stress, runs, seed, thesis):
             say(line)

@@ -5,8 +5,8 @@ Each parameterisation is a callable ``params → Design`` built on a discrete no
 controller in the 2-input form ``[r; y] → u`` (a 1-DOF ``K`` gives ``K(r − y)``; prefilters are
 inside) and the design-level numbers its inequalities bound (γ, γ_o, γ₁).  Continuous weights and
 controllers are discretised by the bilinear map, as §4.4.3 does.  Inside the search the
-closed-form (Riccati) route is used, one solve per trial; the final design of a study is
-cross-checked by the LMI route (:func:`verify_final_design`).  Each class names its equations and
+closed-form (Riccati) route is used, one solve per trial; the synthesis step of a final design is
+solved again by the LMI route and compared (:func:`design_crosscheck`).  Each class names its equations and
 gives default bounds and a start point (``parameters``, ``p0``).
 """
 
@@ -20,7 +20,7 @@ from .cases import Design
 from .inequalities import Parameter
 
 __all__ = ["PI", "PID", "LQG", "MixedSensitivity", "LSDP", "LSDPPrefilter", "LSDP2DOF", "MuSynthesis",
-           "PARAMETERISATIONS", "two_input"]
+           "PARAMETERISATIONS", "two_input", "design_crosscheck"]
 
 _S = control.tf("s")
 
@@ -81,6 +81,11 @@ class _Parameterisation:
         """Names of the parameters searched on a log scale."""
         return [p.name for p in self.parameters if p.log]
 
+    def synthesis(self, p, method: str):
+        """The synthesis step behind the design at ``p`` by ``method`` (``"lmi"`` or ``"riccati"``), at the
+        library's default accuracy; ``None`` for a parameterisation without one (PI, PID)."""
+        return None
+
     def __repr__(self):
         return f"{type(self).__name__}({self.equations})"
 
@@ -130,13 +135,16 @@ class LQG(_Parameterisation):
                   Parameter("qf", 0.01, 100.0, True), Parameter("rho_f", 1e-6, 1.0, True))
     p0 = {"qc": 10.0, "rho_c": 1.0, "qf": 1.0, "rho_f": 1e-3}
 
-    def __call__(self, p):
+    def synthesis(self, p, method: str):
         from ...synthesis import lqg
-        integrator = _integrator(self.dt)
-        Ga = control.ss(self.G * integrator)
+        Ga = control.ss(self.G * _integrator(self.dt))
         A, B, C = (np.asarray(M, float) for M in (Ga.A, Ga.B, Ga.C))
-        res = lqg(Ga, C.T @ C * p["qc"], [[p["rho_c"]]], B @ B.T * p["qf"], [[p["rho_f"]]], method="riccati",
-                  check=False)
+        return lqg(Ga, C.T @ C * p["qc"], [[p["rho_c"]]], B @ B.T * p["qf"], [[p["rho_f"]]], method=method,
+                   check=False)
+
+    def __call__(self, p):
+        integrator = _integrator(self.dt)
+        res = self.synthesis(p, "riccati")
         K = control.ss(res.controller)
         N = -float(np.real(np.squeeze(K(1.0))))
         Bk, Dk = np.asarray(K.B, float), np.asarray(K.D, float)
@@ -159,11 +167,17 @@ class MixedSensitivity(_Parameterisation):
                   Parameter("w5", 1.0, 2000.0, True))
     p0 = {"w1": 0.01, "w2": 0.2, "w3": 0.5, "w4": 20.0, "w5": 100.0}
 
+    def _weights(self, p):
+        W1 = _tustin((p["w1"] * _S + p["w2"]) / ((_S + p["w3"]) * (_S + 1e-3)), self.dt)
+        return W1, _tustin((p["w4"] * _S + p["w5"]) / (_S + 400.0), self.dt)
+
+    def synthesis(self, p, method: str):
+        from ..mixsyn import mixsyn
+        return mixsyn(self.G, *self._weights(p), method=method, check=False)
+
     def __call__(self, p):
         from ..mixsyn import mixsyn
-        W1 = _tustin((p["w1"] * _S + p["w2"]) / ((_S + p["w3"]) * (_S + 1e-3)), self.dt)
-        W2 = _tustin((p["w4"] * _S + p["w5"]) / (_S + 400.0), self.dt)
-        res = mixsyn(self.G, W1, W2, method="riccati", check=False, rtol=1e-3)
+        res = mixsyn(self.G, *self._weights(p), method="riccati", check=False, rtol=1e-3)
         return Design(two_input(res.controller), {"gamma": float(res.gamma)})
 
 
@@ -183,9 +197,17 @@ class LSDP(_Parameterisation):
                   Parameter("w3", 0.001, 2.0, True))
     p0 = {"w1": 2.0, "w2": 0.5, "w3": 0.02}
 
+    def _weight(self, p):
+        return c2d(control.ss((p["w1"] * _S + p["w2"]) / (_S * (p["w3"] * _S + 1))), self.dt, method="zoh")
+
+    def synthesis(self, p, method: str):
+        """γ_o (3.55) of the shaped plant: what the optimal controller of (3.81) is designed for."""
+        from ...robust_stabilization import ncf_gamma_opt
+        return ncf_gamma_opt(control.ss(self.G * self._weight(p)), method=method)
+
     def _feedback(self, p):
         from ..loopshaping import ncfsyn
-        W1 = c2d(control.ss((p["w1"] * _S + p["w2"]) / (_S * (p["w3"] * _S + 1))), self.dt, method="zoh")
+        W1 = self._weight(p)
         res = ncfsyn(self.G, W1, method="riccati", factor=1.0, check=False)
         return -control.ss(res.controller), float(res.gamma_opt)      # u = K y (positive) → K(r − y)
 
@@ -225,6 +247,11 @@ class LSDP2DOF(_Parameterisation):
                   Parameter("tm", 0.2, 5.0, True))
     p0 = {"w1": 1.0, "w2": 0.3, "w3": 0.1, "rho": 1.0, "tm": 1.0}
 
+    def synthesis(self, p, method: str):
+        from ..loopshaping import lsdp_2dof
+        W1 = c2d(control.ss(p["w1"] * (_S + p["w2"]) / (_S * (p["w3"] * _S + 1))), self.dt, method="zoh")
+        return lsdp_2dof(self.G, W1, 1 / (p["tm"] * _S + 1), rho=p["rho"], method=method, check=False)
+
     def __call__(self, p):
         from ...robust_stabilization import ncf_gamma_opt
         from ..loopshaping import lsdp_2dof
@@ -257,7 +284,8 @@ class MuSynthesis(_Parameterisation):
                   Parameter("rinf", 1.5, 50.0, True))
     p0 = {"M": 2.0, "wb": 0.5, "r0": 0.1, "tau": 0.2, "rinf": 2.0}
 
-    def __call__(self, p):
+    def synthesis(self, p, method: str):
+        """The D-K iteration of the trial by ``method`` (both routes take the same steps; its K-steps differ)."""
         from ...systems import GeneralizedPlant
         from ..musyn import musyn
         from ..weights import performance_weight
@@ -266,8 +294,11 @@ class MuSynthesis(_Parameterisation):
         Wu = _tustin(p["r0"] * (p["tau"] * _S + 1) / (p["tau"] * _S / p["rinf"] + 1), dt)
         P = _robust_performance_plant(self.G, Wp, Wu)
         omega = np.logspace(-3, 0, 60) * np.pi / dt          # 60 points: one trial is a few seconds, not tens
-        res = musyn(GeneralizedPlant(P, 1, 1), None, None, [[1, 1], [1, 1]], omega, order=0, method="riccati",
-                    check=False, max_iter=4, progress=False)
+        return musyn(GeneralizedPlant(P, 1, 1), None, None, [[1, 1], [1, 1]], omega, order=0, method=method,
+                     check=False, max_iter=4, progress=False)
+
+    def __call__(self, p):
+        res = self.synthesis(p, "riccati")
         return Design(two_input(res.controller), {"mu_peak": float(res.mu_peak)})
 
 
@@ -289,3 +320,29 @@ def _robust_performance_plant(G, Wp, Wu):
 
 PARAMETERISATIONS = {cls.name: cls for cls in (PI, PID, LQG, MixedSensitivity, LSDP, LSDPPrefilter, LSDP2DOF,
                                                 MuSynthesis)}
+
+
+def design_crosscheck(parameterisation, p) -> dict | None:
+    """The synthesis step of the design at ``p`` by the LMI and the Riccati route, compared.
+
+    Returns
+    -------
+    dict or None
+        ``{"lmi_gamma", "riccati_gamma", "rel_gap", "seconds"}`` (``seconds``: the LMI route's time; γ is each
+        route's optimum estimate, the H2 cost for LQG, γ_o for the 1-DOF loop shaping, the peak μ for μ
+        synthesis); ``None`` when the design has no synthesis step (PI, PID).
+    """
+    import time
+
+    from ...verify import SYNTHESIS_TOL, compare_routes
+
+    riccati = parameterisation.synthesis(p, "riccati")
+    if riccati is None:
+        return None
+    start = time.perf_counter()
+    lmi = parameterisation.synthesis(p, "lmi")
+    seconds = time.perf_counter() - start
+    value = "mu_peak" if isinstance(parameterisation, MuSynthesis) else ""
+    check = compare_routes(lmi, riccati, tol=SYNTHESIS_TOL, value=value)
+    return {"lmi_gamma": check.gamma_lmi, "riccati_gamma": check.gamma_closed_form, "rel_gap": check.rel_gap,
+            "seconds": round(seconds, 2)}
