@@ -124,7 +124,7 @@ def _jetengine(args) -> int:
     from .casestudies.jet_engine.figures import write_figures
     from .casestudies.jet_engine.study import run_study
 
-    return _write_study(run_study(args.method, args.order), args, write_figures)
+    return _write_study(run_study(args.method, args.order, crosscheck=args.crosscheck), args, write_figures)
 
 
 def _glasstube(args) -> int:
@@ -174,9 +174,11 @@ def build_parser() -> argparse.ArgumentParser:
     jet.add_argument("--plot", metavar="DIR", help="write the figures (maps, failure scenario) to DIR")
     jet.add_argument("--json", metavar="FILE", help="write γ by both routes, orders and the specifications to FILE")
     jet.add_argument("--order", type=int, default=15, help="order of the reduced controller (default 15)")
-    jet.add_argument("--method", choices=("lmi", "riccati"), default="lmi",
-                     help="lmi (default): the LMI γ-iteration cross-checked by the Riccati route (2-5 min); "
-                          "riccati: the Riccati route alone (seconds; gamma_lmi is null in the JSON)")
+    jet.add_argument("--method", choices=("riccati", "lmi"), default="riccati",
+                     help="riccati (default): the Riccati route, seconds, with the stored cross-check of the LMI "
+                          "route; lmi: the LMI γ-iteration cross-checked by the Riccati route (2-5 min)")
+    jet.add_argument("--crosscheck", action="store_true", help="solve the design's H∞ problem by the LMI route now "
+                     "(2-5 min) instead of reading the stored cross-check")
     jet.set_defaults(func=_jetengine)
     glass = sub.add_parser("glasstube", help="the glass-tube process (thesis chapters 7–8, surrogate): stored "
                            "2-DOF IMC design on the model bank, LQ-IMF comparison, Tables 7.4, 8.4, 8.5")

@@ -63,18 +63,18 @@ def test_jet_engine_failure_scenario_and_reduction(jet_design):
 
 
 JET_JSON_KEYS = {"gamma_lmi", "gamma_riccati", "controller_order", "reduced_order", "reduction_max_response_diff",
-                 "specs"}
+                 "specs", "crosscheck"}
 
 
 @pytest.mark.slow
-def test_jetengine_cli_json(tmp_path):
-    """The default command: both routes (the LMI γ-iteration takes 2-5 min; ``lmirobust demo`` runs the same design)."""
+def test_jetengine_cli_json_by_the_lmi_route(tmp_path):
+    """The design by the LMI route, cross-checked now (the γ-iteration takes 1-5 min)."""
     import json
 
     from lmirobust import cli
 
     out = tmp_path / "jet.json"
-    assert cli.main(["jetengine", "--json", str(out)]) == 0
+    assert cli.main(["jetengine", "--method", "lmi", "--json", str(out)]) == 0
     data = json.loads(out.read_text())
     assert set(data) == JET_JSON_KEYS
     assert abs(data["gamma_lmi"] - data["gamma_riccati"]) <= 1e-4 * data["gamma_riccati"]
@@ -89,10 +89,15 @@ def test_jetengine_cli_json_by_the_riccati_route(tmp_path, jet_design):
     from lmirobust.casestudies import jet_engine as J
 
     out = tmp_path / "jet.json"
-    assert cli.main(["jetengine", "--method", "riccati", "--json", str(out)]) == 0
+    assert cli.main(["jetengine", "--json", str(out)]) == 0                  # the default: Riccati, stored check
     data = json.loads(out.read_text())
-    assert set(data) == JET_JSON_KEYS and data["gamma_lmi"] is None
-    assert data["gamma_riccati"] == pytest.approx(jet_design.gamma_opt, rel=1e-12)
+    assert set(data) == JET_JSON_KEYS
+    check = data["crosscheck"]
+    assert set(check) == {"lmi_gamma", "riccati_gamma", "rel_gap", "seconds"} and check["rel_gap"] <= 1e-4
+    assert data["gamma_lmi"] == check["lmi_gamma"]
+    # the stored check is of this design: its Riccati γ is the one computed now (another BLAS: last digits)
+    assert check["riccati_gamma"] == pytest.approx(jet_design.gamma_opt, rel=1e-9)
+    assert data["gamma_riccati"] == pytest.approx(jet_design.gamma_opt, rel=1e-9)
     assert data["controller_order"] == jet_design.controller.nstates and data["reduced_order"] <= 15
     assert data["specs"] == J.specifications(jet_design)
 

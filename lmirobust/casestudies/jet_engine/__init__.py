@@ -37,9 +37,19 @@ constants in :mod:`.designs`, so the study has no ``data/`` folder.
 
 from .designs import TUNING_START, WEIGHTS, align_gain, design, design_weights
 from .plant import SAMPLE_TIME, jet_engine, jet_engine_continuous
-from .regenerate import TUNED_REDUCTION, TUNED_SPECS, TUNING_BOUNDS, tune_weights
 from .study import SCENARIO, JetEngineStudy, failure_scenario, reduce_controller, run_study, specifications
 
 __all__ = ["SAMPLE_TIME", "WEIGHTS", "jet_engine_continuous", "jet_engine", "align_gain", "design_weights",
            "design", "specifications", "failure_scenario", "reduce_controller", "SCENARIO", "tune_weights",
            "TUNED_SPECS", "TUNED_REDUCTION", "TUNING_BOUNDS", "TUNING_START", "JetEngineStudy", "run_study"]
+
+_REGENERATE = ("TUNED_REDUCTION", "TUNED_SPECS", "TUNING_BOUNDS", "tune_weights")
+
+
+def __getattr__(name):
+    # the weight search lives in .regenerate, which ``python -m`` runs as a script: imported on first use only
+    if name in _REGENERATE:
+        from . import regenerate
+
+        return getattr(regenerate, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

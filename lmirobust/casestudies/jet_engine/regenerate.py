@@ -76,11 +76,23 @@ def tune_weights(start=None, max_evaluations: int = 400, seed: int = 0, progress
 
 
 def main(argv=None) -> int:
-    """``python -m lmirobust.casestudies.jet_engine.regenerate [EVALUATIONS]``: rerun the search, print the weights."""
+    """``python -m lmirobust.casestudies.jet_engine.regenerate [EVALUATIONS | --crosscheck]``.
+
+    With a number (default 500): rerun the weight search and print the weights to store in
+    :data:`~lmirobust.casestudies.jet_engine.designs.WEIGHTS`.  With ``--crosscheck``: solve the stored
+    design's H∞ problem by both routes and write ``data/crosscheck.json`` (2–5 min).
+    """
     import json
     import sys
 
     argv = sys.argv[1:] if argv is None else argv
+    if argv and argv[0] == "--crosscheck":
+        from .study import CROSSCHECK, synthesis_crosscheck
+
+        CROSSCHECK.parent.mkdir(exist_ok=True)
+        CROSSCHECK.write_text(json.dumps(synthesis_crosscheck(), indent=1, sort_keys=True) + "\n")
+        print(f"wrote {CROSSCHECK}: {CROSSCHECK.read_text().strip()}")
+        return 0
     result = tune_weights(TUNING_START, max_evaluations=int(argv[0]) if argv else 500, progress=True)
     print(result.report())
     print(json.dumps({**WEIGHTS, **result.parameters}, indent=1))

@@ -2,7 +2,9 @@ r"""What the study measures: the §9.6.2 specifications, the failure scenario, t
 
 from __future__ import annotations
 
+import json
 from dataclasses import dataclass
+from pathlib import Path
 
 import control
 import numpy as np
@@ -13,7 +15,8 @@ from ...systems import spectral_radius
 from .designs import design
 from .plant import SAMPLE_TIME, jet_engine
 
-__all__ = ["SCENARIO", "specifications", "failure_scenario", "reduce_controller", "JetEngineStudy", "run_study"]
+__all__ = ["SCENARIO", "specifications", "failure_scenario", "reduce_controller", "JetEngineStudy", "run_study",
+           "synthesis_crosscheck", "stored_crosscheck", "CROSSCHECK"]
 
 #: The scenario of Figs 9.15–9.16: a step command on channel 2, an abrupt failure of actuator 1, a ramp
 #: failure of actuator 3 (times in s; sizes in the units of the shaped-plant input).
@@ -141,6 +144,31 @@ def reduce_controller(result, order: int = 15):
     return reduction, float(diff / scale)
 
 
+#: The stored cross-check of the stored design: its H∞ problem solved by the LMI and the Riccati route
+#: (``python -m lmirobust.casestudies.jet_engine.regenerate --crosscheck`` recomputes it).
+CROSSCHECK = Path(__file__).with_name("data") / "crosscheck.json"
+
+
+def synthesis_crosscheck() -> dict:
+    """The stored design's 4-DOF H∞ problem solved now by both routes: ``{"lmi_gamma", "riccati_gamma",
+    "rel_gap", "seconds"}`` (``seconds``: the LMI route's γ-iteration, 2–5 min)."""
+    import time
+
+    from ...verify import SYNTHESIS_TOL, compare_routes
+
+    start = time.perf_counter()
+    lmi = design(method="lmi", check=False)
+    seconds = time.perf_counter() - start
+    check = compare_routes(lmi, design(method="riccati", check=False), tol=SYNTHESIS_TOL)
+    return {"lmi_gamma": check.gamma_lmi, "riccati_gamma": check.gamma_closed_form, "rel_gap": check.rel_gap,
+            "seconds": round(seconds, 1)}
+
+
+def stored_crosscheck() -> dict:
+    """The cross-check stored beside the design (:data:`CROSSCHECK`)."""
+    return json.loads(CROSSCHECK.read_text(encoding="utf-8"))
+
+
 @dataclass(frozen=True)
 class JetEngineStudy:
     """The study of §9.6.2 on the surrogate: the design, its specifications and its reduced controller.
@@ -150,10 +178,11 @@ class JetEngineStudy:
     result : ControlDiagnosticResult
         The 4-DOF design (by ``method``; with ``method="lmi"`` cross-checked by the Riccati route).
     method : str
-    gamma_lmi, gamma_riccati : float or None
-        γ by each route (``gamma_lmi`` is None when the LMI route was not run).
-    rel_gap : float or None
-        Their relative gap (LMI route only).
+    crosscheck : dict
+        ``{"lmi_gamma", "riccati_gamma", "rel_gap", "seconds"}``: the design's H∞ problem by both routes (run
+        now with ``method="lmi"`` or ``recomputed``, else the stored one).
+    recomputed : bool
+        Whether ``crosscheck`` was computed in this run.
     specs : dict
         :func:`specifications` of the design.
     reduction : ReductionResult
@@ -164,23 +193,31 @@ class JetEngineStudy:
 
     result: object
     method: str
-    gamma_lmi: float | None
-    gamma_riccati: float
-    rel_gap: float | None
+    crosscheck: dict
+    recomputed: bool
     specs: dict
     reduction: object
     reduction_diff: float
 
+    @property
+    def gamma_lmi(self) -> float:
+        """γ of the LMI route (of this run, or of the stored cross-check)."""
+        return float(self.crosscheck["lmi_gamma"])
+
+    @property
+    def gamma_riccati(self) -> float:
+        """γ of the Riccati route (of this run's design when it is by that route)."""
+        return float(self.result.gamma_opt if self.method == "riccati" else self.crosscheck["riccati_gamma"])
+
     def report(self) -> list[str]:
         """The lines ``lmirobust jetengine`` prints."""
+        check = self.crosscheck
+        where = "" if self.recomputed else "; stored cross-check, --crosscheck recomputes it"
         lines = ["Jet engine (thesis §9.6.2, surrogate model): single-step 4-DOF H∞ control and diagnostics, "
-                 f"Ts = {SAMPLE_TIME} s"]
-        if self.gamma_lmi is not None:
-            lines.append(f"γ: LMI {self.gamma_lmi:.6g}, Riccati {self.gamma_riccati:.6g} (relative gap "
-                         f"{self.rel_gap:.1e}); thesis 4.355 for its own model")
-        else:
-            lines.append(f"γ: Riccati {self.gamma_riccati:.6g} (LMI route not run: --method riccati); thesis 4.355 "
-                         "for its own model")
+                 f"Ts = {SAMPLE_TIME} s",
+                 f"γ: LMI {self.gamma_lmi:.8g}, Riccati {self.gamma_riccati:.8g} (relative gap {check['rel_gap']:.1e}, "
+                 f"LMI route {check['seconds']:.0f} s{where}); design by the {self.method} route; thesis 4.355 for "
+                 "its own model"]
         for name, spec in self.specs.items():
             lines.append(f"  {name:<24} {spec['value']:>10.4g}  bound {spec['bound']:>8.4g}  "
                          f"{'pass' if spec['pass'] else 'FAIL'}")
@@ -194,29 +231,38 @@ class JetEngineStudy:
         return {"gamma_lmi": self.gamma_lmi, "gamma_riccati": self.gamma_riccati,
                 "controller_order": int(self.result.controller.nstates),
                 "reduced_order": int(self.reduction.reduced.nstates),
-                "reduction_max_response_diff": self.reduction_diff, "specs": self.specs}
+                "reduction_max_response_diff": self.reduction_diff, "specs": self.specs,
+                "crosscheck": dict(self.crosscheck)}
 
 
-def run_study(method: str = "lmi", order: int = 15) -> JetEngineStudy:
-    """Design (by ``method``: ``"lmi"`` cross-checked by Riccati, or ``"riccati"`` alone), measure, reduce.
+def run_study(method: str = "riccati", order: int = 15, crosscheck: bool = False) -> JetEngineStudy:
+    """Design (by ``method``), measure, reduce; the design's H∞ problem by both routes.
 
     Parameters
     ----------
-    method : {"lmi", "riccati"}
+    method : {"riccati", "lmi"}
+        ``"riccati"`` (default, seconds): the Riccati route, with the stored cross-check of the LMI route;
+        ``"lmi"``: the LMI γ-iteration (2–5 min), cross-checked by the Riccati route in this run.
     order : int
         States of the reduced controller (default 15, :data:`~.regenerate.TUNED_REDUCTION`).
+    crosscheck : bool
+        With ``method="riccati"``: solve the LMI route now instead of reading the stored cross-check.
 
     Returns
     -------
     JetEngineStudy
     """
+    import time
+
     if method == "lmi":
+        start = time.perf_counter()
         result = design(method="lmi", check=True)
         cross = result.verification.crosscheck
-        gamma_lmi, gamma_riccati, gap = float(cross.gamma_lmi), float(cross.gamma_closed_form), cross.rel_gap
+        check = {"lmi_gamma": float(cross.gamma_lmi), "riccati_gamma": float(cross.gamma_closed_form),
+                 "rel_gap": float(cross.rel_gap), "seconds": round(time.perf_counter() - start, 1)}
     else:
         result = design(method="riccati", check=False)
-        gamma_lmi, gamma_riccati, gap = None, float(result.gamma_opt), None
-    specs = specifications(result)
+        check = synthesis_crosscheck() if crosscheck else stored_crosscheck()
     reduction, diff = reduce_controller(result, order)
-    return JetEngineStudy(result, method, gamma_lmi, gamma_riccati, gap, specs, reduction, diff)
+    return JetEngineStudy(result, method, check, method == "lmi" or crosscheck, specifications(result), reduction,
+                          diff)
