@@ -45,9 +45,30 @@ _CLARABEL_ACCURATE = {"tol_gap_abs": 1e-10, "tol_gap_rel": 1e-10, "tol_feas": 1e
                       "max_iter": 400}
 
 
-def solver_options(solver: str, options: dict | None = None) -> dict:
-    """Options passed to cvxpy for ``solver``: tight tolerances for clarabel, then ``options``."""
-    merged = dict(_CLARABEL_ACCURATE) if solver.upper() == "CLARABEL" else {}
+#: Clarabel's ``max_threads``: ``None`` chooses by problem size (:func:`clarabel_threads`), a number is used
+#: as it is (0: the solver's default, one thread per core).
+CLARABEL_THREADS: int | None = None
+#: Up to this many scalar variables one thread is faster than the solver's default.  Measured with
+#: ``benchmarks/bench_clarabel_threads.py`` on two cores, clarabel 0.11.1 and cvxpy 1.9.4, H∞ synthesis SDPs:
+#: one thread 1.35× faster at 16 states (272 variables) and 1.24× at 24 (600), 0.63× at 30 (930); the
+#: KKT factorisation of a small SDP is too short to amortise the threads' synchronisation, and two solver
+#: threads beside numpy's BLAS threads oversubscribe two cores.
+SINGLE_THREAD_VARIABLES = 700
+
+
+def clarabel_threads(problem: cp.Problem | None = None) -> int:
+    """Clarabel's ``max_threads`` for ``problem`` (module data :data:`CLARABEL_THREADS`)."""
+    if CLARABEL_THREADS is not None:
+        return int(CLARABEL_THREADS)
+    if problem is None:
+        return 0
+    return 1 if problem.size_metrics.num_scalar_variables <= SINGLE_THREAD_VARIABLES else 0
+
+
+def solver_options(solver: str, options: dict | None = None, problem: cp.Problem | None = None) -> dict:
+    """Options passed to cvxpy for ``solver``: tight tolerances and the thread count for clarabel, then
+    ``options``."""
+    merged = dict(_CLARABEL_ACCURATE, max_threads=clarabel_threads(problem)) if solver.upper() == "CLARABEL" else {}
     merged.update(options or {})
     return merged
 
@@ -113,7 +134,7 @@ def solve(problem: cp.Problem, *, solver: str | None = None, margin: float = DEF
     try:
         with warnings.catch_warnings():
             warnings.filterwarnings("ignore", message="Solution may be inaccurate")
-            problem.solve(solver=name, warm_start=warm_start, **solver_options(name, options))
+            problem.solve(solver=name, warm_start=warm_start, **solver_options(name, options, problem))
     except cp.error.SolverError as exc:
         raise SolverError(f"{name} failed on the {what}: {exc}. Try another solver (solver='SCS') or "
                           "check the problem's scaling") from exc
