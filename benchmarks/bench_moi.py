@@ -18,11 +18,11 @@ from lmirobust.design.moi.cases import stability_functional, worst_over_plants
 
 def one_trial(method, stress, executor=None, repeat=5):
     problem = design_problem(method, stress)
-    built = problem["parameterisation"](problem["p0"])
-    funcs = [q.functional for q in problem["inequalities"]] + [stability_functional]
+    built = problem.parameterisation(problem.p0)
+    funcs = [q.functional for q in problem.inequalities] + [stability_functional]
     start = time.perf_counter()
     for _ in range(repeat):
-        worst_over_plants(built, problem["plants"], funcs, DURATION, 10, executor=executor)
+        worst_over_plants(built, problem.plants, funcs, DURATION, 10, executor=executor)
     return (time.perf_counter() - start) / repeat
 
 

@@ -10,8 +10,8 @@ from lmirobust.casestudies.ifac1993.designs import design_problem
 
 def main():
     problem = design_problem("pi", stress=1)            # (4.14) on the nominal plant, six vertex plants of (4.2)
-    result = lr.moi(problem["inequalities"], problem["p0"], problem["bounds"], design=problem["parameterisation"],
-                    plants=problem["plants"], log_scale=problem["log_scale"], seed=0, max_evaluations=300,
+    result = lr.moi(problem.inequalities, problem.p0, problem.bounds, design=problem.parameterisation,
+                    plants=problem.plants, log_scale=problem.log_scale, seed=0, max_evaluations=300,
                     duration=30.0)
     print(result.report())
     row, _ = benchmark_row("pi", 1, result.design.controller, runs=15, seed=0)

@@ -37,6 +37,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
+from dataclasses import dataclass
 from importlib import resources
 
 import numpy as np
@@ -50,8 +51,8 @@ from .plant import DEFAULT_SAMPLE_TIME, ifac1993_nominal, vertex_plants
 #: Length (s) of the design step responses (longer than every settling bound).
 DURATION = 30.0
 
-__all__ = ["DURATION", "METHODS", "BOUNDS", "METHOD_BOUNDS", "VALIDATION", "design_problem", "design", "validate",
-           "stored_design", "stored_designs"]
+__all__ = ["DURATION", "METHODS", "BOUNDS", "METHOD_BOUNDS", "VALIDATION", "DesignProblem", "design_problem", "design",
+           "validate", "stored_design", "stored_designs", "synthesis_crosscheck"]
 
 #: Method names of ``lmirobust ifac93 --method`` (``adaptive`` is the level-3 mixsyn design with Fig. 4.4).
 METHODS = ("pi", "pid", "lqg", "mixsyn", "lsdp", "lsdp-prefilter", "lsdp-2dof", "mu", "adaptive")
@@ -121,6 +122,32 @@ def _default_bounds(method, stress) -> dict:
     return {"peak": PEAK, **BOUNDS[stress], **METHOD_BOUNDS.get((method, stress), {})}
 
 
+@dataclass(frozen=True)
+class DesignProblem:
+    """One MOI design problem of the benchmark (thesis §4.5): what :func:`design` searches.
+
+    Attributes
+    ----------
+    parameterisation : callable
+        Parameters → :class:`~lmirobust.design.moi.Design` (also reports the corner radius).
+    inequalities : tuple of Inequality
+        The step functionals (4.36)–(4.40) and the design-level bounds, with their bounds ε.
+    p0, bounds : dict
+        Start point and search box of the parameters.
+    log_scale : tuple of str
+        Parameters searched on a log scale.
+    plants : tuple of StateSpace
+        The vertex plants the step functionals are worst-cased over (4.41).
+    """
+
+    parameterisation: object
+    inequalities: tuple
+    p0: dict
+    bounds: dict
+    log_scale: tuple
+    plants: tuple
+
+
 def design_problem(method: str, stress: int, *, rise_time: float | None = None, peak: float | None = None,
                    settling_time: float | None = None, dt: float = DEFAULT_SAMPLE_TIME):
     """The MOI problem of one method at one stress level.
@@ -142,8 +169,7 @@ def design_problem(method: str, stress: int, *, rise_time: float | None = None, 
 
     Returns
     -------
-    dict
-        ``parameterisation``, ``inequalities``, ``p0``, ``bounds``, ``log_scale``, ``plants``.
+    DesignProblem
     """
     par = _CornerStable(PARAMETERISATIONS[_method(method)](ifac1993_nominal(dt)), vertex_plants(stress, "corners"))
     eps = _default_bounds(method, stress)
@@ -160,8 +186,8 @@ def design_problem(method: str, stress: int, *, rise_time: float | None = None, 
     if par.name in _DESIGN_BOUNDS:
         key, bound, rigid = _DESIGN_BOUNDS[par.name]
         inequalities.append(Inequality(key, DesignValue(key), bound, rigid=rigid))
-    return {"parameterisation": par, "inequalities": inequalities, "p0": dict(par.p0), "bounds": par.bounds(),
-            "log_scale": par.log_scale(), "plants": vertex_plants(stress)}
+    return DesignProblem(par, tuple(inequalities), dict(par.p0), par.bounds(), tuple(par.log_scale()),
+                         tuple(vertex_plants(stress)))
 
 
 def design(method: str, stress: int, *, p0=None, max_evaluations: int = 400, tighten: int = 8, restarts: int = 2,
@@ -284,13 +310,13 @@ def validate(method: str, stress: int, controller) -> dict:
 def _random_point(problem, rng) -> dict:
     """A point drawn uniformly in the search box (log scales respected)."""
     from ...design.moi import ParameterBox
-    box, _ = ParameterBox.from_bounds(problem["p0"], problem["bounds"], problem["log_scale"])
+    box, _ = ParameterBox.from_bounds(problem.p0, problem.bounds, problem.log_scale)
     return box.as_dict(box.from_unit(rng.uniform(size=len(box.names))))
 
 
 def _run(problem, p0, *, max_evaluations, seed, executor, progress, scheme):
-    return moi(problem["inequalities"], p0, problem["bounds"], design=problem["parameterisation"],
-               plants=problem["plants"], log_scale=problem["log_scale"], max_evaluations=max_evaluations,
+    return moi(problem.inequalities, p0, problem.bounds, design=problem.parameterisation,
+               plants=problem.plants, log_scale=problem.log_scale, max_evaluations=max_evaluations,
                seed=seed, executor=executor, progress=progress, scheme=scheme, duration=DURATION)
 
 
@@ -329,12 +355,12 @@ def stored_design(method: str, stress: int):
     bounds = record["bounds"]
     problem = design_problem(method, stress, rise_time=bounds["rise_time"], peak=bounds["overshoot"],
                              settling_time=bounds["settling_time"])
-    built = problem["parameterisation"](record["parameters"])
+    built = problem.parameterisation(record["parameters"])
     from ...design.moi.cases import stability_functional
     from ...design.moi.solver import STABILITY_NAME
-    names = [q.name for q in problem["inequalities"]] + [STABILITY_NAME]
-    funcs = [q.functional for q in problem["inequalities"]] + [stability_functional]
-    values = dict(zip(names, worst_over_plants(built, problem["plants"], funcs, DURATION, 10)))
+    names = [q.name for q in problem.inequalities] + [STABILITY_NAME]
+    funcs = [q.functional for q in problem.inequalities] + [stability_functional]
+    values = dict(zip(names, worst_over_plants(built, problem.plants, funcs, DURATION, 10)))
     if set(values) != set(record["values"]):
         raise VerificationError(f"the stored {method} design at stress {stress} has inequalities "
                                 f"{sorted(record['values'])}, the problem now {sorted(values)}; regenerate it")
@@ -369,4 +395,4 @@ def synthesis_crosscheck(method: str, stress: int) -> dict | None:
     bounds = record["bounds"]
     problem = design_problem(method, stress, rise_time=bounds["rise_time"], peak=bounds["overshoot"],
                              settling_time=bounds["settling_time"])
-    return design_crosscheck(problem["parameterisation"], record["parameters"])
+    return design_crosscheck(problem.parameterisation, record["parameters"])

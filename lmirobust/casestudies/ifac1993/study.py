@@ -74,7 +74,7 @@ def _method_row(method, stress, runs, seed, redesign, margins, crosscheck):
     elif isinstance(info, dict) and "real_mu_margin" in info and not adaptive:
         row["real_mu_margin"] = info["real_mu_margin"]
     if crosscheck and redesign:
-        parameterisation = design_problem(method, stress)["parameterisation"]
+        parameterisation = design_problem(method, stress).parameterisation
         row["crosscheck"] = design_crosscheck(parameterisation, info.parameters)
     elif crosscheck:
         row["crosscheck"] = synthesis_crosscheck(method, stress)

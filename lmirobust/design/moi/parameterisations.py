@@ -67,6 +67,8 @@ class _Parameterisation:
     equations = ""
     parameters: tuple = ()
     p0: dict = {}
+    #: The attribute of the synthesis results that :func:`design_crosscheck` compares ("": the optimum γ).
+    compared = ""
 
     def __init__(self, G, **defaults):
         self.G = control.ss(G)
@@ -279,6 +281,7 @@ class MuSynthesis(_Parameterisation):
     """
 
     name, equations = "mu", "2.4.5 with (4.3)"
+    compared = "mu_peak"
     parameters = (Parameter("M", 1.05, 4.0, True), Parameter("wb", 0.05, 3.0, True),
                   Parameter("r0", 0.01, 0.6, True), Parameter("tau", 0.01, 2.0, True),
                   Parameter("rinf", 1.5, 50.0, True))
@@ -342,7 +345,6 @@ def design_crosscheck(parameterisation, p) -> dict | None:
     start = time.perf_counter()
     lmi = parameterisation.synthesis(p, "lmi")
     seconds = time.perf_counter() - start
-    value = "mu_peak" if isinstance(parameterisation, MuSynthesis) else ""
-    check = compare_routes(lmi, riccati, tol=SYNTHESIS_TOL, value=value)
+    check = compare_routes(lmi, riccati, tol=SYNTHESIS_TOL, value=parameterisation.compared)
     return {"lmi_gamma": check.gamma_lmi, "riccati_gamma": check.gamma_closed_form, "rel_gap": check.rel_gap,
             "seconds": round(seconds, 2)}
