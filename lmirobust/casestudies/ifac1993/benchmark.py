@@ -13,18 +13,21 @@ the level-2 W₂ of (4.51)) and are not rebuilt.
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import control
 
 from ...design.moi.parameterisations import LQG, two_input
 from ...sampled_data import closed_loop_at_samples
 from ...systems import c2d, spectral_radius
 from .._store import system_json as controller_json
-from .plant import DEFAULT_SAMPLE_TIME, ifac1993_nominal, vertex_plants
 from .figures import benchmark_plot
+from .plant import DEFAULT_SAMPLE_TIME, ifac1993_nominal, vertex_plants
 from .simulation import simulate_benchmark
 
 __all__ = ["THESIS_TABLES", "READINGS", "published_controllers", "benchmark_row", "corner_stability",
-           "controller_json", "method_controller", "format_row", "benchmark_plot", "HEADER", "parametric_margin"]
+           "controller_json", "MethodDesign", "method_controller", "format_row", "benchmark_plot", "HEADER",
+           "parametric_margin"]
 
 INF = float("inf")
 THESIS_TABLES = {
@@ -140,6 +143,14 @@ def benchmark_row(method: str, stress: int, controller, *, adaptive: bool = Fals
     return row, result
 
 
+class MethodDesign(NamedTuple):
+    """A method's controller at a stress level (:func:`method_controller`); unpacks as ``(K, adaptive, info)``."""
+
+    controller: control.StateSpace
+    adaptive: bool              # the level-3 adaptive scheme (Fig. 4.4) around the mixsyn design
+    info: object                # the stored record (dict) or the MoiResult of a new search
+
+
 def method_controller(method: str, stress: int, *, redesign: bool = False, seed: int = 0, progress=None):
     """The controller of a method at a stress level: the stored MOI design, or a new one.
 
@@ -157,7 +168,7 @@ def method_controller(method: str, stress: int, *, redesign: bool = False, seed:
 
     Returns
     -------
-    tuple
+    MethodDesign
         ``(controller, adaptive, info)``; ``info`` is the stored record or the :class:`MoiResult`.
     """
     from .designs import design, stored_design
@@ -165,9 +176,9 @@ def method_controller(method: str, stress: int, *, redesign: bool = False, seed:
     adaptive = method == "adaptive"
     if redesign:
         result = design(method, stress, seed=seed, progress=progress)
-        return result.design.controller, adaptive, result
+        return MethodDesign(result.design.controller, adaptive, result)
     built, record = stored_design(method, stress)
-    return built.controller, adaptive, record
+    return MethodDesign(built.controller, adaptive, record)
 
 
 def format_row(row: dict, thesis=None) -> str:
