@@ -19,7 +19,8 @@ The route registry
 with one route has an entry that says how it is verified instead.  :func:`crosscheck` reads it, and
 every :class:`~lmirobust.results.CrossCheck` of the library is built by :func:`compare_routes`.
 Adding a two-route problem is then: its LMI back-end in :mod:`lmirobust.lmi`, its closed form in
-:mod:`lmirobust.riccati`, and one :class:`Routes` entry here.
+:mod:`lmirobust.riccati`, the front door that takes ``method=`` (and compares the two with
+:func:`compare_routes` when asked to check), and one :class:`Routes` entry here.
 """
 
 from __future__ import annotations
