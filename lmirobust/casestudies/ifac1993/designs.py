@@ -230,7 +230,7 @@ def design(method: str, stress: int, *, p0=None, max_evaluations: int = 400, tig
         return result.admissible and (not validation or validate(method, stress, result.design.controller)["passed"])
 
     peak, lowered = _default_bounds(method, stress)["peak"], 0
-    start = dict(design_problem(method, stress)["p0"] if p0 is None else p0)
+    start = dict(design_problem(method, stress).p0 if p0 is None else p0)
     best, total = _admissible(design_problem(method, stress, peak=peak), start, restarts, options)
     ok = accepted(best)
     while validation and best.admissible and not ok and lowered < MAX_LOWERINGS:
