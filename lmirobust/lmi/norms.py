@@ -35,7 +35,9 @@ certificates - are the Hankel singular values.  States with Hankel value below
 ``1e-12·σ₁`` are removed; their H∞ contribution ``2·Σσ_tail`` is *added* to the
 reported bound, so the value stays an upper bound for the system as given.
 Stability is decided from the eigenvalues of ``A`` (``|λ| < 1 − 1e-10``; the
-LMIs are feasible exactly for stable systems).
+LMIs are feasible exactly for stable systems).  The certificate is checked by
+``eigvalsh`` before the value is returned; a solution that does not certify
+its γ raises ``SolverError`` instead of being returned.
 
 Lyapunov coordinates for the bounded-real LMI
 ---------------------------------------------
@@ -47,7 +49,7 @@ method reaches (clarabel refused 28 of 30 such plants).  The SDP is therefore po
 the coordinates ``x = T x̃``, ``T = X^{1/2}``, where ``X`` solves the Stein equation
 ``X − AᵀXA = I`` (``X ≻ 0`` for stable ``A``; its eigenvalues grow like ``1/(1 − ρ²)``
 along slow modes).  In them a certificate ``P̃ = TᵀPT`` is stretched by ``X`` along the
-slow modes, and the same decrease ``T ᵀ(AᵀPA − P)T`` has the size of the stretched
+slow modes, and the same decrease ``Tᵀ(AᵀPA − P)T`` has the size of the stretched
 certificate instead of ``1 − ρ`` (measured at ``ρ = 1 − 1e-4``: the smallest eigenvalue of
 ``AᵀPA − P`` relative to its largest went from 1e-4 to 3e-2–9e-2, and the LMI's own margin
 at a level 0.1 % above the optimum from 1e-7 to 2e-5).  A similarity changes neither the
@@ -59,9 +61,7 @@ The value returned must lie within :data:`HINF_BRACKET` above the largest σ̄ t
 (:func:`frequency_lower_bound`, independent of the SDP), and never below it.  When the γ-minimisation stops
 short of that (several resonances of very different sharpness), the level ``σ̄(1 + δ)`` is known, and one
 feasibility SDP there — minimise λ with ``BRL(P, σ̄(1 + δ)) ⪯ λI`` — finds a certificate
-(:func:`_certified_near`).  Either way the value is what the returned ``P`` proves by ``eigvalsh``.  The certificate is checked by
-``eigvalsh`` before the value is returned; a solution that does not certify
-its γ raises ``SolverError`` instead of being returned.
+(:func:`_certified_near`).  Either way the value is what the returned ``P`` proves by ``eigvalsh``.
 """
 
 from __future__ import annotations
