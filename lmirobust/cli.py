@@ -135,8 +135,15 @@ def _glasstube(args) -> int:
     return _write_study(study, args, write_figures, one_line=True)
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse, with a refused argument said in one line on stderr (no usage block), exit status 2."""
+
+    def error(self, message):
+        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="lmirobust",
         description="Discrete-time robust control: every problem solved by LMIs and by closed forms.")
     from . import __version__
@@ -145,7 +152,7 @@ def build_parser() -> argparse.ArgumentParser:
     demo = sub.add_parser("demo", help="solve the built-in examples by both routes and print the comparison table")
     demo.add_argument("--plots", metavar="DIR", help="also write PNG figures (singular values, H∞ peak) to DIR, "
                       "one sigma-<plant>.png per demo plant")
-    demo.add_argument("--width", type=int, default=100, metavar="N",
+    demo.add_argument("--width", type=_count(40), default=100, metavar="N",
                       help="widest line of the tables (default 100; the system names are shortened to fit)")
     demo.add_argument("--full", action="store_true",
                       help="also run the jet-engine 4-DOF design by the LMI route (adds 2-5 min)")
@@ -157,7 +164,7 @@ def build_parser() -> argparse.ArgumentParser:
     ifac.add_argument("--method", choices=METHODS, help="design method")
     ifac.add_argument("--table", type=int, choices=(1, 2, 3), help="every method at this stress level, beside the "
                       "thesis's Table 4.1/4.2/4.3")
-    ifac.add_argument("--runs", type=int, default=15, help="20-s runs (default 15)")
+    ifac.add_argument("--runs", type=_count(1), default=15, help="20-s runs (default 15)")
     ifac.add_argument("--seed", type=int, default=0, help="seed of the parameter variations and the noise")
     ifac.add_argument("--redesign", action="store_true", help="rerun MOI instead of loading the stored design "
                       "(minutes per method)")
@@ -173,7 +180,7 @@ def build_parser() -> argparse.ArgumentParser:
                          "(thesis chapter 9): 4-DOF H∞ design by both routes, specifications, failure scenario")
     jet.add_argument("--plot", metavar="DIR", help="write the figures (maps, failure scenario) to DIR")
     jet.add_argument("--json", metavar="FILE", help="write γ by both routes, orders and the specifications to FILE")
-    jet.add_argument("--order", type=int, default=15, help="order of the reduced controller (default 15)")
+    jet.add_argument("--order", type=_count(1), default=15, help="order of the reduced controller (default 15)")
     jet.add_argument("--method", choices=("riccati", "lmi"), default="riccati",
                      help="riccati (default): the Riccati route, seconds, with the stored cross-check of the LMI "
                           "route; lmi: the LMI γ-iteration cross-checked by the Riccati route (2-5 min)")
@@ -197,13 +204,33 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _count(minimum: int):
+    """An argparse type: an integer ≥ ``minimum`` (refused before any work, in one line)."""
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+        if value < minimum:
+            raise argparse.ArgumentTypeError(f"{value} is below {minimum}")
+        return value
+    return parse
+
+
 def main(argv: list[str] | None = None) -> int:
+    """Run one command; a library error is one line on stderr (``lmirobust COMMAND: error: …``), exit status 2."""
+    from .exceptions import LmiRobustError
+
     parser = build_parser()
     args = parser.parse_args(argv)
     if not getattr(args, "func", None):
         parser.print_help()
         return 2
-    return args.func(args)
+    try:
+        return args.func(args)
+    except LmiRobustError as exc:
+        print(f"lmirobust {args.command}: error: {str(exc).splitlines()[0]}", file=sys.stderr)
+        return 2
 
 
 if __name__ == "__main__":

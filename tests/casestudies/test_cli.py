@@ -48,3 +48,29 @@ def test_demo_table_fits_the_width_asked_for():
         lines = format_table(rows, width).splitlines()
         assert max(len(line) for line in lines) <= width
     assert "a plant with a long descriptive name" in format_table(rows, 140)
+
+
+# --- errors: refused before any work, one line on stderr, exit status 2 -----------------------------------
+
+def test_bad_counts_are_refused_in_one_line_before_any_work(capsys):
+    import pytest
+
+    for argv in (["ifac93", "--table", "1", "--runs", "-3"], ["jetengine", "--order", "0"], ["demo", "--width", "5"]):
+        with pytest.raises(SystemExit) as info:
+            main(argv)
+        assert info.value.code == 2
+        out = capsys.readouterr()
+        assert out.out == "" and len(out.err.strip().splitlines()) == 1 and "error: argument" in out.err
+
+
+def test_a_library_error_is_one_line_with_exit_status_2(capsys, monkeypatch):
+    import lmirobust.casestudies.jet_engine.study as study
+    from lmirobust.exceptions import AssumptionError
+
+    def fails(*args, **kwargs):
+        raise AssumptionError("the reduced controller does not stabilize the engine\nsecond line")
+
+    monkeypatch.setattr(study, "run_study", fails)
+    assert main(["jetengine"]) == 2
+    err = capsys.readouterr().err
+    assert err == "lmirobust jetengine: error: the reduced controller does not stabilize the engine\n"
