@@ -104,11 +104,12 @@ def _ifac93(args) -> int:
     return 0
 
 
-def _write_study(study, args, write_figures, *, one_line: bool = False) -> int:
-    """Print a study's report (and its one-line form) and write its ``--json`` and ``--plot`` outputs."""
+def _write_study(study, args, write_figures, *, one_line: bool = False, printed: int = 0) -> int:
+    """Print a study's report (but its first ``printed`` lines, shown before the work) and its one-line form,
+    and write its ``--json`` and ``--plot`` outputs."""
     import json
 
-    print("\n".join(study.report()))
+    print("\n".join(study.report()[printed:]))
     if one_line:
         print(study)
     if args.json:
@@ -122,9 +123,10 @@ def _write_study(study, args, write_figures, *, one_line: bool = False) -> int:
 
 def _jetengine(args) -> int:
     from .casestudies.jet_engine.figures import write_figures
-    from .casestudies.jet_engine.study import run_study
+    from .casestudies.jet_engine.study import HEADER, run_study
 
-    return _write_study(run_study(args.method, args.order, crosscheck=args.crosscheck), args, write_figures)
+    print(HEADER, flush=True)                  # before the design: the LMI route takes minutes
+    return _write_study(run_study(args.method, args.order, crosscheck=args.crosscheck), args, write_figures, printed=1)
 
 
 def _glasstube(args) -> int:

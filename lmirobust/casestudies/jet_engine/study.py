@@ -169,6 +169,11 @@ def stored_crosscheck() -> dict:
     return json.loads(CROSSCHECK.read_text(encoding="utf-8"))
 
 
+#: The first line of the report (the CLI prints it before the design runs).
+HEADER = (f"Jet engine (thesis §9.6.2, surrogate model): single-step 4-DOF H∞ control and diagnostics, "
+          f"Ts = {SAMPLE_TIME} s")
+
+
 @dataclass(frozen=True)
 class JetEngineStudy:
     """The study of §9.6.2 on the surrogate: the design, its specifications and its reduced controller.
@@ -210,11 +215,10 @@ class JetEngineStudy:
         return float(self.result.gamma_opt if self.method == "riccati" else self.crosscheck["riccati_gamma"])
 
     def report(self) -> list[str]:
-        """The lines ``lmirobust jetengine`` prints."""
+        """The lines ``lmirobust jetengine`` prints (the first is :data:`HEADER`)."""
         check = self.crosscheck
         where = "" if self.recomputed else "; stored cross-check, --crosscheck recomputes it"
-        lines = ["Jet engine (thesis §9.6.2, surrogate model): single-step 4-DOF H∞ control and diagnostics, "
-                 f"Ts = {SAMPLE_TIME} s",
+        lines = [HEADER,
                  f"γ: LMI {self.gamma_lmi:.8g}, Riccati {self.gamma_riccati:.8g} (relative gap {check['rel_gap']:.1e}, "
                  f"LMI route {check['seconds']:.0f} s{where}); design by the {self.method} route; thesis 4.355 for "
                  "its own model"]
