@@ -148,7 +148,6 @@ def _other_route(result: NormResult) -> NormResult:
 
 
 _NORM_NAMES = {"hinf": "H∞ norm", "h2": "H2 norm", "ncf": "optimal γ_o (3.55)"}
-_ROUTE_NAMES = {"riccati": "Riccati", "pencil": "pencil", "gramian": "Gramian", "fast": "fast"}
 
 
 def _verify_norm(result: NormResult, tol: float) -> VerificationReport:

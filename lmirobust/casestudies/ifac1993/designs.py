@@ -348,13 +348,7 @@ def stored_design(method: str, stress: int):
         The rebuilt design's functionals differ from the stored ones by more than 1e-6.
     """
     from ...design.moi.cases import worst_over_plants
-    records = stored_designs().get(_method(method), {})
-    record = records.get(str(stress))
-    if record is None:
-        raise InvalidOptionError(f"no stored {method} design for stress level {stress}; run with --redesign")
-    bounds = record["bounds"]
-    problem = design_problem(method, stress, rise_time=bounds["rise_time"], peak=bounds["overshoot"],
-                             settling_time=bounds["settling_time"])
+    problem, record = _stored_problem(method, stress)
     built = problem.parameterisation(record["parameters"])
     from ...design.moi.cases import stability_functional
     from ...design.moi.solver import STABILITY_NAME
@@ -389,10 +383,16 @@ def synthesis_crosscheck(method: str, stress: int) -> dict | None:
     """
     from ...design.moi.parameterisations import design_crosscheck
 
+    problem, record = _stored_problem(method, stress)
+    return design_crosscheck(problem.parameterisation, record["parameters"])
+
+
+def _stored_problem(method: str, stress: int) -> tuple:
+    """``(DesignProblem, record)`` of a stored design: the problem with the record's bounds, or ``InvalidOptionError``."""
     record = stored_designs().get(_method(method), {}).get(str(stress))
     if record is None:
         raise InvalidOptionError(f"no stored {method} design for stress level {stress}; run with --redesign")
     bounds = record["bounds"]
     problem = design_problem(method, stress, rise_time=bounds["rise_time"], peak=bounds["overshoot"],
                              settling_time=bounds["settling_time"])
-    return design_crosscheck(problem.parameterisation, record["parameters"])
+    return problem, record

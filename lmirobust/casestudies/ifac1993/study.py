@@ -132,7 +132,12 @@ def run_study(stress: int, methods=None, *, runs: int = 15, seed: int = 0, redes
     table = methods is None
     methods = table_methods(stress) if table else list(methods)
     study = IfacStudy(stress, runs, seed, redesign)
-    say = (lambda line: (study.lines.append(line), echo(line) if echo else None))
+
+    def say(line):
+        study.lines.append(line)
+        if echo is not None:
+            echo(line)
+
     for line in _header(stress, runs, seed, redesign):
         say(line)
     thesis = B.THESIS_TABLES[stress]

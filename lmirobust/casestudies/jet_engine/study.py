@@ -149,9 +149,10 @@ def reduce_controller(result, order: int = 15):
 CROSSCHECK = Path(__file__).with_name("data") / "crosscheck.json"
 
 
-def synthesis_crosscheck() -> dict:
+def synthesis_crosscheck(riccati=None) -> dict:
     """The stored design's 4-DOF H∞ problem solved now by both routes: ``{"lmi_gamma", "riccati_gamma",
-    "rel_gap", "seconds"}`` (``seconds``: the LMI route's γ-iteration, 2–5 min)."""
+    "rel_gap", "seconds"}`` (``seconds``: the LMI route's γ-iteration, 1–5 min).  ``riccati``: the Riccati
+    route's design when it is at hand (not solved again)."""
     import time
 
     from ...verify import SYNTHESIS_TOL, compare_routes
@@ -159,7 +160,8 @@ def synthesis_crosscheck() -> dict:
     start = time.perf_counter()
     lmi = design(method="lmi", check=False)
     seconds = time.perf_counter() - start
-    check = compare_routes(lmi, design(method="riccati", check=False), tol=SYNTHESIS_TOL)
+    riccati = design(method="riccati", check=False) if riccati is None else riccati
+    check = compare_routes(lmi, riccati, tol=SYNTHESIS_TOL)
     return {"lmi_gamma": check.gamma_lmi, "riccati_gamma": check.gamma_closed_form, "rel_gap": check.rel_gap,
             "seconds": round(seconds, 1)}
 
@@ -266,7 +268,7 @@ def run_study(method: str = "riccati", order: int = 15, crosscheck: bool = False
                  "rel_gap": float(cross.rel_gap), "seconds": round(time.perf_counter() - start, 1)}
     else:
         result = design(method="riccati", check=False)
-        check = synthesis_crosscheck() if crosscheck else stored_crosscheck()
+        check = synthesis_crosscheck(result) if crosscheck else stored_crosscheck()
     reduction, diff = reduce_controller(result, order)
     return JetEngineStudy(result, method, check, method == "lmi" or crosscheck, specifications(result), reduction,
                           diff)

@@ -173,13 +173,12 @@ class MixedSensitivity(_Parameterisation):
         W1 = _tustin((p["w1"] * _S + p["w2"]) / ((_S + p["w3"]) * (_S + 1e-3)), self.dt)
         return W1, _tustin((p["w4"] * _S + p["w5"]) / (_S + 400.0), self.dt)
 
-    def synthesis(self, p, method: str):
+    def synthesis(self, p, method: str, **options):
         from ..mixsyn import mixsyn
-        return mixsyn(self.G, *self._weights(p), method=method, check=False)
+        return mixsyn(self.G, *self._weights(p), method=method, check=False, **options)
 
     def __call__(self, p):
-        from ..mixsyn import mixsyn
-        res = mixsyn(self.G, *self._weights(p), method="riccati", check=False, rtol=1e-3)
+        res = self.synthesis(p, "riccati", rtol=1e-3)      # the search needs γ to 1e-3 only
         return Design(two_input(res.controller), {"gamma": float(res.gamma)})
 
 
@@ -249,16 +248,20 @@ class LSDP2DOF(_Parameterisation):
                   Parameter("tm", 0.2, 5.0, True))
     p0 = {"w1": 1.0, "w2": 0.3, "w3": 0.1, "rho": 1.0, "tm": 1.0}
 
-    def synthesis(self, p, method: str):
+    def _weight(self, p):
+        return c2d(control.ss(p["w1"] * (_S + p["w2"]) / (_S * (p["w3"] * _S + 1))), self.dt, method="zoh")
+
+    def _solve(self, p, W1, method):
         from ..loopshaping import lsdp_2dof
-        W1 = c2d(control.ss(p["w1"] * (_S + p["w2"]) / (_S * (p["w3"] * _S + 1))), self.dt, method="zoh")
         return lsdp_2dof(self.G, W1, 1 / (p["tm"] * _S + 1), rho=p["rho"], method=method, check=False)
+
+    def synthesis(self, p, method: str):
+        return self._solve(p, self._weight(p), method)
 
     def __call__(self, p):
         from ...robust_stabilization import ncf_gamma_opt
-        from ..loopshaping import lsdp_2dof
-        W1 = c2d(control.ss(p["w1"] * (_S + p["w2"]) / (_S * (p["w3"] * _S + 1))), self.dt, method="zoh")
-        res = lsdp_2dof(self.G, W1, 1 / (p["tm"] * _S + 1), rho=p["rho"], method="riccati", check=False)
+        W1 = self._weight(p)
+        res = self._solve(p, W1, "riccati")
         gamma_o = float(ncf_gamma_opt(control.ss(self.G * W1), method="riccati"))
         return Design(res.controller, {"gamma_o": gamma_o, "gamma_1": float(res.gamma)})
 
