@@ -221,3 +221,18 @@ def test_hinf_lmi_on_sharp_resonances_is_certified_at_the_attained_level():
     from lmirobust.lmi.norms import brl_matrix
     M = brl_matrix(Ar, Br, Cr, Dr, P, lmi.value - lmi.certificate["truncation_bound"])
     assert np.max(np.linalg.eigvalsh((M + M.T) / 2)) <= 0
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_hinf_lmi_near_the_circle_is_invariant_under_coordinates_and_io_scaling(seed):
+    # state coordinates of condition ~1e8 (powers of 2 times an orthogonal Q) and B → kB, C → C/k
+    rng = np.random.default_rng(100 + seed)
+    G = _pole_pair_near_circle(rng, 1e-5)
+    Q, _ = np.linalg.qr(rng.standard_normal((5, 5)))
+    e = np.round(rng.uniform(0, 26.5, 5))
+    T, Ti = Q * np.exp2(e)[None, :], np.exp2(-e)[:, None] * Q.T
+    k = 1e4
+    moved = control.ss(Ti @ G.A @ T, k * (Ti @ G.B), (G.C @ T) / k, G.D, G.dt)
+    reference = lr.hinf_norm(G).value
+    value = lr.hinf_norm(moved, method="lmi").value
+    assert reference * (1 - 1e-9) <= value <= reference * (1 + 2e-6)

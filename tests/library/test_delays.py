@@ -57,3 +57,22 @@ def test_factorization_refuses_what_has_no_inverse():
     singular = control.tf([[[1.0], [1.0]], [[1.0], [1.0]]], [[[1, 0.5], [1, 0.5]], [[1, 0.5], [1, 0.5]]], 1.0)
     with pytest.raises(lr.AssumptionError, match="singular"):
         delay_factorization(control.ss(singular))
+
+
+@pytest.mark.xfail(strict=True, reason="known limitation: the transfer-function entries come from python-control's "
+                   "conversion, whose round-off grows with the realization's conditioning (cond 1e4: spurious "
+                   "coefficients of 1e-11 in zero entries and 1.5e-10 relative at the top of a numerator), above the "
+                   "fixed thresholds of delays._siso/_trim; the factorization gives delays [5, 6] for [4, 6]")
+def test_factorization_is_the_same_in_ill_conditioned_state_coordinates(rng):
+    # the round-off test of a structurally zero entry must not depend on the realization
+    g1, g2 = control.tf([0.4], [1, -0.6], 1.0), control.tf([0.2, 0.1], [1, -0.3, 0.02], 1.0)
+    G = add_delays(control.ss(control.append(control.ss(g1), control.ss(g2))), input_delays=[3, 5])
+    n = G.nstates
+    Q, _ = np.linalg.qr(rng.standard_normal((n, n)))
+    T = Q @ np.diag(np.logspace(0, 4, n))                               # condition 1e4
+    Ti = np.linalg.inv(T)
+    moved = control.ss(Ti @ G.A @ T, Ti @ G.B, G.C @ T, G.D, G.dt)
+    f, g = delay_factorization(G), delay_factorization(moved)
+    assert f.delays.tolist() == g.delays.tolist() == [4, 6]
+    z = np.exp(0.4j)
+    np.testing.assert_allclose(_at(g.inverse, z), _at(f.inverse, z), rtol=1e-6)
