@@ -1,7 +1,8 @@
 """Stored systems of the case studies: a discrete system as JSON and back.
 
 Every study writes controllers into its ``--json`` output and some store designs in ``data/``;
-this is the one layout they use: ``{"A", "B", "C", "D", "dt"}`` with lists of lists.
+this is the one layout they use: ``{"A", "B", "C", "D", "dt"}`` with lists of lists
+(``control.ss(d["A"], d["B"], d["C"], d["D"], d["dt"])`` reads it back).
 """
 
 from __future__ import annotations
@@ -9,7 +10,7 @@ from __future__ import annotations
 import control
 import numpy as np
 
-__all__ = ["system_json", "system_from_json"]
+__all__ = ["system_json"]
 
 
 def system_json(sys) -> dict:
@@ -17,8 +18,3 @@ def system_json(sys) -> dict:
     S = control.ss(sys)
     return {"A": np.asarray(S.A).tolist(), "B": np.asarray(S.B).tolist(), "C": np.asarray(S.C).tolist(),
             "D": np.asarray(S.D).tolist(), "dt": float(S.dt)}
-
-
-def system_from_json(data: dict) -> control.StateSpace:
-    """The inverse of :func:`system_json`."""
-    return control.StateSpace(*(np.asarray(data[k], dtype=float) for k in "ABCD"), data["dt"])
