@@ -1,4 +1,4 @@
-"""Stored systems of the case studies: a discrete system as JSON and back.
+"""Stored systems of the case studies: a discrete system as JSON.
 
 Every study writes controllers into its ``--json`` output and some store designs in ``data/``;
 this is the one layout they use: ``{"A", "B", "C", "D", "dt"}`` with lists of lists
