@@ -67,13 +67,15 @@ def _ncf_gamma_lmi(ss, solver):
     solver's failure, raised as ``SolverError`` rather than returned.
     """
     from ._frequency import balanced_matrices
-    from .synthesis import hinf_syn
+    from ._assumptions import check_hinf_plant
+    from .synthesis import _hinf_syn_lmi
 
     A, B, C, D, t = balanced_matrices(ss.A, ss.B, ss.C, ss.D)
     # Scalings of every state within a factor 16 of 1 are left alone: they do not help the SDP and move its optimum by ~1e-5.
     scaled = control.ss(A, B, C, D, ss.dt) if t.size and max(np.max(t), 1 / np.min(t)) >= 16 else ss
     plant = ncf_plant(scaled)
-    result = hinf_syn(plant, plant.ny, plant.nu, method="lmi", check=False, solver=solver)
+    check_hinf_plant(plant)
+    result = _hinf_syn_lmi(plant, None, solver, refine=True)     # γ_o itself is asked for: refined
     closed_form, _ = ncf_gamma_closed_form(ss)
     if result.gamma_opt > closed_form * (1 + 1e-4):
         raise SolverError(f"the LMI route's γ_o = {result.gamma_opt:.10g} is above the closed form's "

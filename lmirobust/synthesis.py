@@ -199,11 +199,11 @@ def _hinf_riccati(gp, gamma, rtol, max_iter, progress, scale):
 LMI_BACKOFF_PROMISE = 1e-4
 
 
-def _hinf_lmi(gp, gamma, solver):
+def _hinf_lmi(gp, gamma, solver, refine=False):
     design = _without_d22(gp)
     tried = []
     try:
-        for sol in hinf_output_feedback(design, gamma, solver=solver):
+        for sol in hinf_output_feedback(design, gamma, solver=solver, refine=refine):
             K = _controller(gp, sol.Ak, sol.Bk, sol.Ck, sol.Dk)
             closed = lft(gp, K)
             achieved = hinf_norm_pencil(closed).value if spectral_radius(closed.A) < 1 else np.inf
@@ -330,12 +330,18 @@ def hinf_syn(P, nmeas: int | None = None, ncon: int | None = None, method: str =
     scaled = transform.apply(gp)
     run = {"riccati": lambda: _in_original(_hinf_riccati(scaled, gamma, rtol, max_iter, progress, gp.gamma_scale()),
                                            gp, transform),
-           "lmi": lambda: _in_original(_in_lmi_coordinates(_hinf_lmi, scaled, gamma, solver), gp, transform)}
+           "lmi": lambda: _hinf_syn_lmi(gp, gamma, solver)}
     primary = run[method]()
     other = "riccati" if method == "lmi" else "lmi"
     return _finish(primary, run[other], method, check, SYNTHESIS_TOL, strict, atol=1e-6 * gp.gamma_scale())
 
 
+
+
+def _hinf_syn_lmi(gp, gamma, solver, refine=False):
+    """The LMI route of :func:`hinf_syn` on a checked plant, unverified; ``refine``: see :func:`hinf_output_feedback`."""
+    transform = preconditioning(gp)
+    return _in_original(_in_lmi_coordinates(_hinf_lmi, transform.apply(gp), gamma, solver, refine), gp, transform)
 
 
 # --- H2 output feedback -----------------------------------------------------------------------------------

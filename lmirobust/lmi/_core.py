@@ -94,7 +94,7 @@ _UNBOUNDED = {cp.UNBOUNDED, cp.UNBOUNDED_INACCURATE}
 
 def solve(problem: cp.Problem, *, solver: str | None = None, margin: float = DEFAULT_MARGIN,
           options: dict | None = None, what: str = "LMI problem", gamma: float | None = None,
-          warm_start: bool = False) -> SolverInfo:
+          warm_start: bool = False, accept_limit: bool = False) -> SolverInfo:
     """Solve ``problem`` and map the outcome to a result or a typed error.
 
     Parameters
@@ -112,6 +112,9 @@ def solve(problem: cp.Problem, *, solver: str | None = None, margin: float = DEF
         The performance level tried, attached to an ``InfeasibleError``.
     warm_start : bool
         Passed to cvxpy.
+    accept_limit : bool
+        Return the last iterate when the solver stops at its iteration limit (``options``'
+        ``max_iter``; status ``user_limit``), for callers that judge the point themselves.
 
     Returns
     -------
@@ -144,7 +147,8 @@ def solve(problem: cp.Problem, *, solver: str | None = None, margin: float = DEF
         raise InfeasibleError(f"the {what} is infeasible ({name} status: {status})", gamma=gamma, status=status)
     if status in _UNBOUNDED:
         raise SolverError(f"the {what} is unbounded ({name} status: {status}): the problem is ill-posed")
-    if status not in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE):
+    accepted = (cp.OPTIMAL, cp.OPTIMAL_INACCURATE) + ((cp.USER_LIMIT,) if accept_limit else ())
+    if status not in accepted or problem.value is None:
         raise SolverError(f"{name} returned status {status!r} on the {what}")
     stats = problem.solver_stats
     return SolverInfo(solver=name, status=status, objective=float(problem.value), margin=float(margin),

@@ -29,11 +29,12 @@ LMIs have size ``n + n_z + n_w − n_u`` and ``n + n_w + n_z − n_y`` (against
 
 Controller reconstruction
 -------------------------
-1. ``γ`` is minimised; the controller is rebuilt at ``γ_r = (1 + δ)γ`` from the
-   minimiser's ``R, S``, and, if that one does not verify, from ``R, S``
-   re-computed at ``γ_r`` as the analytic-centre-like solution that maximises the
-   margin ``t`` in ``LMIs ⪯ −t I`` (bounded by ``‖R‖, ‖S‖ ≤ bound``), so the
-   reconstruction works on strictly feasible data.
+1. ``γ`` is minimised, and controllers are rebuilt at ``γ_r = (1 + δ)γ`` from the
+   minimiser's own ``R, S`` first (no further SDP); a re-solve in balanced
+   coordinates, and a solve at fixed ``γ_r`` that maximises the margin ``t`` in
+   ``LMIs ⪯ −t I`` (bounded by ``‖R‖, ‖S‖ ≤ bound``, so the reconstruction works on
+   strictly feasible data), are spent only when those do not verify
+   (:func:`hinf_output_feedback`, Notes).
 2. ``X_cl`` from ``R, S``: ``I − RS = M Nᵀ`` by an SVD, and ``X_cl`` solves
    ``X_cl [[R, I], [Mᵀ, 0]] = [[I, S], [0, Nᵀ]]``.
 3. With ``X_cl`` fixed the closed-loop bounded-real lemma reads
@@ -69,6 +70,7 @@ State feedback
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import cvxpy as cp
 import numpy as np
@@ -257,9 +259,26 @@ def _closed_loop_certificate(R, S):
     return sym(np.linalg.solve(Pi1.T, Pi2.T).T)
 
 
+#: Relative back-offs at which a controller is rebuilt from each minimisation's own ``(R, S)``.
+RAW_BACKOFFS = (1e-6, 1e-5, 3e-5, 6e-5, 1e-4)
+#: A centred solve is spent only if no raw pair verifies within this (relative) of the SDP optimum.
+CENTRED_TRIGGER = 2e-5
+#: Iteration cap of the re-solve in balanced coordinates (its last iterate is judged like any other).
+BALANCED_MAX_ITER = 60
+#: ``refine=True``: the third minimisation bounds ``R, S`` by this times the first solve's certificates.
+LOOSE_BOUND = 1e3
+#: Clarabel's tolerances for the first γ minimisation (the balanced re-solve and the library's other LMIs
+#: use 1e-10).  The first solve only has to find the coordinates that balance ``R`` and ``S``, and
+#: clarabel's last iterations towards 1e-10 are where it stalls (``optimal_inaccurate``).  Measured
+#: (clarabel 0.11.1) on random plants of 3–16 states, the README and IFAC mixed-sensitivity plants and
+#: an IMC plant with a double pole at z = 0.999: the verified γ 1e-8–6.9e-5 above the Riccati optimum
+#: (1e-10 for both solves: 2e-7–6.7e-5, 1.4–2× slower; 1e-7 for both: up to 1.8e-4 on the IMC plant).
+MINIMISATION_TOLERANCES = {"tol_gap_abs": 1e-7, "tol_gap_rel": 1e-7, "tol_feas": 1e-7}
+
+
 def hinf_output_feedback(gp, gamma: float | None = None, *, solver: str | None = None, margin: float = 1e-9,
-                         backoffs=(1e-5, 3e-5, 6e-5, 1e-3)):
-    """Candidate full-order H∞ controllers from the projection LMIs (module docstring), best first.
+                         backoffs=(1e-5, 3e-5, 6e-5, 1e-3), refine: bool = False):
+    """Candidate full-order H∞ controllers from the projection LMIs (module docstring), lowest level first.
 
     Parameters
     ----------
@@ -273,49 +292,139 @@ def hinf_output_feedback(gp, gamma: float | None = None, *, solver: str | None =
     margin : float
         Strictness margin of the minimisation's LMIs.
     backoffs : sequence of float
-        Relative back-offs ``δ`` above the optimum for the reconstruction: three within 1e-4
-        (the accuracy the synthesis promises), then 1e-3 as a last resort, which the caller
-        reports in the result.
+        Relative back-offs ``δ`` above the optimum for the centred and least-trace
+        reconstructions of the fallback (stage 4 below); the last, 1e-3, is a last
+        resort which the caller reports in the result.
+    refine : bool
+        With ``gamma=None``: a third minimisation, in balanced coordinates with
+        ``R, S ⪯ bound·I`` (``bound`` :data:`LOOSE_BOUND` times the first solve's
+        certificates), for callers that need the SDP optimum itself to 1e-5 rather
+        than a controller within 1e-4 (:func:`lmirobust.ncf_gamma_opt`).
 
     Yields
     ------
     HinfLmiSolution
         ``gamma`` is the level of the reconstruction, ``gamma_lmi`` the SDP
-        optimum.  The caller keeps the first whose closed loop verifies.
+        optimum.  The caller keeps the first whose closed loop verifies, so the
+        order is the ranking: a lower level first.
 
     Notes
     -----
-    The minimisation runs at least twice, the second time in the state coordinates
-    that balance the first solution's ``R`` and ``S`` (:func:`_lmi_balanced`).  Which
-    is more accurate depends on the plant (measured: balancing turns a 3e-5
-    error into 1e-8 on random plants, but makes a mixed-sensitivity plant with a
-    weight pole at ``z = 1 − 1e-3`` *inaccurate*).  When the two disagree by more
-    than 1e-6 a third solve in balanced coordinates adds the loose bound of
-    :func:`_minimise_gamma` (it helps where the optimum needs unbounded
-    certificates and hurts elsewhere: measured 1.3e-6 instead of 2.2e-7 on an
-    NCF-IMC plant).  The optimum is the smallest γ of the solves whose solution
-    satisfies its LMIs (:func:`_trust_order`), and reconstruction is tried in each
-    coordinate system.  A controller's input-output map does not
-    depend on the plant's state coordinates.
+    With ``gamma=None`` (:func:`_minimised_candidates`), each stage runs only if the
+    caller has verified none of the earlier candidates:
+
+    1. a minimisation in the given coordinates at :data:`MINIMISATION_TOLERANCES`,
+       then a re-solve at the library's tolerances in the coordinates that balance
+       its ``R`` and ``S`` (:func:`_lmi_balanced`), capped at
+       :data:`BALANCED_MAX_ITER` iterations (its last iterate is judged by what it
+       rebuilds).  The second solve is always spent: a first solve reported optimal
+       can stand 1e-4–2.6e-4 above the optimum while the complementarity of its
+       duals promises 4e-7–1e-5 (random 4-DOF plants of the control-diagnostic
+       tests), so nothing cheaper tells when one solve suffices;
+       With ``refine``, a third solve in the same coordinates under the loose bound:
+       where the optimum is approached only as a certificate grows without bound (the
+       NCF problem: ``S ∝ X∞ ~ 1/(γ − γ_o)``) a bound inactive at the solution makes
+       the SDP better posed (measured on two NCF plants: 1.1e-5 and 2.2e-5 above γ_o
+       without it), and elsewhere it makes clarabel fail (random plants of 12 and 16
+       states) or stop further from the optimum (an IMC plant: 2e-4 instead of 7e-5);
+    2. Parrott completions from each minimiser's own ``(R, S)`` at ``γ_i(1 + δ)`` for
+       δ in :data:`RAW_BACKOFFS` (numpy only), offered by increasing level up to
+       :data:`CENTRED_TRIGGER` above the optimum;
+    3. one SDP centred at ``γ(1 + 1e-5)``, then the remaining raw candidates;
+    4. centred and least-trace solves at the ``backoffs`` levels.
+
+    Which coordinates give the more accurate solve depends on the plant, so neither is
+    preferred: the SDP optimum reported is the smallest γ of the minimisations whose
+    solution satisfies its LMIs (:func:`_trust_order`).  The third solve of earlier
+    versions (balanced coordinates with a loose bound on ``R, S``) is gone: on the
+    benchmark plants of 16 and 30 states it ended in a solver failure and cost 10–20 %
+    of the time.  A controller's input-output map does not depend on the plant's state
+    coordinates.
     """
     if gamma is None:
-        solves = _minimisations(gp, solver, margin)
-        gamma_lmi, info = solves[0][0][0], solves[0][0][3]
-        floor = 1e-7 * gp.gamma_scale()     # an optimal γ of 0 is rebuilt at this absolute level
-        levels = [max(gamma_lmi * (1.0 + b), floor * (1.0 + 10 * b)) for b in backoffs]
-        tries = [(plant, 10.0 * max(np.linalg.norm(sol[1], 2), np.linalg.norm(sol[2], 2), 1.0), sol[:3])
-                 for sol, plant in solves]
-    else:
-        gamma_lmi, info = float(gamma), None
-        levels = [gamma_lmi]
-        # the size bound on R, S is unknown without a minimisation: try tight to loose (a loose
-        # bound alone makes clarabel fail on NCF-IMC plants, measured)
-        tries = [(gp, b * max(1.0, gamma_lmi), None) for b in (1e2, 1e4, 1e8)]
+        yield from _minimised_candidates(gp, solver, margin, backoffs, refine)
+        return
+    # the size bound on R, S is unknown without a minimisation: try tight to loose (a loose
+    # bound alone makes clarabel fail on NCF-IMC plants)
+    tries = [(gp, b * max(1.0, gamma)) for b in (1e2, 1e4, 1e8)]
+    yield from _fallback_candidates(tries, [float(gamma)], None, solver, margin, raise_infeasible=True)
+
+
+def _minimised_candidates(gp, solver, margin, backoffs, refine):
+    """Stages 1–4 of :func:`hinf_output_feedback` (its Notes), each run only if the caller asks for more."""
+    floor = 1e-7 * gp.gamma_scale()     # an optimal γ of 0 is rebuilt at this absolute level
+
+    def level(g, b):
+        return max(g * (1.0 + b), floor * (1.0 + 10 * b))
+    first = _minimise_gamma(gp, solver, margin)
+    solves, offered = [(first, gp)], set()
+    balanced = _lmi_balanced(gp, first.R, first.S)
+    for bound in (None, LOOSE_BOUND * first.bound / 10.0) if refine else (None,):
+        try:     # a failed refinement leaves the solves before it
+            solves.append((_minimise_gamma(balanced, solver, margin, tolerances={}, max_iter=BALANCED_MAX_ITER,
+                                           bound=bound), balanced))
+        except (SolverError, InfeasibleError):
+            pass
+    solves.sort(key=_trust_order)
+    best, plant0 = solves[0]
+    yield from _raw_stage(solves, offered, level, level(best.gamma, CENTRED_TRIGGER), solver)
+    yield from _fallback_candidates([(plant0, best.bound)], [level(best.gamma, 1e-5)], best, solver, margin)
+    yield from _raw_stage(solves, offered, level, np.inf, solver)
+    tries = [(plant, sol.bound) for sol, plant in solves]
+    yield from _fallback_candidates(tries, [level(best.gamma, b) for b in backoffs], best, solver, margin)
+
+
+def _raw_stage(solves, offered, level, limit, solver):
+    """Parrott completions from each minimiser's own ``(R, S)`` at ``γ_k(1 + δ)``, δ in :data:`RAW_BACKOFFS`,
+    up to ``limit`` and not ``offered`` before, by increasing level (numpy only, no SDP)."""
+    best = solves[0][0]
+    for lvl, k, b in sorted((level(sol.gamma, b), k, b) for k, (sol, _) in enumerate(solves) for b in RAW_BACKOFFS):
+        sol, plant = solves[k]
+        if lvl > limit or (id(sol), b) in offered:
+            continue
+        offered.add((id(sol), b))
+        if sol.gamma >= lvl:
+            continue
+        R = _coupled(sol.R, sol.S)
+        for Ak, Bk, Ck, Dk, Xcl, worst in _rebuilt(plant, R, sol.S, lvl, solver, fallback=False):
+            if worst < 1e-5:
+                yield HinfLmiSolution(lvl, best.gamma, Ak, Bk, Ck, Dk,
+                                      {"R": R, "S": sol.S, "X_cl": Xcl, "lmi_violation": worst}, sol.info)
+
+
+def _coupled(R, S):
+    """``R`` lifted by the least multiple of ``I`` that makes ``[[R, I], [I, S]] ≻ 0`` (``R ≻ S⁻¹``), if needed.
+
+    At the optimum the coupling constraint is active (``I − RS`` singular) and a solver's point may
+    violate it by round-off (measured: ``λmin(R − S⁻¹) = −1.5e-4`` with ``‖R‖ = 3.3e3`` on a
+    random 12-state plant), so ``X_cl`` comes out indefinite and nothing can be rebuilt.  The lift
+    ``τ = −λmin(R − S⁻¹) + 10⁻⁹‖R‖`` enters the dual LMI as ``τ·N_Rᵀ[[AAᵀ − I, AC₁ᵀ], [C₁Aᵀ,
+    C₁C₁ᵀ]]N_R``, which the slack of a level ``γ(1 + δ)`` absorbs when τ is small; whether it did is
+    decided on the closed loop.  ``R`` is returned unchanged when ``S`` is not positive definite.
+    """
+    try:
+        L = np.linalg.cholesky(sym(S))
+    except np.linalg.LinAlgError:
+        return R
+    S_inv = sym(sla.cho_solve((L, True), np.eye(len(S))))
+    gap = float(np.min(np.linalg.eigvalsh(sym(R - S_inv))))
+    if gap > 0:
+        return R
+    return R + (1e-9 * np.linalg.norm(R, 2) - gap) * np.eye(len(R))
+
+
+def _fallback_candidates(tries, levels, trusted, solver, margin, *, raise_infeasible=False):
+    """Controllers from certificate pairs re-solved at each level (:func:`_certificate_pairs`).
+
+    ``trusted``: the most trusted :class:`_Minimum`, whose γ and solver report the candidates
+    carry, or ``None`` at a prescribed level.
+    """
+    gamma_lmi, info = (levels[0], None) if trusted is None else (trusted.gamma, trusted.info)
     infeasible = None
     for level in levels:
-        for plant, bound, raw in tries:
+        for plant, bound in tries:
             try:   # candidates are judged on their closed loop by the caller
-                for R, S, fallback, pair_info in _certificate_pairs(plant, level, bound, raw, solver, margin):
+                for R, S, fallback, pair_info in _certificate_pairs(plant, level, bound, solver, margin):
                     for Ak, Bk, Ck, Dk, Xcl, worst in _rebuilt(plant, R, S, level, solver, fallback):
                         if worst < 1e-5:
                             yield HinfLmiSolution(level, gamma_lmi, Ak, Bk, Ck, Dk,
@@ -323,40 +432,18 @@ def hinf_output_feedback(gp, gamma: float | None = None, *, solver: str | None =
                                                   info if info is not None else pair_info)
             except InfeasibleError as exc:
                 infeasible = exc
-    if gamma is not None and infeasible is not None:
+    if raise_infeasible and infeasible is not None:
         raise infeasible
 
 
-def _minimisations(gp, solver, margin):
-    """The γ minimisations of :func:`hinf_output_feedback` (Notes), most trusted first, with their plants."""
-    first = _minimise_gamma(gp, solver, margin)
-    balanced = _lmi_balanced(gp, first[1], first[2])
-    loose = 1e3 * max(np.linalg.norm(first[1], 2), np.linalg.norm(first[2], 2), 1.0)
-    solves = [(first, gp)]
-    for bound in (None, loose):       # refinements; a clarabel failure in one leaves the others
-        try:
-            solves.append((_minimise_gamma(balanced, solver, margin, bound=bound), balanced))
-        except SolverError:
-            continue
-        if abs(solves[-1][0][0] - first[0]) <= 1e-6 * abs(first[0]):
-            break                     # two coordinate systems agree: no third solve
-    return sorted(solves, key=_trust_order)
-
-
-def _certificate_pairs(plant, level, bound, raw, solver, margin):
+def _certificate_pairs(plant, level, bound, solver, margin):
     """``(R, S, fallback, SolverInfo or None)`` to rebuild a controller from at ``level``, cheapest first.
 
-    The minimiser's own pair first (``raw = (γ, R, S)``, offered only at levels above
-    its γ, and without the Θ-SDP fallback: it is the cheap attempt): there it is
-    strictly feasible in the γ blocks, and the Parrott completion usually rebuilds a
-    controller that verifies (measured on 9 random plants: 8, with entries ≤ 18),
-    which saves the centred SDP (13 of 63 s at 30 states).  Then the
-    margin-maximising solution under ``R, S ⪯ bound·I``, then the least-trace one
-    with half its margin (better-conditioned ``X_cl`` when the raw pair fails).
-    ``InfeasibleError`` propagates.
+    The margin-maximising solution under ``R, S ⪯ bound·I`` (strictly feasible data, on
+    which the Parrott completion is well conditioned), then the least-trace one with half
+    its margin (a better-conditioned ``X_cl`` when the first fails).  ``InfeasibleError``
+    propagates.
     """
-    if raw is not None and raw[0] < level:
-        yield raw[1], raw[2], False, None
     try:
         R, S, t_star, info = _centred_solution(plant, level, solver, margin, bound)
     except SolverError:
@@ -377,30 +464,46 @@ def _rebuilt(plant, R, S, level, solver, fallback):
         return
 
 
-def _minimise_gamma(gp, solver, margin, bound=None):
-    """``(γ_opt, R, S, SolverInfo)`` of the projection LMIs, optionally with ``R, S ⪯ bound·I``.
-
-    Where the optimum is approached only as a certificate grows without bound
-    (the NCF problem: ``S ∝ X∞ ~ 1/(γ − γ_o)``), a loose bound makes the SDP
-    better posed: measured on three NCF plants, γ 2.2e-5 → 4.5e-6, 8e-6 → 1e-7
-    and 7.9e-6 → 4.4e-6 above γ_o with ``bound`` 1e3× the first solve's
-    certificates, inactive at the solution.
-    """
+def _minimise_gamma(gp, solver, margin, tolerances=MINIMISATION_TOLERANCES, max_iter=None, bound=None):
+    """The :class:`_Minimum` of the projection LMIs; clarabel's ``tolerances`` (``{}``: the library's), stopped
+    after ``max_iter`` iterations if given."""
     g = cp.Variable()
     R, S, blocks, coupling = _solvability(gp, g, margin)
     constraints = [negdef(b, margin) for b in blocks] + [sym(coupling) >> 0]
     if bound is not None:
         constraints += [R << bound * np.eye(gp.nx), S << bound * np.eye(gp.nx)]
-    info = solve(cp.Problem(cp.Minimize(g), constraints), solver=solver, margin=margin,
-                 what="H∞ synthesis LMI (projection form)")
+    options = None
+    if (solver or "CLARABEL").upper() == "CLARABEL":
+        options = dict(tolerances, **({} if max_iter is None else {"max_iter": max_iter}))
+    info = solve(cp.Problem(cp.Minimize(g), constraints), solver=solver, margin=margin, options=options,
+                 what="H∞ synthesis LMI (projection form)", accept_limit=max_iter is not None)
     violation = max([_relative_violation(b.value) for b in blocks] + [_relative_violation(-coupling.value)])
-    return float(g.value), sym(R.value), sym(S.value), info, violation
+    return _Minimum(float(g.value), sym(R.value), sym(S.value), info, violation)
+
+
+class _Minimum(NamedTuple):
+    """A γ minimisation: its optimum, certificates, solver report and relative LMI violation."""
+
+    gamma: float
+    R: np.ndarray
+    S: np.ndarray
+    info: object
+    violation: float
+
+    @property
+    def bound(self) -> float:
+        """Size bound on ``R, S`` for a centred re-solve: ten times this solve's certificates."""
+        return 10.0 * max(np.linalg.norm(self.R, 2), np.linalg.norm(self.S, 2), 1.0)
 
 
 def _relative_violation(M):
     """``λmax(M)/max(1, ‖M‖)`` (> 0: the constraint ``M ⪯ 0`` fails, relative to the matrix's size)."""
     M = sym(np.asarray(M, dtype=float))
     return float(np.max(np.linalg.eigvalsh(M)) / max(1.0, np.linalg.norm(M, 2)))
+
+
+#: A solve whose LMIs hold to this relative violation certifies its γ (up to that tolerance).
+TRUSTED_VIOLATION = 1e-7
 
 
 def _trust_order(item):
@@ -411,8 +514,8 @@ def _trust_order(item):
     ways (measured on NCF plants: an ``optimal_inaccurate`` solve 1e-7 from γ_o beside an
     ``optimal`` one 2 % above it, and the reverse).  Relative violations of accurate solves: ~1e-8.
     """
-    (gamma, _, _, info, violation), _ = item
-    return (not violation <= 1e-7, gamma)
+    minimum, _ = item
+    return (not minimum.violation <= TRUSTED_VIOLATION, minimum.gamma)
 
 
 def _lmi_balanced(gp, R, S):

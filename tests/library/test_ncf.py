@@ -26,8 +26,8 @@ PLANTS = _plants()
 @pytest.mark.parametrize("index", range(len(PLANTS)))
 def test_gamma_opt_closed_form_equals_lmi(index):
     G = PLANTS[index]
-    # Issue 3 asks 1e-5; measured worst 7.2e-6 (plant 11) since the minimisations keep the smaller
-    # certified γ and the balanced re-solve has a loose bound on R, S (was 2.2e-5 on plant 18).
+    # 1e-5 asked; measured worst 9.8e-6 (plant 18; 2.2e-5 without the refining third minimisation
+    # under a loose bound on R, S that ncf_gamma_opt asks for).
     cc = lr.crosscheck(lr.ncf_gamma_opt, G, rtol=1e-5)
     assert cc.agree, cc.summary()
     cert = cc.closed_form.certificate
