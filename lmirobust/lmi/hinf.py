@@ -478,17 +478,20 @@ def _minimise_gamma(gp, solver, margin, tolerances=MINIMISATION_TOLERANCES, max_
     info = solve(cp.Problem(cp.Minimize(g), constraints), solver=solver, margin=margin, options=options,
                  what="H∞ synthesis LMI (projection form)", accept_limit=max_iter is not None)
     violation = max([_relative_violation(b.value) for b in blocks] + [_relative_violation(-coupling.value)])
-    return _Minimum(float(g.value), sym(R.value), sym(S.value), info, violation)
+    accurate = not tolerances and info.status == cp.OPTIMAL      # converged at the library's tolerances
+    return _Minimum(float(g.value), sym(R.value), sym(S.value), info, violation, accurate)
 
 
 class _Minimum(NamedTuple):
-    """A γ minimisation: its optimum, certificates, solver report and relative LMI violation."""
+    """A γ minimisation: its optimum, certificates, solver report, relative LMI violation, and whether it
+    converged at the library's (accurate) tolerances."""
 
     gamma: float
     R: np.ndarray
     S: np.ndarray
     info: object
     violation: float
+    accurate: bool
 
     @property
     def bound(self) -> float:
@@ -507,15 +510,20 @@ TRUSTED_VIOLATION = 1e-7
 
 
 def _trust_order(item):
-    """Sort key for the minimisations: solutions that satisfy their LMIs to 1e-7 (relative) first, smaller γ first.
+    """Sort key for the minimisations: solutions that satisfy their LMIs to 1e-7 (relative) first, then those
+    converged at the library's tolerances, smaller γ first.
 
-    Any such solution certifies its γ (up to that tolerance), so the smaller γ is the better
-    estimate whatever the status: clarabel's ``optimal`` vs ``optimal_inaccurate`` misleads both
-    ways (measured on NCF plants: an ``optimal_inaccurate`` solve 1e-7 from γ_o beside an
-    ``optimal`` one 2 % above it, and the reverse).  Relative violations of accurate solves: ~1e-8.
+    Such a solution certifies its γ up to that tolerance, so among equally accurate solves the smaller
+    γ is the better estimate whatever the status: clarabel's ``optimal`` vs ``optimal_inaccurate``
+    misleads both ways (measured on NCF plants: an ``optimal_inaccurate`` solve 1e-7 from γ_o beside an
+    ``optimal`` one 2 % above it, and the reverse).  The exception: a solve that converged
+    (``optimal``) at the library's tolerances ranks before the others, because with large
+    certificates a point at :data:`MINIMISATION_TOLERANCES` can satisfy the LMIs to 2e-9 (relative)
+    at a γ below the optimum (measured: 1.9e-4 below on the IFAC level-3 mixed-sensitivity plant,
+    whose weight has a pole at z = 1 − 1e-6).  Relative violations of accurate solves: ~1e-8.
     """
     minimum, _ = item
-    return (not minimum.violation <= TRUSTED_VIOLATION, minimum.gamma)
+    return (not minimum.violation <= TRUSTED_VIOLATION, not minimum.accurate, minimum.gamma)
 
 
 def _lmi_balanced(gp, R, S):
