@@ -288,3 +288,18 @@ def test_cli_crosscheck_prints_both_levels_and_stores_them_in_the_rows(tmp_path,
     assert "LMI 2.28603" in text and "Riccati 2.28603" in text and "gap" in text
     row = json.loads(out.read_text())["rows"][0]
     assert row["crosscheck"]["rel_gap"] <= 1e-4 and row["crosscheck"]["seconds"] > 0
+
+
+@pytest.mark.parametrize("stress", [1, 2, 3])
+@pytest.mark.parametrize("method", ["mixsyn", "adaptive"])
+def test_mixsyn_tracks_a_constant_set_point_at_the_nominal_plant(method, stress):
+    """|y(∞) − r| ≤ 1e-4 at the nominal plant: W₁'s near-integrator (ε = NEAR_INTEGRATOR = 1e-5 rad/s) leaves
+    ≈ 2e-5 (it was 1.9e-3 with ε = 1e-3).  The steady state from the loop's DC gains, y = g K_r/(1 − g K_y)
+    with g = G(0) and K = [K_r, K_y] at z = 1, and again from the simulation's initial steady state."""
+    K, adaptive, _ = method_controller(method, stress)
+    g = float(np.real(control.dcgain(ifac1993_complete_continuous())))
+    Kr, Ky = np.real(np.atleast_2d(K(1.0))).ravel()
+    y = g * Kr / (1.0 - g * Ky)
+    assert abs(y - 1.0) <= 1e-4, y
+    run = simulate_benchmark(K, stress, runs=1, noise=0.0, vary=False, adaptive=adaptive, duration=1.0)
+    assert run.y[0, 0] == pytest.approx(-y, abs=1e-8)       # the runs start at rest at r = −1

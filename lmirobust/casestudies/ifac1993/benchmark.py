@@ -17,7 +17,7 @@ from typing import NamedTuple
 
 import control
 
-from ...design.moi.parameterisations import LQG, two_input
+from ...design.moi.parameterisations import LQG, NEAR_INTEGRATOR, two_input
 from ...sampled_data import closed_loop_at_samples
 from ...systems import c2d, spectral_radius
 from .._store import system_json as controller_json
@@ -43,7 +43,7 @@ READINGS = {
     "pi (4.42)": "K(s) = 2.30 + 0.52/s",
     "lqg (4.43), (4.48), (4.55)": "ρ_f's power of ten is lost in the OCR; 10⁻³ is used",
     "mixsyn (4.56)": "W₁'s s-coefficient 10.69·10⁻? with ? lost; 10⁻³ is used; the 0.53·10⁻⁶ pole is moved to "
-                     "10⁻³ rad/s (a pole so close to s = 0 is a unit-circle pole after discretisation)",
+                     "10⁻⁵ rad/s (NEAR_INTEGRATOR: closer to s = 0 the LMI route cannot solve it to 1e-4)",
 }
 
 _S = control.tf("s")
@@ -80,7 +80,7 @@ def published_controllers(stress: int, dt: float = DEFAULT_SAMPLE_TIME) -> dict:
         out["lqg"] = (lqg({"qc": 38.08, "rho_c": 0.818, "qf": 1.217, "rho_f": 2.823e-3}).controller, False, "4.48")
     if stress == 3:
         out["lqg"] = (lqg({"qc": 28.07, "rho_c": 0.590, "qf": 1.659, "rho_f": 5.079e-3}).controller, False, "4.55")
-        W1 = _bilinear((10.69e-3 * _S + 0.157) / ((_S + 0.6356) * (_S + 1e-3)), dt)
+        W1 = _bilinear((10.69e-3 * _S + 0.157) / ((_S + 0.6356) * (_S + NEAR_INTEGRATOR)), dt)
         W2 = _bilinear((61.5 * _S + 240) / (_S + 400), dt)
         K = two_input(mixsyn(G, W1, W2, method="riccati", check=False).controller)
         out["mixsyn"] = (K, False, "4.56–4.57")

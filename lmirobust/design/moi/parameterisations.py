@@ -155,12 +155,22 @@ class LQG(_Parameterisation):
         return Design(control.ss(integrator * with_reference), {"gamma": float(res.gamma)})
 
 
+#: ε of the near-integrator ``1/(s + ε)`` in the IFAC mixed-sensitivity weight W₁, rad/s.  The loop then
+#: tracks a step with a steady-state error of about ``γ w₃ ε/w₂`` (‖W₁S‖∞ ≤ γ at ω = 0): 2.0e-5–2.9e-5 at
+#: the nominal plant with the stored designs of levels 1–3 (1.9e-3 with ε = 1e-3).  Both routes solve
+#: it (dt = 0.1 s, the pole at z = 1 − 1e-6): the stored designs' LMI optima are within 1.1e-5–3.4e-5 of
+#: the Riccati ones.  At the thesis's 0.53e-6 and at 1e-6 the LMI route stood up to 3.4e-4 above the
+#: Riccati optimum at level 1 (the weight's mode, undetectable from the measurement, sits 5e-8 inside
+#: the circle), so ε is not smaller.
+NEAR_INTEGRATOR = 1e-5
+
+
 class MixedSensitivity(_Parameterisation):
     """Mixed-sensitivity weights (4.24)–(4.27), in the form of the thesis's final weights (4.50)–(4.51).
 
-    ``W₁(s) = (w₁ s + w₂)/((s + w₃)(s + ε))`` on S (``ε = 10⁻³`` rad/s: an approximate integrator,
-    the thesis's 0.53·10⁻⁶ is numerically a pole on the unit circle after discretisation) and
-    ``W₂(s) = (w₄ s + w₅)/(s + 400)`` on KS; γ of (2.58) is bounded by (4.26).
+    ``W₁(s) = (w₁ s + w₂)/((s + w₃)(s + ε))`` on S (``ε =`` :data:`NEAR_INTEGRATOR`: an approximate
+    integrator; the thesis's 0.53·10⁻⁶ is, after discretisation, too close to the unit circle for the
+    LMI route) and ``W₂(s) = (w₄ s + w₅)/(s + 400)`` on KS; γ of (2.58) is bounded by (4.26).
     """
 
     name, equations = "mixsyn", "4.24–4.27"
@@ -170,7 +180,7 @@ class MixedSensitivity(_Parameterisation):
     p0 = {"w1": 0.01, "w2": 0.2, "w3": 0.5, "w4": 20.0, "w5": 100.0}
 
     def _weights(self, p):
-        W1 = _tustin((p["w1"] * _S + p["w2"]) / ((_S + p["w3"]) * (_S + 1e-3)), self.dt)
+        W1 = _tustin((p["w1"] * _S + p["w2"]) / ((_S + p["w3"]) * (_S + NEAR_INTEGRATOR)), self.dt)
         return W1, _tustin((p["w4"] * _S + p["w5"]) / (_S + 400.0), self.dt)
 
     def synthesis(self, p, method: str, **options):
