@@ -267,6 +267,10 @@ CENTRED_TRIGGER = 2e-5
 BALANCED_MAX_ITER = 60
 #: ``refine=True``: the third minimisation bounds ``R, S`` by this times the first solve's certificates.
 LOOSE_BOUND = 1e3
+#: Re-solve in coordinates balanced by the last solution while it lowered γ by more than this (relative).
+REBALANCE_TRIGGER = 1e-3
+#: At most this many balanced re-solves.
+MAX_REBALANCES = 3
 #: Clarabel's tolerances for the first γ minimisation (the balanced re-solve and the library's other LMIs
 #: use 1e-10).  The first solve only has to find the coordinates that balance ``R`` and ``S``, and
 #: clarabel's last iterations towards 1e-10 are where it stalls (``optimal_inaccurate``).  Measured
@@ -335,7 +339,7 @@ def hinf_output_feedback(gp, gamma: float | None = None, *, solver: str | None =
 
     Which coordinates give the more accurate solve depends on the plant, so neither is
     preferred: the SDP optimum reported is the smallest γ of the minimisations whose
-    solution satisfies its LMIs (:func:`_trust_order`).  The third solve of earlier
+    solution satisfies its LMIs (:func:`_ranked`).  The third solve of earlier
     versions (balanced coordinates with a loose bound on ``R, S``) is gone: on the
     benchmark plants of 16 and 30 states it ended in a solver failure and cost 10–20 %
     of the time.  A controller's input-output map does not depend on the plant's state
@@ -356,22 +360,47 @@ def _minimised_candidates(gp, solver, margin, backoffs, refine):
 
     def level(g, b):
         return max(g * (1.0 + b), floor * (1.0 + 10 * b))
-    first = _minimise_gamma(gp, solver, margin)
-    solves, offered = [(first, gp)], set()
-    balanced = _lmi_balanced(gp, first.R, first.S)
-    for bound in (None, LOOSE_BOUND * first.bound / 10.0) if refine else (None,):
-        try:     # a failed refinement leaves the solves before it
-            solves.append((_minimise_gamma(balanced, solver, margin, tolerances={}, max_iter=BALANCED_MAX_ITER,
-                                           bound=bound), balanced))
-        except (SolverError, InfeasibleError):
-            pass
-    solves.sort(key=_trust_order)
+    solves, offered = _minimisations(gp, solver, margin, refine), set()
     best, plant0 = solves[0]
     yield from _raw_stage(solves, offered, level, level(best.gamma, CENTRED_TRIGGER), solver)
     yield from _fallback_candidates([(plant0, best.bound)], [level(best.gamma, 1e-5)], best, solver, margin)
     yield from _raw_stage(solves, offered, level, np.inf, solver)
     tries = [(plant, sol.bound) for sol, plant in solves]
     yield from _fallback_candidates(tries, [level(best.gamma, b) for b in backoffs], best, solver, margin)
+
+
+def _minimisations(gp, solver, margin, refine):
+    """Stage 1 of :func:`hinf_output_feedback`: ``[(_Minimum, plant it was solved on), ...]`` in
+    :func:`_ranked`.
+
+    The first solve in the given coordinates, then re-solves in the coordinates balanced by the last
+    solution (:func:`_lmi_balanced`): one always, and another (up to :data:`MAX_REBALANCES` in all) while
+    the last re-solve lowered γ by more than :data:`REBALANCE_TRIGGER` — its coordinates were balanced
+    on a point far from the optimum, so the next are better.  Measured on the MIT mixed-sensitivity
+    example (a weight pole at z = 1 − 5e-6): 3.126, 0.923794, 0.923433, against the Riccati optimum
+    0.923399; elsewhere the first two solves agree to 3e-4 and the loop stops after one re-solve.
+    """
+    first = _minimise_gamma(gp, solver, margin)
+    solves = [(first, gp)]
+    last = first
+    for k in range(MAX_REBALANCES):
+        balanced = _lmi_balanced(solves[-1][1], last.R, last.S)
+        try:    # only the first re-solve is capped: the later ones run where the first was far off
+            current = _minimise_gamma(balanced, solver, margin, tolerances={},
+                                      max_iter=BALANCED_MAX_ITER if k == 0 else None)
+        except (SolverError, InfeasibleError):
+            break
+        solves.append((current, balanced))
+        if not current.gamma < last.gamma * (1.0 - REBALANCE_TRIGGER):
+            break
+        last = current
+    if refine:
+        try:     # a failed refinement leaves the solves before it
+            solves.append((_minimise_gamma(balanced, solver, margin, tolerances={}, max_iter=BALANCED_MAX_ITER,
+                                           bound=LOOSE_BOUND * first.bound / 10.0), balanced))
+        except (SolverError, InfeasibleError):
+            pass
+    return _ranked(solves)
 
 
 def _raw_stage(solves, offered, level, limit, solver):
@@ -479,12 +508,12 @@ def _minimise_gamma(gp, solver, margin, tolerances=MINIMISATION_TOLERANCES, max_
                  what="H∞ synthesis LMI (projection form)", accept_limit=max_iter is not None)
     violation = max([_relative_violation(b.value) for b in blocks] + [_relative_violation(-coupling.value)])
     accurate = not tolerances and info.status == cp.OPTIMAL      # converged at the library's tolerances
-    return _Minimum(float(g.value), sym(R.value), sym(S.value), info, violation, accurate)
+    return _Minimum(float(g.value), sym(R.value), sym(S.value), info, violation, accurate, not tolerances)
 
 
 class _Minimum(NamedTuple):
-    """A γ minimisation: its optimum, certificates, solver report, relative LMI violation, and whether it
-    converged at the library's (accurate) tolerances."""
+    """A γ minimisation: its optimum, certificates, solver report, relative LMI violation, whether it
+    converged at the library's (accurate) tolerances, and whether it ran at them."""
 
     gamma: float
     R: np.ndarray
@@ -492,6 +521,7 @@ class _Minimum(NamedTuple):
     info: object
     violation: float
     accurate: bool
+    library_tolerances: bool
 
     @property
     def bound(self) -> float:
@@ -509,21 +539,27 @@ def _relative_violation(M):
 TRUSTED_VIOLATION = 1e-7
 
 
-def _trust_order(item):
-    """Sort key for the minimisations: solutions that satisfy their LMIs to 1e-7 (relative) first, then those
-    converged at the library's tolerances, smaller γ first.
+def _ranked(solves):
+    """The minimisations ``[(_Minimum, plant), ...]``, most trusted first: solutions that satisfy their LMIs
+    to :data:`TRUSTED_VIOLATION` (relative), then the *confident* ones, smaller γ first.
 
-    Such a solution certifies its γ up to that tolerance, so among equally accurate solves the smaller
-    γ is the better estimate whatever the status: clarabel's ``optimal`` vs ``optimal_inaccurate``
-    misleads both ways (measured on NCF plants: an ``optimal_inaccurate`` solve 1e-7 from γ_o beside an
-    ``optimal`` one 2 % above it, and the reverse).  The exception: a solve that converged
-    (``optimal``) at the library's tolerances ranks before the others, because with large
-    certificates a point at :data:`MINIMISATION_TOLERANCES` can satisfy the LMIs to 2e-9 (relative)
-    at a γ below the optimum (measured: 1.9e-4 below on the IFAC level-3 mixed-sensitivity plant,
-    whose weight has a pole at z = 1 − 1e-6).  Relative violations of accurate solves: ~1e-8.
+    Confident are the solves that converged (``optimal``) at the library's tolerances, and those at
+    the library's tolerances that did not converge but lower the γ of a converged one.  Otherwise the
+    status is no guide: clarabel's ``optimal`` vs ``optimal_inaccurate`` misleads both ways (measured
+    on NCF plants: an ``optimal_inaccurate`` solve 1e-7 from γ_o beside an ``optimal`` one 2 % above it,
+    and the reverse; on the MIT mixed-sensitivity example an ``optimal_inaccurate`` re-solve 3.6e-5
+    above the Riccati optimum after an ``optimal`` one 4.3e-4 above).  Only a solve at the loose
+    :data:`MINIMISATION_TOLERANCES` was seen to satisfy its LMIs to 2e-9 at a γ *below* the optimum
+    (1.9e-4 below, with large certificates, on the IFAC level-3 mixed-sensitivity plant, whose weight
+    has a pole at z = 1 − 1e-6), so it ranks after every confident solve.
     """
-    minimum, _ = item
-    return (not minimum.violation <= TRUSTED_VIOLATION, not minimum.accurate, minimum.gamma)
+    converged = [m.gamma for m, _ in solves if m.accurate]
+
+    def key(item):
+        m = item[0]
+        confident = m.accurate or (m.library_tolerances and bool(converged) and m.gamma < min(converged))
+        return (not m.violation <= TRUSTED_VIOLATION, not confident, m.gamma)
+    return sorted(solves, key=key)
 
 
 def _lmi_balanced(gp, R, S):
