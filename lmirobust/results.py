@@ -334,8 +334,9 @@ class SynthesisResult(_ReprMixin):
     norm : str
         ``"hinf"`` or ``"h2"``: which closed-loop norm ``gamma`` bounds.
     gamma_opt : float or None
-        The route's estimate of the optimal level (SDP optimum, or the bisection's
-        lowest accepted γ); ``gamma`` is at most a back-off above it.
+        The route's estimate of the optimal level (the SDP optimum, or the closed-loop norm of the
+        LMI route's controller where that is lower; the bisection's lowest accepted γ); ``gamma`` is
+        at most a back-off above it.
         :func:`lmirobust.crosscheck` compares these.
     history : tuple
         ``(γ, accepted, reason)`` per level tried by a γ-iteration.

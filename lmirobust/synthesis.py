@@ -218,7 +218,7 @@ def _hinf_lmi(gp, gamma, solver, refine=False):
                             f"its closed loop (levels and closed-loop norms tried: {tried[:-1]}); this one is "
                             f"{certificates['backoff']:.1e} above it")
                 return SynthesisResult(K, closed, sol.gamma, "lmi", certificates, sol.solver,
-                                       gamma_opt=sol.gamma_lmi if gamma is None else None)
+                                       gamma_opt=_lmi_optimum(sol.gamma_lmi, achieved) if gamma is None else None)
     except InfeasibleError as exc:
         if gamma is None:
             raise
@@ -238,6 +238,19 @@ def _hinf_lmi(gp, gamma, solver, refine=False):
     raise SolverError("the LMI route could not rebuild a controller that achieves its γ "
                       f"(levels and closed-loop norms tried: {tried}){hint}; the plant is too ill-conditioned for the "
                       "SDP solver at this accuracy: use method='riccati'")
+
+
+def _lmi_optimum(gamma_sdp, achieved):
+    """The LMI route's estimate of the optimal γ: the SDP optimum, or the closed-loop norm its verified
+    controller achieves where that is lower.
+
+    Both are upper bounds on the optimum (a controller achieves the one; LMIs feasible at γ promise a
+    controller below γ), so the smaller is the better estimate.  An SDP stops above a level its own
+    controller achieves when the solve ranked first is not the one the controller came from (measured: an
+    IMC plant with a weight pole at z = 0.999, SDP 2.4e-4 and the achieved norm 1.7e-5 above the
+    Riccati optimum).
+    """
+    return min(float(gamma_sdp), float(achieved))
 
 
 def route_crosscheck(primary, other, tol, atol=0.0) -> CrossCheck:
