@@ -82,7 +82,16 @@ def check_unit_circle_rank(A, B, C, D, kind: str, name: str, meaning: str) -> No
 
 
 def check_hinf_plant(gp, *, need_ranks: bool = True) -> None:
-    """All standing assumptions of the output-feedback H∞ / H2 problem."""
+    """All standing assumptions of the output-feedback H∞ / H2 problem.
+
+    Tested on the preconditioned plant (:func:`lmirobust._coordinates.preconditioning`): the PBH and
+    rank tests compare singular values with the matrices' norms, which state units and channel scalings
+    move while the assumptions do not (measured: in state coordinates of condition 3e7 a reachable
+    mode of a 6-state plant failed the 1e-10 PBH test as given, and passes balanced).
+    """
+    from ._coordinates import preconditioning
+
+    gp = preconditioning(gp).apply(gp)
     check_stabilizable(gp.A, gp.B2)
     check_detectable(gp.C2, gp.A)
     if not need_ranks:

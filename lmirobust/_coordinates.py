@@ -25,7 +25,10 @@ import control
 import numpy as np
 import scipy.linalg as sla
 
-__all__ = ["StateSimilarity", "Preconditioning", "Chain", "preconditioning"]
+__all__ = ["StateSimilarity", "Preconditioning", "Chain", "preconditioning", "UNIT_IMBALANCE"]
+
+#: :func:`preconditioning` equalises ``‖B‖`` and ``‖C‖`` when they differ by more than this many decades.
+UNIT_IMBALANCE = 6.0
 
 
 @dataclass(frozen=True)
@@ -87,16 +90,28 @@ class Chain:
 
 
 def preconditioning(gp) -> Preconditioning:
-    """Balanced states (``scipy.linalg.matrix_balance``, powers of 2) and unit-norm control and measurement channels.
+    """Balanced states (powers of 2) and unit-norm control and measurement channels.
 
-    ``S_u`` normalises the columns of ``[B2; D12]`` and ``S_y`` the rows of ``[C2 D21]`` of the plant as
-    given; the state scaling equalises the row and column norms of ``A``.
+    The state scaling equalises the row and column norms of ``A`` (``scipy.linalg.matrix_balance``).
+    Where ``‖[B1 B2]‖`` and ``‖[C1; C2]‖`` then differ by more than ``10^UNIT_IMBALANCE``
+    (:data:`UNIT_IMBALANCE`), one common factor ``c`` (a power of 2) makes them equal: a uniform change
+    of state units (``x = c x̃``) leaves ``A`` alone but moves the SDP's certificates by ``c^{±2}``
+    (``R → R/c²``, ``S → c²S``) and swamps the channel normalisation below (measured: a 3-state
+    plant with ``‖B‖/‖C‖ = 1.8e-10`` made clarabel fail; with ``c`` it solves to the Riccati optimum).
+    It is not applied to milder ratios, because the plant's own units can be the better ones: the MIT
+    mixed-sensitivity example (ratio 6.9e-5) and an IMC plant (0.12) stood 1e-4–1.6e-4 above the
+    Riccati optimum when equalised, within 4e-5 as given.  ``S_u`` then normalises the columns of
+    ``[B2; D12]`` and ``S_y`` the rows of ``[C2 D21]`` in the scaled states.
     """
     if gp.nx:
         _, (t, _) = sla.matrix_balance(gp.A, permute=False, separate=True)
+        t = np.asarray(t, dtype=float)
+        nb = np.linalg.norm(np.hstack([gp.B1, gp.B2]) / t[:, None])
+        nc = np.linalg.norm(np.vstack([gp.C1, gp.C2]) * t[None, :])
+        if nb > 0 and nc > 0 and abs(np.log10(nb / nc)) > UNIT_IMBALANCE:
+            t = t * np.exp2(np.round(0.5 * np.log2(nb / nc)))
     else:
         t = np.ones(0)
-    col = np.linalg.norm(np.vstack([gp.B2, gp.D12]), axis=0)
-    row = np.linalg.norm(np.hstack([gp.C2, gp.D21]), axis=1)
-    return Preconditioning(np.asarray(t, dtype=float), np.diag(1.0 / np.where(col > 0, col, 1.0)),
-                           np.diag(1.0 / np.where(row > 0, row, 1.0)))
+    col = np.linalg.norm(np.vstack([gp.B2 / t[:, None], gp.D12]), axis=0)
+    row = np.linalg.norm(np.hstack([gp.C2 * t[None, :], gp.D21]), axis=1)
+    return Preconditioning(t, np.diag(1.0 / np.where(col > 0, col, 1.0)), np.diag(1.0 / np.where(row > 0, row, 1.0)))
