@@ -108,6 +108,23 @@ def test_mixed_sensitivity_with_near_integrator_weight(A):
     assert abs(control.dcgain(loop.S)) < 10 * A     # integral-like action demanded by the weight
 
 
+def test_mixsyn_reproduces_the_published_mit_example_by_both_routes():
+    """The MIT OpenCourseWare 16.323 example in RobustAndOptimalControl.jl's tests (examples/
+    hinf_example_MIT_discrete.jl): G = 200/(0.025s³ + 1.0025s² + 10.1s + 1), W_S = (s/1.5 + 10)/(s + 1e-3),
+    W_U = 0.1, all by the bilinear transform at T = 5 ms (which keeps the H∞ norm), published γ =
+    0.923430124918 with tolerance 1e-3.  W_S's pole lands at z = 1 − 5e-6; the LMI route used to stop
+    4.3e-4 above the Riccati optimum and fail its cross-check."""
+    def bilinear(sys):
+        return control.sample_system(control.ss(sys), 0.005, method="bilinear")
+    G = bilinear(control.tf([200], [0.025, 1.0025, 10.1, 1]))
+    WS = bilinear(control.tf([1 / 1.5, 10], [1, 1e-3]))
+    for method in ("lmi", "riccati"):
+        res = lr.mixsyn(G, WS, 0.1, method=method, check="full")
+        assert res.verification.passed and res.verification.crosscheck.rel_gap <= 1e-4, res.verification.summary()
+        assert res.gamma == pytest.approx(0.923430124918, abs=1e-3)
+        assert lr.hinf_norm(res.closed_loop).value <= res.gamma * (1 + 1e-8)
+
+
 def test_mixsyn_plant_layout():
     G = resonant_lag_plant(0.1)
     P = lr.mixsyn_plant(G, 2.0, 0.5, 3.0)

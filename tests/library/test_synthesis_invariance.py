@@ -69,6 +69,28 @@ def test_hinf_optimum_and_central_loop_are_invariant(seed):
         assert lmi.verification.crosscheck.atol < 1e-4
 
 
+@pytest.mark.parametrize("seed", range(12))
+def test_hinf_lmi_route_in_ill_conditioned_coordinates_and_channel_units(seed):
+    """The LMI route's optimum (cross-checked, verified) in state coordinates of condition up to 2^26.5 ≈ 1e8
+    and with the control and the measurement in other units (``u = k u'``, ``y' = y/k``, k = 1e-4 … 1e4):
+    within 1e-4 of the Riccati optimum of the plant as drawn.  Before the preconditioning balanced ‖B‖
+    against ‖C‖, clarabel failed on seed 4 (a uniform state scaling, ‖B‖ ≈ 1e-4 and ‖C‖ ≈ 1e4) and the
+    stabilisability test refused seed 7 (a reachable mode, PBH defect below 1e-10 in those coordinates)."""
+    rng = np.random.default_rng(100 + seed)
+    P = _plant(rng, 3 + seed % 4, nu=1, ny=1)
+    T, Ti = scaled_similarity(rng, P.nstates, 26.5)
+    k = 10.0 ** rng.integers(-4, 5)
+    Q = transformed(P, T, Ti)
+    right = np.r_[np.ones(P.ninputs - 1), k]
+    left = 1.0 / np.r_[np.ones(P.noutputs - 1), k]
+    Q = control.ss(Q.A, Q.B * right[None, :], Q.C * left[:, None], Q.D * right[None, :] * left[:, None], 1.0)
+    reference = lr.hinf_syn(P, 1, 1, method="riccati", check=False, rtol=1e-9).gamma_opt
+    for X in (P, Q):
+        res = lr.hinf_syn(X, 1, 1)
+        assert res.verification.passed and res.verification.crosscheck.agree
+        assert abs(res.gamma_opt / reference - 1) < 1e-4
+
+
 @pytest.mark.parametrize("seed", range(3))
 def test_h2_optimum_and_loop_are_invariant(seed):
     """The Riccati route exactly; the H2 LMI of :mod:`lmirobust.lmi.h2` certified or refused.  Measured on these
