@@ -464,12 +464,26 @@ def _input_normal(A, B, C, hsv):
 
 
 def _gramian_bound(A, B, P) -> np.ndarray:
-    """``P + ε·X`` with ``X − AXAᵀ = I``: the smallest such shift of ``P`` that bounds the Gramian."""
-    eps = max(0.0, -float(np.min(np.linalg.eigvalsh(sym_np(P - A @ P @ A.T - B @ B.T)))))
-    if eps == 0.0:
+    """``P`` shifted so that it bounds the Gramian: ``P_c − A P_cAᵀ − BBᵀ ⪰ 0``.
+
+    With the residual ``R = P − APAᵀ − BBᵀ = R₊ − R₋`` (its positive and negative parts), ``E`` with
+    ``E − AEAᵀ = R₋`` gives ``(P + E) − A(P + E)Aᵀ − BBᵀ = R₊ ⪰ 0``: the shift fills exactly the directions
+    the solver's point violates.  The isotropic shift ``ε·X`` (``X − AXAᵀ = I``, ``ε = ‖R₋‖``) of
+    earlier versions spreads ``ε`` over every direction at the gain ``‖X‖ ~ 1/(1 − ρ²)``, which near
+    the circle buried the refinement's progress (measured: three resonances at 1 − 1.1e-6, the bound
+    stuck 4.9e-4 above the norm).  ``E`` comes from a Stein solve, whose rounding is covered by the
+    factor 1.01 and checked; if the check fails the isotropic shift is used.
+    """
+    R = sym_np(P - A @ P @ A.T - B @ B.T)
+    w, V = np.linalg.eigh(R)
+    if w[0] >= 0.0:
         return P
+    negative = sym_np((V * np.clip(-w, 0.0, None)) @ V.T)
+    shifted = P + 1.01 * sym_np(sla.solve_discrete_lyapunov(A, negative))
+    if np.min(np.linalg.eigvalsh(sym_np(shifted - A @ shifted @ A.T - B @ B.T))) >= 0.0:
+        return shifted
     X = sym_np(sla.solve_discrete_lyapunov(A, np.eye(A.shape[0])))
-    return P + 1.01 * eps * X
+    return P + 1.01 * float(-w[0]) * X
 
 
 def lyapunov_stability_lmi(A, *, solver: str | None = None, margin: float = 1e-7):
