@@ -21,7 +21,7 @@ import numpy as np
 
 from . import _validation as checks
 from ._coordinates import StateSimilarity, preconditioning
-from ._balance import lqg_balancing_transform
+from ._balance import balancing_transform, lqg_balancing_transform
 from ._assumptions import check_hinf_plant, check_rank, check_stabilizable, check_unit_circle_rank
 from .exceptions import AssumptionError, DimensionError, InfeasibleError, InvalidOptionError, SolverError
 from .lmi.h2 import h2_output_feedback, h2_state_feedback_lmi
@@ -48,27 +48,54 @@ def _without_d22(gp: GeneralizedPlant) -> GeneralizedPlant:
 
 
 def _in_lmi_coordinates(route, gp, *args):
-    """Run an LMI ``route`` on ``gp``; if the SDP fails, again in LQG-balanced state coordinates.
+    """Run an LMI ``route`` on ``gp``; if the SDP fails, again in LQG-balanced, then in Gramian-balanced
+    state coordinates.
 
-    The similarity ``x = T x̃`` is :func:`lmirobust._balance.lqg_balancing_transform`; it is unique up to
-    the signs of the states, so the retry sees the same numbers whatever coordinates the plant came in.
-    It is a retry, not the first attempt: on plants with weights near z = 1 the balanced coordinates are
-    less accurate (the measurements are on the "How verification works" page); a failed SDP costs its
-    time twice.  A state similarity leaves every controller as it is; the retried
-    result's LMI certificates (``R``, ``S``, ``X_cl``) are those of the balanced coordinates, and ``T`` is
-    added as the certificate ``lqg_balancing``.
+    The similarities ``x = T x̃`` (:func:`_retry_coordinates`) are unique up to the signs of the states,
+    so a retry sees the same numbers whatever coordinates the plant came in.  They are retries, not the
+    first attempt: on plants with weights near z = 1 the balanced coordinates are less accurate (the
+    measurements are on the "How verification works" page); a failed SDP costs its time again.  A
+    state similarity leaves every controller as it is; the retried result's LMI certificates (``R``,
+    ``S``, ``X_cl``) are those of the balanced coordinates, and ``T`` is added as the certificate
+    ``lqg_balancing`` or ``gramian_balancing``.
     """
     try:
         return route(gp, *args)
-    except SolverError:
-        found = lqg_balancing_transform(gp.A, gp.B1, gp.B2, gp.C1, gp.C2)
-        if found is None:
-            raise
-    similarity = StateSimilarity(*found)
-    result = route(similarity.apply(gp), *args)
-    K = similarity.invert(result.controller)
-    return dataclasses.replace(result, controller=K, closed_loop=lft(gp, K),
-                               certificates={**result.certificates, "lqg_balancing": similarity.T})
+    except SolverError as exc:
+        failure = exc
+    for name, found in _retry_coordinates(gp):
+        similarity = StateSimilarity(*found)
+        try:
+            result = route(similarity.apply(gp), *args)
+        except SolverError as exc:
+            failure = exc
+            continue
+        K = similarity.invert(result.controller)
+        return dataclasses.replace(result, controller=K, closed_loop=lft(gp, K),
+                                   certificates={**result.certificates, name: similarity.T})
+    raise failure
+
+
+def _retry_coordinates(gp):
+    """``(certificate name, (T, T⁻¹))`` of the retries of :func:`_in_lmi_coordinates`, computed when reached.
+
+    LQG balancing (:func:`lmirobust._balance.lqg_balancing_transform`; any plant with stabilizing
+    Riccati solutions), then, for a stable plant of full Hankel rank, the balanced realization of
+    ``(A, [B1 B2], [C1; C2])`` (:func:`lmirobust._balance.balancing_transform`): measured on the
+    44-state Type-2 glass-tube plant of measure 2, where the SDP failed in the given coordinates and no
+    LQG balancing exists (a filter Riccati equation without a stabilizing solution).
+    """
+    found = lqg_balancing_transform(gp.A, gp.B1, gp.B2, gp.C1, gp.C2)
+    if found is not None:
+        yield "lqg_balancing", found
+    if gp.nx and spectral_radius(gp.A) < 1:
+        B, C = np.hstack([gp.B1, gp.B2]), np.vstack([gp.C1, gp.C2])
+        try:
+            T, Ti, _ = balancing_transform(gp.A, B, C, rtol=0.0)
+        except (np.linalg.LinAlgError, ValueError):
+            return
+        if T.shape == (gp.nx, gp.nx) and np.all(np.isfinite(T)) and np.linalg.cond(T) < 1e13:
+            yield "gramian_balancing", (T, np.linalg.inv(T))
 
 
 def _in_original(result, gp, transform):

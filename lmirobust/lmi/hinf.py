@@ -263,7 +263,11 @@ def _closed_loop_certificate(R, S):
 RAW_BACKOFFS = (1e-6, 1e-5, 3e-5, 6e-5, 1e-4)
 #: A centred solve is spent only if no raw pair verifies within this (relative) of the SDP optimum.
 CENTRED_TRIGGER = 2e-5
-#: Iteration cap of the re-solve in balanced coordinates (its last iterate is judged like any other).
+#: Iteration cap of the first minimisation (it converges in 20–40; a solve that grinds on at clarabel's residual
+#: floor — measured on a 44-state glass-tube plant, about 5 s an iteration — is stopped and its last point judged).
+FIRST_MAX_ITER = 100
+#: Iteration cap of the re-solve in balanced coordinates (its last iterate is judged like any other); twice
+#: that for the further re-solves (the MIT example's second took 85).
 BALANCED_MAX_ITER = 60
 #: ``refine=True``: the third minimisation bounds ``R, S`` by this times the first solve's certificates.
 LOOSE_BOUND = 1e3
@@ -380,14 +384,14 @@ def _minimisations(gp, solver, margin, refine):
     example (a weight pole at z = 1 − 5e-6): 3.126, 0.923794, 0.923433, against the Riccati optimum
     0.923399; elsewhere the first two solves agree to 3e-4 and the loop stops after one re-solve.
     """
-    first = _minimise_gamma(gp, solver, margin)
+    first = _minimise_gamma(gp, solver, margin, max_iter=FIRST_MAX_ITER)
     solves = [(first, gp)]
     last = first
     for k in range(MAX_REBALANCES):
         balanced = _lmi_balanced(solves[-1][1], last.R, last.S)
-        try:    # only the first re-solve is capped: the later ones run where the first was far off
+        try:    # the later re-solves run where the first was far off: a looser cap
             current = _minimise_gamma(balanced, solver, margin, tolerances={},
-                                      max_iter=BALANCED_MAX_ITER if k == 0 else None)
+                                      max_iter=BALANCED_MAX_ITER * (1 if k == 0 else 2))
         except (SolverError, InfeasibleError):
             break
         solves.append((current, balanced))
