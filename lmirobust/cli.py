@@ -133,7 +133,11 @@ def _glasstube(args) -> int:
     from .casestudies.glasstube.figures import write_figures
     from .casestudies.glasstube.study import run_study
 
-    study = run_study(args.measure, args.type, identify=args.identify, seed=args.seed, margin=args.margin)
+    if args.crosscheck:
+        print(f"Glass tube, measure {args.measure}, Type {args.type}: solving the design's H∞ problem by the LMI "
+              "route (2-5 min) ...", flush=True)
+    study = run_study(args.measure, args.type, identify=args.identify, seed=args.seed, margin=args.margin,
+                      crosscheck=args.crosscheck)
     return _write_study(study, args, write_figures, one_line=True)
 
 
@@ -151,6 +155,13 @@ def build_parser() -> argparse.ArgumentParser:
     from . import __version__
     parser.add_argument("--version", action="version", version=f"lmirobust {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    for add in (_add_demo, _add_ifac93, _add_jetengine, _add_glasstube):
+        add(sub)
+    return parser
+
+
+def _add_demo(sub) -> None:
+    """The ``demo`` subcommand."""
     demo = sub.add_parser("demo", help="solve the built-in examples by both routes and print the comparison table")
     demo.add_argument("--plots", metavar="DIR", help="also write PNG figures (singular values, H∞ peak) to DIR, "
                       "one sigma-<plant>.png per demo plant")
@@ -159,6 +170,10 @@ def build_parser() -> argparse.ArgumentParser:
     demo.add_argument("--full", action="store_true",
                       help="also run the jet-engine 4-DOF design by the LMI route (adds 2-5 min)")
     demo.set_defaults(func=_demo)
+
+
+def _add_ifac93(sub) -> None:
+    """The ``ifac93`` subcommand."""
     from .casestudies.ifac1993.designs import METHODS
     ifac = sub.add_parser("ifac93", help="the IFAC 1993 benchmark (thesis chapter 4): MOI designs, time-varying "
                           "simulation, Tables 4.1–4.3")
@@ -178,6 +193,10 @@ def build_parser() -> argparse.ArgumentParser:
     ifac.add_argument("--plot", metavar="FILE", help="write the runs' outputs and inputs to FILE (PNG)")
     ifac.add_argument("--json", metavar="FILE", help="write the rows and controllers to FILE")
     ifac.set_defaults(func=_ifac93)
+
+
+def _add_jetengine(sub) -> None:
+    """The ``jetengine`` subcommand."""
     jet = sub.add_parser("jetengine", help="integrated control and diagnostics on the jet-engine surrogate "
                          "(thesis chapter 9): 4-DOF H∞ design by both routes, specifications, failure scenario")
     jet.add_argument("--plot", metavar="DIR", help="write the figures (maps, failure scenario) to DIR")
@@ -189,6 +208,10 @@ def build_parser() -> argparse.ArgumentParser:
     jet.add_argument("--crosscheck", action="store_true", help="solve the design's H∞ problem by the LMI route now "
                      "(2-5 min) instead of reading the stored cross-check")
     jet.set_defaults(func=_jetengine)
+
+
+def _add_glasstube(sub) -> None:
+    """The ``glasstube`` subcommand."""
     glass = sub.add_parser("glasstube", help="the glass-tube process (thesis chapters 7–8, surrogate): stored "
                            "2-DOF IMC design on the model bank, LQ-IMF comparison, Tables 7.4, 8.4, 8.5")
     glass.add_argument("--measure", type=int, choices=(1, 2, 3), default=1, help="tube measure (default 1)")
@@ -199,11 +222,12 @@ def build_parser() -> argparse.ArgumentParser:
     glass.add_argument("--margin", action="store_true", help="certify now, instead of reading the stored result, how "
                        "far the four element gains may move before the loop goes unstable (real μ over the ±5 %% "
                        "gain box, every frequency; minutes)")
+    glass.add_argument("--crosscheck", action="store_true", help="solve the design's H∞ problem by the LMI route "
+                       "now (2-5 min) instead of reading the stored cross-check")
     glass.add_argument("--plot", metavar="DIR", help="write the step, sigma and trend figures to DIR")
     glass.add_argument("--json", metavar="FILE", help="write the study (bank, orders, noise, reduced controller "
                        "[r; y] → u) to FILE")
     glass.set_defaults(func=_glasstube)
-    return parser
 
 
 def _count(minimum: int):
