@@ -91,7 +91,7 @@ def check_hinf_plant(gp, *, need_ranks: bool = True) -> None:
     """
     from ._coordinates import preconditioning
 
-    gp = preconditioning(gp).apply(gp)
+    gp = preconditioning(gp, channels="balanced").apply(gp)
     check_stabilizable(gp.A, gp.B2)
     check_detectable(gp.C2, gp.A)
     if not need_ranks:

@@ -89,7 +89,7 @@ class Chain:
         return K
 
 
-def preconditioning(gp) -> Preconditioning:
+def preconditioning(gp, channels: str = "given") -> Preconditioning:
     """Balanced states (powers of 2) and unit-norm control and measurement channels.
 
     The state scaling equalises the row and column norms of ``A`` (``scipy.linalg.matrix_balance``).
@@ -101,17 +101,26 @@ def preconditioning(gp) -> Preconditioning:
     It is not applied to milder ratios, because the plant's own units can be the better ones: the MIT
     mixed-sensitivity example (ratio 6.9e-5) and an IMC plant (0.12) stood 1e-4–1.6e-4 above the
     Riccati optimum when equalised, within 4e-5 as given.  ``S_u`` then normalises the columns of
-    ``[B2; D12]`` and ``S_y`` the rows of ``[C2 D21]`` in the scaled states.
+    ``[B2; D12]`` and ``S_y`` the rows of ``[C2 D21]``: with ``channels="given"`` in the plant's own
+    state units (but for ``c``), with ``"balanced"`` in the balanced states.  Neither is better on every
+    plant: in coordinates of condition 3e7 the given units made ``S_y`` ≈ 1e-8 and the SDP fail, while
+    on the IFAC level-3 prefilter loop-shaping plant the balanced ones left the NCF SDP 1.7e-3 above
+    γ_o; the synthesis tries ``"given"`` first (:func:`lmirobust.synthesis._hinf_syn_lmi`).
     """
+    if channels not in ("given", "balanced"):
+        raise ValueError(f"channels={channels!r}: 'given' or 'balanced'")
+    c = 1.0
     if gp.nx:
         _, (t, _) = sla.matrix_balance(gp.A, permute=False, separate=True)
         t = np.asarray(t, dtype=float)
         nb = np.linalg.norm(np.hstack([gp.B1, gp.B2]) / t[:, None])
         nc = np.linalg.norm(np.vstack([gp.C1, gp.C2]) * t[None, :])
         if nb > 0 and nc > 0 and abs(np.log10(nb / nc)) > UNIT_IMBALANCE:
-            t = t * np.exp2(np.round(0.5 * np.log2(nb / nc)))
+            c = float(np.exp2(np.round(0.5 * np.log2(nb / nc))))
+        t = t * c
     else:
         t = np.ones(0)
-    col = np.linalg.norm(np.vstack([gp.B2 / t[:, None], gp.D12]), axis=0)
-    row = np.linalg.norm(np.hstack([gp.C2 * t[None, :], gp.D21]), axis=1)
+    units = t if channels == "balanced" else np.full_like(t, c)
+    col = np.linalg.norm(np.vstack([gp.B2 / units[:, None], gp.D12]), axis=0)
+    row = np.linalg.norm(np.hstack([gp.C2 * units[None, :], gp.D21]), axis=1)
     return Preconditioning(t, np.diag(1.0 / np.where(col > 0, col, 1.0)), np.diag(1.0 / np.where(row > 0, row, 1.0)))

@@ -379,8 +379,16 @@ def hinf_syn(P, nmeas: int | None = None, ncon: int | None = None, method: str =
 
 
 def _hinf_syn_lmi(gp, gamma, solver, refine=False):
-    """The LMI route of :func:`hinf_syn` on a checked plant, unverified; ``refine``: see :func:`hinf_output_feedback`."""
-    transform = preconditioning(gp)
+    """The LMI route of :func:`hinf_syn` on a checked plant, unverified; ``refine``: see :func:`hinf_output_feedback`.
+
+    The control and measurement channels are normalised in the plant's own state units, and if every SDP
+    fails there, in the balanced ones (:func:`lmirobust._coordinates.preconditioning`, ``channels``).
+    """
+    try:
+        transform = preconditioning(gp)
+        return _in_original(_in_lmi_coordinates(_hinf_lmi, transform.apply(gp), gamma, solver, refine), gp, transform)
+    except SolverError:
+        transform = preconditioning(gp, channels="balanced")
     return _in_original(_in_lmi_coordinates(_hinf_lmi, transform.apply(gp), gamma, solver, refine), gp, transform)
 
 
