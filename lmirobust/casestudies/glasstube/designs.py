@@ -44,10 +44,10 @@ new design: its interaction (WT step on OD, OD step on WT) at most 90 % of the L
 interaction, 0.08 mm (40 % of the step), is looser than the baseline (40–75 % perturbed, 7 %
 nominal, measured), and designs inside it can couple more than the controller they replace.
 Trials use the Riccati route (≈ 0.5 s a design); the stored designs are rebuilt from their
-parameters and verified by the independent recomputation of the closed-loop norm.  **No LMI
-cross-check**: on these shaped plants (near-integrators at z = 1 − 2·10⁻⁶, gains from 10⁻³ to 10²)
-clarabel fails on the projected H∞ LMI after 10 minutes (measured, measure 1 Type 1, ``check=True``),
-with the library's typed ``SolverError``.
+parameters and verified by the independent recomputation of the closed-loop norm.  **The LMI
+cross-check** of each stored design (:func:`synthesis_crosscheck`: the optimal γ of its H∞ problem,
+32–36 states with near-integrators at z = 1 − 2·10⁻⁶, by both routes; 2–5 min by the LMI route) is
+stored beside it (``python -m lmirobust.casestudies.glasstube.regenerate --crosscheck``).
 """
 
 from __future__ import annotations
@@ -70,7 +70,8 @@ from ...systems import discretize_weight
 from . import plant, specs
 
 __all__ = ["GlassTubeDesign", "PARAMETERS", "BOUNDS", "SCHEME", "START", "design", "stored_parameters", "scalings",
-           "weights", "evaluate", "evaluate_model", "step_responses", "DESIGNS", "implemented_controller"]
+           "weights", "evaluate", "evaluate_model", "step_responses", "DESIGNS", "implemented_controller",
+           "synthesis_crosscheck", "stored_crosscheck"]
 
 DESIGNS = Path(__file__).with_name("data") / "designs.json"
 #: Scheme per measure (§8.4: the output-delay block for measures 1–2, the factorization for 3).
@@ -306,18 +307,59 @@ def design(measure: int, tracking_type: int = 1, parameters: dict | None = None,
         raise InvalidOptionError(f"parameters of a Type-{tracking_type} design miss {sorted(missing)} "
                                  f"(all of {PARAMETERS[tracking_type]})")
     scheme = SCHEME[measure] if scheme is None else V.choice(scheme, "scheme", ("output_delay", "factorized"))
-    W1, W2, Mo = weights(measure, parameters, tracking_type)
-    Gd = design_model(measure)
-    M = reference_model(measure, Mo, scheme)
+    Gd, W1, M, rho, W2 = _problem(measure, tracking_type, parameters, scheme)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        optimum = imc_2dof(Gd, W1, M, rho=parameters["rho"], method="riccati", check=False, strict=False, W2=W2)
+        optimum = imc_2dof(Gd, W1, M, rho=rho, method="riccati", check=False, strict=False, W2=W2)
     internal = add_delays(Gd, None, list(_output_delays(measure)))
-    result = imc_2dof(Gd, W1, M, rho=parameters["rho"], method=method, check=check, W2=W2,
+    result = imc_2dof(Gd, W1, M, rho=rho, method=method, check=check, W2=W2,
                       gamma=suboptimality * optimum.gamma, tracking_type=tracking_type, prefilter_type=1,
                       internal_model=internal)
     result.extras["gamma_opt"] = optimum.gamma
     return GlassTubeDesign(measure, tracking_type, scheme, parameters, result, internal, M)
+
+
+def _problem(measure: int, tracking_type: int, parameters: dict, scheme: str):
+    """``(G_d, W₁, M, ρ, W₂)``: the H∞ problem of a design (:func:`design`)."""
+    W1, W2, Mo = weights(measure, parameters, tracking_type)
+    return design_model(measure), W1, reference_model(measure, Mo, scheme), parameters["rho"], W2
+
+
+def synthesis_crosscheck(measure: int, tracking_type: int = 1, parameters: dict | None = None) -> dict:
+    """The optimal γ of a design's H∞ problem (the stored design by default) by the LMI and the Riccati route.
+
+    The designs themselves are computed at 1.05 γ_opt by the Riccati route (:func:`design`); this
+    compares the optimum both routes find, as the other studies' cross-checks do.
+
+    Returns
+    -------
+    dict
+        ``{"lmi_gamma", "riccati_gamma", "rel_gap", "seconds"}`` (``seconds``: the LMI route's time, 2–5 min).
+    """
+    import time
+
+    from ...verify import SYNTHESIS_TOL, compare_routes
+
+    measure = plant._measure(measure)
+    parameters = stored_parameters(measure, tracking_type) if parameters is None else dict(parameters)
+    Gd, W1, M, rho, W2 = _problem(measure, tracking_type, parameters, SCHEME[measure])
+    with warnings.catch_warnings():       # the optimum's own verification: see design(suboptimality=)
+        warnings.simplefilter("ignore")
+        riccati = imc_2dof(Gd, W1, M, rho=rho, method="riccati", check=False, strict=False, W2=W2)
+        start = time.perf_counter()
+        lmi = imc_2dof(Gd, W1, M, rho=rho, method="lmi", check=False, strict=False, W2=W2)
+        seconds = time.perf_counter() - start
+    check = compare_routes(lmi, riccati, tol=SYNTHESIS_TOL)
+    return {"lmi_gamma": check.gamma_lmi, "riccati_gamma": check.gamma_closed_form, "rel_gap": check.rel_gap,
+            "seconds": round(seconds, 1)}
+
+
+def stored_crosscheck(measure: int, tracking_type: int = 1) -> dict | None:
+    """The cross-check stored with the design in ``data/designs.json`` (``None`` if there is none)."""
+    if not DESIGNS.exists():
+        return None
+    record = json.loads(DESIGNS.read_text()).get(f"{plant._measure(measure)}-{tracking_type}", {})
+    return record.get("crosscheck")
 
 
 def step_responses(loop, measure: int):

@@ -1,7 +1,7 @@
 """Regenerate the stored MOI designs of the glass-tube study (``data/designs.json``).
 
 Run:  python -m lmirobust.casestudies.glasstube.regenerate [--cases 1-1 3-2 ...] [--jobs 2] [--evaluations 250]
-      [--start-scale w_wt=2 tau=1.25]
+      [--start-scale w_wt=2 tau=1.25] [--crosscheck]
 
 Each case ``measure-type`` is tuned by :func:`tune` from
 its start point: the stored design when there is one (a continuation), else :data:`HAND_START`
@@ -10,6 +10,9 @@ replaced, so cases can be regenerated one at a time; ``--jobs`` runs cases in pa
 ``--start-scale`` starts from the stored point with some parameters multiplied: the moving
 boundaries never let a violated bound grow, so a search stalled at one compromise between two
 violated bounds cannot cross to another; the record keeps its ``start``.
+``--crosscheck`` only (re)computes the stored designs' LMI cross-checks (the record's ``crosscheck``,
+:func:`~lmirobust.casestudies.glasstube.designs.synthesis_crosscheck`; 2–5 min a case); a redesigned
+case loses its cross-check until this is run.
 Measured: 1.5–3 s a trial (a Riccati design and 14 step responses on the 7 bank models), so a
 250-trial case takes 6–12 min.
 """
@@ -31,7 +34,7 @@ from ...exceptions import LmiRobustError
 from . import plant, specs
 from .comparison import baseline, baseline_loop
 from .designs import (BOUNDS, DESIGNS, INTERACTION_BOUND, INTERACTION_NAMES, NOISE_BOUND, NOISE_NAMES, PARAMETERS,
-                      design, evaluate, step_responses, stored_parameters)
+                      design, evaluate, step_responses, stored_parameters, synthesis_crosscheck)
 from .performance import noise_ratios
 
 #: Start points found by hand on the surrogate (the thesis's final weights, :data:`~lmirobust.casestudies.glasstube.designs.START`, are
@@ -146,6 +149,17 @@ def design_case(case: str, evaluations: int, scale: dict | None = None) -> dict:
     return record
 
 
+def crosscheck_case(case: str) -> dict:
+    """The stored record of ``case`` with its cross-check recomputed."""
+    measure, tracking_type = (int(x) for x in case.split("-"))
+    record = _stored()[case]
+    record["crosscheck"] = synthesis_crosscheck(measure, tracking_type, record["parameters"])
+    check = record["crosscheck"]
+    print(f"{case}: LMI {check['lmi_gamma']:.8g}, Riccati {check['riccati_gamma']:.8g}, gap {check['rel_gap']:.1e} "
+          f"({check['seconds']:.0f} s)", flush=True)
+    return record
+
+
 def _save(case: str, record: dict) -> None:
     stored = _stored()
     stored[case] = record
@@ -161,8 +175,14 @@ def main(argv=None):
     parser.add_argument("--evaluations", type=int, default=250)
     parser.add_argument("--start-scale", nargs="+", default=[], metavar="NAME=FACTOR",
                         help="start from the stored point with these parameters multiplied, e.g. w_wt=2 tau=1.25")
+    parser.add_argument("--crosscheck", action="store_true",
+                        help="only recompute the stored designs' cross-checks by the LMI route")
     args = parser.parse_args(argv)
     scale = _scales(args.start_scale)
+    if args.crosscheck:
+        for case in args.cases:
+            _save(case, crosscheck_case(case))
+        return
     os.environ["OPENBLAS_NUM_THREADS"] = os.environ["OMP_NUM_THREADS"] = "1"
     # Type 2 starts from the stored Type 1 of its measure: run the Type-1 cases first
     ordered = sorted(args.cases, key=lambda c: c.split("-")[1])

@@ -1,8 +1,8 @@
 """The whole glass-tube study of one measure and type: the rows of Tables 7.4, 8.4, 8.5 and §8.3.
 
 :func:`run_study` rebuilds the stored design (:func:`~lmirobust.casestudies.glasstube.designs.design`, Riccati route, verified by the
-independent closed-loop recomputation; the LMI route does not solve these problems, see
-:mod:`~lmirobust.casestudies.glasstube.designs`), evaluates it on the bank (stability, the §8.2.3 bounds,
+independent closed-loop recomputation; its H∞ problem's optimum by the LMI route is the stored cross-check,
+or recomputed with ``crosscheck=True``), evaluates it on the bank (stability, the §8.2.3 bounds,
 interaction), runs the LQ-IMF baseline of §8.3 on the same bank, reduces the IMC controller (the
 internal model kept: :mod:`~lmirobust.casestudies.glasstube.performance`) to the smallest order ≤ 20
 whose step responses differ by less than 1 % of the step (Table 8.4), computes the noise suppression (Table 8.5) and the slow-trend response (Figs 8.26–8.28),
@@ -20,7 +20,7 @@ from ...exceptions import LmiRobustError
 from .._store import system_json
 from . import parametric, plant
 from .comparison import interaction_table
-from .designs import design, evaluate
+from .designs import design, evaluate, stored_crosscheck, synthesis_crosscheck
 from .performance import full_reference, noise_suppression, reduce, trend_response
 
 __all__ = ["GlassTubeStudy", "run_study", "THESIS_TABLE_8_4", "THESIS_TABLE_8_5", "THESIS_TABLE_7_4",
@@ -65,6 +65,11 @@ class GlassTubeStudy:
         :func:`~lmirobust.casestudies.glasstube.parametric.margin_json` of the full-order controller's
         margin over the element gains ±5 %: certified now (``run_study(..., margin=True)``) or the
         stored one (``"stored": True``).
+    crosscheck : dict or None
+        ``{"lmi_gamma", "riccati_gamma", "rel_gap", "seconds"}``: the optimal γ of the design's H∞ problem
+        by both routes (:func:`~lmirobust.casestudies.glasstube.designs.synthesis_crosscheck`), the stored
+        one or recomputed (``crosscheck_recomputed``); ``None`` for a design that is not the stored one.
+    crosscheck_recomputed : bool
     """
 
     measure: int
@@ -79,6 +84,8 @@ class GlassTubeStudy:
     trend: dict
     identification: object = None
     gain_margin: object = None
+    crosscheck: dict | None = None
+    crosscheck_recomputed: bool = False
 
     def __repr__(self) -> str:
         stable = sum(r["stable"] for r in self.bank.values())
@@ -112,7 +119,7 @@ class GlassTubeStudy:
                 "gamma": float(self.design.result.gamma),
                 "internal_model_order": int(self.reduction["internal_model_order"]),
                 "reduced_controller": system_json(K), "reduced_imc_controller": system_json(self.reduction["reduced_imc"]),
-                "gain_margin": self.gain_margin}
+                "gain_margin": self.gain_margin, "crosscheck": self.crosscheck}
 
     def report(self) -> list:
         """The printed rows: Tables 8.2–8.5 and §8.3 beside the thesis's values (Table 7.4 with identification)."""
@@ -155,6 +162,11 @@ class GlassTubeStudy:
                          f"{g['certified_percent']:.1f} % (certified); ±{g['destabilising_percent']:.1f} % "
                          f"destabilises at {g['frequency_rad_s']:.4g} rad/s ({worst}; "
                          f"{'verified' if g['verified'] else 'NOT verified'}{'; stored' if g.get('stored') else ''})")
+        if self.crosscheck is not None:
+            c = self.crosscheck
+            where = "recomputed" if self.crosscheck_recomputed else "stored; --crosscheck recomputes it"
+            lines.append(f"Cross-check of the H∞ optimum: LMI {c['lmi_gamma']:.8g}, Riccati {c['riccati_gamma']:.8g}, "
+                         f"gap {c['rel_gap']:.1e} (LMI route {c['seconds']:.0f} s; {where})")
         tr = self.trend
         lines.append(f"Slow trend (ramp output disturbance, Figs 8.26–8.28): error after {tr['minutes']:.0f} min "
                      f"WT {tr['final_error'][0]:.2e}, OD {tr['final_error'][1]:.2e} mm "
@@ -215,7 +227,7 @@ def _gain_margin(d, compute: bool, stored_design: bool) -> dict | None:
 
 
 def run_study(measure: int, tracking_type: int = 1, *, parameters: dict | None = None, identify: bool = False,
-              seed: int = 0, margin: bool = False) -> GlassTubeStudy:
+              seed: int = 0, margin: bool = False, crosscheck: bool = False) -> GlassTubeStudy:
     """Run the study of one measure and type on the stored design.
 
     Parameters
@@ -231,6 +243,9 @@ def run_study(measure: int, tracking_type: int = 1, *, parameters: dict | None =
     margin : bool
         Certify the element-gain margin now (:func:`~lmirobust.casestudies.glasstube.parametric.gain_margin`;
         minutes) instead of reading the stored one.
+    crosscheck : bool
+        Solve the design's H∞ problem by the LMI route now (2–5 min) instead of reading the stored
+        cross-check.
 
     Returns
     -------
@@ -248,4 +263,13 @@ def run_study(measure: int, tracking_type: int = 1, *, parameters: dict | None =
                           delays_s=plant.delay_samples_matrix(measure) * plant.SAMPLE_TIME, design=d, bank=bank,
                           interaction=interaction_table(d), reduction=_reduce(d),
                           noise=noise_suppression(d, seed=seed), trend=trend_response(d), identification=ident,
-                          gain_margin=_gain_margin(d, margin, parameters is None))
+                          gain_margin=_gain_margin(d, margin, parameters is None),
+                          crosscheck=_crosscheck(measure, tracking_type, parameters, crosscheck),
+                          crosscheck_recomputed=crosscheck)
+
+
+def _crosscheck(measure, tracking_type, parameters, compute: bool) -> dict | None:
+    """The cross-check computed now, or the stored one when the design is the stored one (else None)."""
+    if compute:
+        return synthesis_crosscheck(measure, tracking_type, parameters)
+    return stored_crosscheck(measure, tracking_type) if parameters is None else None
