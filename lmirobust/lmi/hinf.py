@@ -325,7 +325,8 @@ def hinf_output_feedback(gp, gamma: float | None = None, *, solver: str | None =
        then a re-solve at the library's tolerances in the coordinates that balance
        its ``R`` and ``S`` (:func:`_lmi_balanced`), capped at
        :data:`BALANCED_MAX_ITER` iterations (its last iterate is judged by what it
-       rebuilds).  The second solve is always spent: a first solve reported optimal
+       rebuilds), repeated from the last solution while a re-solve lowers γ by more than
+       :data:`REBALANCE_TRIGGER` (:func:`_minimisations`).  The second solve is always spent: a first solve reported optimal
        can stand 1e-4–2.6e-4 above the optimum while the complementarity of its
        duals promises 4e-7–1e-5 (random 4-DOF plants of the control-diagnostic
        tests), so nothing cheaper tells when one solve suffices;
