@@ -272,7 +272,9 @@ BALANCED_MAX_ITER = 60
 #: ``refine=True``: the third minimisation bounds ``R, S`` by this times the first solve's certificates.
 LOOSE_BOUND = 1e3
 #: Re-solve in coordinates balanced by the last solution while it lowered γ by more than this (relative).
-REBALANCE_TRIGGER = 1e-3
+#: Measured: the glass-tube measure-3 Type-1 plant, 50.3588 → 50.3350 → 50.3301 (1.4e-4 → 6.2e-5 above the
+#: Riccati optimum with the third solve); on the random 16- and 30-state bench plants it adds no solve.
+REBALANCE_TRIGGER = 1e-4
 #: At most this many balanced re-solves.
 MAX_REBALANCES = 3
 #: Clarabel's tolerances for the first γ minimisation (the balanced re-solve and the library's other LMIs
@@ -383,7 +385,7 @@ def _minimisations(gp, solver, margin, refine):
     the last re-solve lowered γ by more than :data:`REBALANCE_TRIGGER` — its coordinates were balanced
     on a point far from the optimum, so the next are better.  Measured on the MIT mixed-sensitivity
     example (a weight pole at z = 1 − 5e-6): 3.126, 0.923794, 0.923433, against the Riccati optimum
-    0.923399; elsewhere the first two solves agree to 3e-4 and the loop stops after one re-solve.
+    0.923399; on the random bench plants of 16 and 30 states the loop stops after one re-solve.
     """
     first = _minimise_gamma(gp, solver, margin, max_iter=FIRST_MAX_ITER)
     solves = [(first, gp)]

@@ -35,10 +35,8 @@ KNOWN_REDUCTION_SHORTFALLS: dict = {}
 #: no controller rebuilt from the minimisations verified, and the centred fallback SDPs ran 275 iterations
 #: (6 min) each; not finished in the session that built the cross-check.
 KNOWN_MISSING_CROSSCHECKS: set = {(2, 1), (2, 2), (3, 2)}
-#: Stored cross-checks whose routes differ by more than 1e-4: measure 3 Type 1, the LMI optimum 1.4e-4 above
-#: the Riccati one (two minimisations, 50.3588 and 50.3350, the second 4.7e-4 lower: below the re-balancing
-#: trigger of 1e-3).
-KNOWN_CROSSCHECK_SHORTFALLS: dict = {(3, 1): 1.5e-4}
+#: Stored cross-checks whose routes differ by more than 1e-4 (none).
+KNOWN_CROSSCHECK_SHORTFALLS: dict = {}
 KNOWN_NOISE_SHORTFALLS: dict = {}        # 3-2's WT 1.015 × open loop went with the Type-2 correction for G̃ (0.976)
 
 
