@@ -135,7 +135,7 @@ def _glasstube(args) -> int:
 
     if args.crosscheck:
         print(f"Glass tube, measure {args.measure}, Type {args.type}: solving the design's H∞ problem by the LMI "
-              "route (2-5 min) ...", flush=True)
+              "route (1-7 min) ...", flush=True)
     study = run_study(args.measure, args.type, identify=args.identify, seed=args.seed, margin=args.margin,
                       crosscheck=args.crosscheck)
     return _write_study(study, args, write_figures, one_line=True)

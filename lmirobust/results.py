@@ -241,6 +241,22 @@ class CrossCheck(_ReprMixin):
         """Alias of ``closed_form``."""
         return self.closed_form
 
+    def record(self, seconds: float) -> dict:
+        """The layout the case studies store and print beside a design.
+
+        Parameters
+        ----------
+        seconds : float
+            The LMI route's time.
+
+        Returns
+        -------
+        dict
+            ``{"lmi_gamma", "riccati_gamma", "rel_gap", "seconds"}`` (seconds rounded to 0.01 s).
+        """
+        return {"lmi_gamma": self.gamma_lmi, "riccati_gamma": self.gamma_closed_form, "rel_gap": self.rel_gap,
+                "seconds": round(float(seconds), 2)}
+
     def summary(self) -> str:
         """A short human-readable account of the result.
 

@@ -46,8 +46,8 @@ nominal, measured), and designs inside it can couple more than the controller th
 Trials use the Riccati route (≈ 0.5 s a design); the stored designs are rebuilt from their
 parameters and verified by the independent recomputation of the closed-loop norm.  **The LMI
 cross-check** of each stored design (:func:`synthesis_crosscheck`: the optimal γ of its H∞ problem,
-32–36 states with near-integrators at z = 1 − 2·10⁻⁶, by both routes; 2–5 min by the LMI route) is
-stored beside it (``python -m lmirobust.casestudies.glasstube.regenerate --crosscheck``).
+32–44 states with near-integrators at z = 1 − 2·10⁻⁶ or 1 − 2·10⁻⁵, by both routes; 1–7 min by the LMI
+route) is stored beside it (``python -m lmirobust.casestudies.glasstube.regenerate --crosscheck``).
 """
 
 from __future__ import annotations
@@ -334,7 +334,7 @@ def synthesis_crosscheck(measure: int, tracking_type: int = 1, parameters: dict 
     Returns
     -------
     dict
-        ``{"lmi_gamma", "riccati_gamma", "rel_gap", "seconds"}`` (``seconds``: the LMI route's time, 2–5 min).
+        ``{"lmi_gamma", "riccati_gamma", "rel_gap", "seconds"}`` (``seconds``: the LMI route's time, 1–7 min).
     """
     import time
 
@@ -350,8 +350,7 @@ def synthesis_crosscheck(measure: int, tracking_type: int = 1, parameters: dict 
         lmi = imc_2dof(Gd, W1, M, rho=rho, method="lmi", check=False, strict=False, W2=W2)
         seconds = time.perf_counter() - start
     check = compare_routes(lmi, riccati, tol=SYNTHESIS_TOL)
-    return {"lmi_gamma": check.gamma_lmi, "riccati_gamma": check.gamma_closed_form, "rel_gap": check.rel_gap,
-            "seconds": round(seconds, 1)}
+    return check.record(seconds)
 
 
 def stored_crosscheck(measure: int, tracking_type: int = 1) -> dict | None:

@@ -162,8 +162,7 @@ def synthesis_crosscheck(riccati=None) -> dict:
     seconds = time.perf_counter() - start
     riccati = design(method="riccati", check=False) if riccati is None else riccati
     check = compare_routes(lmi, riccati, tol=SYNTHESIS_TOL)
-    return {"lmi_gamma": check.gamma_lmi, "riccati_gamma": check.gamma_closed_form, "rel_gap": check.rel_gap,
-            "seconds": round(seconds, 1)}
+    return check.record(seconds)
 
 
 def stored_crosscheck() -> dict:

@@ -359,5 +359,4 @@ def design_crosscheck(parameterisation, p) -> dict | None:
     lmi = parameterisation.synthesis(p, "lmi")
     seconds = time.perf_counter() - start
     check = compare_routes(lmi, riccati, tol=SYNTHESIS_TOL, value=parameterisation.compared)
-    return {"lmi_gamma": check.gamma_lmi, "riccati_gamma": check.gamma_closed_form, "rel_gap": check.rel_gap,
-            "seconds": round(seconds, 2)}
+    return check.record(seconds)
