@@ -48,13 +48,9 @@ _CLARABEL_ACCURATE = {"tol_gap_abs": 1e-10, "tol_gap_rel": 1e-10, "tol_feas": 1e
 #: Clarabel's ``max_threads``: ``None`` chooses by problem size (:func:`clarabel_threads`), a number is used
 #: as it is (0: the solver's default, one thread per core).
 CLARABEL_THREADS: int | None = None
-#: Up to this many scalar variables one thread is faster than the solver's default.  Measured on two quiet
-#: cores, clarabel 0.11.1 and cvxpy 1.9.4, the first minimisation of the H∞ synthesis SDPs of
-#: ``benchmarks/bench_synthesis.py``: 32 against 39 ms an iteration at 16 states (513 variables), 543 against
-#: 579 ms at 30 (1801), the same with numpy's BLAS on one thread (``OPENBLAS_NUM_THREADS=1``: 533 against
-#: 585 ms), so the cost is the solver's own thread synchronisation on a KKT system too small to share, not
-#: an oversubscription by BLAS.  (A loaded machine had suggested the opposite at 30 states.)  Larger problems
-#: were not measured and keep the default.
+#: Up to this many scalar variables one thread is faster than the solver's default: the solver's own thread
+#: synchronisation on a KKT system too small to share (measurements on the "How verification works" page,
+#: section "Solver threads"; larger problems were not measured and keep the default).
 SINGLE_THREAD_VARIABLES = 2000
 
 

@@ -259,30 +259,30 @@ def _closed_loop_certificate(R, S):
     return sym(np.linalg.solve(Pi1.T, Pi2.T).T)
 
 
+# The constants below were chosen by measurement; the figures are on the "How verification works" page
+# (section "Tuned constants of the LMI synthesis pipeline").
 #: Relative back-offs at which a controller is rebuilt from each minimisation's own ``(R, S)``.
 RAW_BACKOFFS = (1e-6, 1e-5, 3e-5, 6e-5, 1e-4)
 #: A centred solve is spent only if no raw pair verifies within this (relative) of the SDP optimum.
 CENTRED_TRIGGER = 2e-5
-#: Iteration cap of the first minimisation (it converges in 20–40; a solve that grinds on at clarabel's residual
-#: floor — measured on a 44-state glass-tube plant, about 5 s an iteration — is stopped and its last point judged).
+#: Iteration cap of the first minimisation (it converges in 20–40; one that grinds on at clarabel's residual
+#: floor is stopped and its last point judged).
 FIRST_MAX_ITER = 100
 #: Iteration cap of the re-solve in balanced coordinates (its last iterate is judged like any other); twice
-#: that for the further re-solves (the MIT example's second took 85).
+#: that for the further re-solves.
 BALANCED_MAX_ITER = 60
+#: Iteration cap of the centred and least-trace solves at a fixed level (they converge in 20–40).  The last
+#: iterate is kept: what it rebuilds is judged on the closed loop like any other candidate.
+FIXED_LEVEL_MAX_ITER = 120
 #: ``refine=True``: the third minimisation bounds ``R, S`` by this times the first solve's certificates.
 LOOSE_BOUND = 1e3
 #: Re-solve in coordinates balanced by the last solution while it lowered γ by more than this (relative).
-#: Measured: the glass-tube measure-3 Type-1 plant, 50.3588 → 50.3350 → 50.3301 (1.4e-4 → 6.2e-5 above the
-#: Riccati optimum with the third solve); on the random 16- and 30-state bench plants it adds no solve.
 REBALANCE_TRIGGER = 1e-4
 #: At most this many balanced re-solves.
 MAX_REBALANCES = 3
 #: Clarabel's tolerances for the first γ minimisation (the balanced re-solve and the library's other LMIs
 #: use 1e-10).  The first solve only has to find the coordinates that balance ``R`` and ``S``, and
-#: clarabel's last iterations towards 1e-10 are where it stalls (``optimal_inaccurate``).  Measured
-#: (clarabel 0.11.1) on random plants of 3–16 states, the README and IFAC mixed-sensitivity plants and
-#: an IMC plant with a double pole at z = 0.999: the verified γ 1e-8–6.9e-5 above the Riccati optimum
-#: (1e-10 for both solves: 2e-7–6.7e-5, 1.4–2× slower; 1e-7 for both: up to 1.8e-4 on the IMC plant).
+#: clarabel's last iterations towards 1e-10 are where it stalls (``optimal_inaccurate``).
 MINIMISATION_TOLERANCES = {"tol_gap_abs": 1e-7, "tol_gap_rel": 1e-7, "tol_feas": 1e-7}
 
 
@@ -383,9 +383,8 @@ def _minimisations(gp, solver, margin, refine):
     The first solve in the given coordinates, then re-solves in the coordinates balanced by the last
     solution (:func:`_lmi_balanced`): one always, and another (up to :data:`MAX_REBALANCES` in all) while
     the last re-solve lowered γ by more than :data:`REBALANCE_TRIGGER` — its coordinates were balanced
-    on a point far from the optimum, so the next are better.  Measured on the MIT mixed-sensitivity
-    example (a weight pole at z = 1 − 5e-6): 3.126, 0.923794, 0.923433, against the Riccati optimum
-    0.923399; on the random bench plants of 16 and 30 states the loop stops after one re-solve.
+    on a point far from the optimum, so the next are better (the MIT mixed-sensitivity example needs
+    two re-solves; the random bench plants one).
     """
     first = _minimise_gamma(gp, solver, margin, max_iter=FIRST_MAX_ITER)
     solves = [(first, gp)]
@@ -592,6 +591,13 @@ def _lmi_balanced(gp, R, S):
     return StateSimilarity(T, np.linalg.inv(T)).apply(gp)
 
 
+def _fixed_level_cap(solver):
+    """``solve`` keywords capping a fixed-level solve at :data:`FIXED_LEVEL_MAX_ITER` (clarabel only)."""
+    if (solver or "CLARABEL").upper() != "CLARABEL":
+        return {}
+    return {"options": {"max_iter": FIXED_LEVEL_MAX_ITER}, "accept_limit": True}
+
+
 def _small_solution(gp, gamma, solver, margin, t_star):
     """``(R, S, SolverInfo)`` of least trace with half the best margin ``t_star``: a better-conditioned ``X_cl``.
 
@@ -604,7 +610,7 @@ def _small_solution(gp, gamma, solver, margin, t_star):
     t = 0.5 * t_star
     constraints = [sym(b) << -t * np.eye(b.shape[0]) for b in blocks] + [sym(coupling) >> t * np.eye(2 * n)]
     info = solve(cp.Problem(cp.Minimize(cp.trace(R) + cp.trace(S)), constraints), solver=solver, margin=margin,
-                 gamma=gamma, what=f"least-trace H∞ synthesis LMI at γ = {gamma:.10g}")
+                 gamma=gamma, what=f"least-trace H∞ synthesis LMI at γ = {gamma:.10g}", **_fixed_level_cap(solver))
     return sym(R.value), sym(S.value), info
 
 
@@ -620,7 +626,7 @@ def _centred_solution(gp, gamma, solver, margin, bound):
     constraints = [sym(b) << -t * np.eye(b.shape[0]) for b in blocks]
     constraints += [sym(coupling) >> t * np.eye(2 * n), R << bound * np.eye(n), S << bound * np.eye(n), t <= 1.0]
     info = solve(cp.Problem(cp.Maximize(t), constraints), solver=solver, margin=margin, gamma=gamma,
-                 what=f"H∞ synthesis LMI at γ = {gamma:.10g}")
+                 what=f"H∞ synthesis LMI at γ = {gamma:.10g}", **_fixed_level_cap(solver))
     if t.value is None or t.value <= 0:
         raise InfeasibleError(f"the H∞ synthesis LMIs are infeasible at γ = {gamma:.10g} (best margin {t.value})",
                               gamma=gamma, status="infeasible")
