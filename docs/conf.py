@@ -15,6 +15,9 @@ numpydoc_class_members_toctree = False
 exclude_patterns = ["_build", "**.ipynb_checkpoints"]
 html_theme = "alabaster"
 suppress_warnings = ["autosummary.import_cycle"]
+# The notebooks write their formulas in dollar math ($…$, $$…$$, amsmath environments): myst parses them into
+# math nodes, which sphinx.ext.mathjax renders.
+myst_enable_extensions = ["dollarmath", "amsmath"]
 
 # The notebooks are executed by the test suite (tests/test_notebooks.py) and their outputs are refreshed by
 # docs/refresh_notebooks.py; the site shows the stored outputs.  LMIROBUST_DOCS_EXECUTE=1 re-executes them

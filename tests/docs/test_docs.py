@@ -19,3 +19,7 @@ def test_site_builds_with_the_user_guide(tmp_path):
     assert notebooks and all((html / "notebooks" / f"{name}.html").exists() for name in notebooks)
     assert "cross-check of the" in (html / "notebooks" / "02-hinf-two-ways.html").read_text(encoding="utf-8")
     assert (html / "generated" / "lmirobust.synthesis.html").exists()      # module notes docstrings refer to
+    for name in ("01-norms-two-ways", "02-hinf-two-ways", "03-loop-shaping", "08-real-parameters"):
+        page = (html / "notebooks" / f"{name}.html").read_text(encoding="utf-8")
+        # dollar math is parsed into math nodes that MathJax renders, not shown as raw LaTeX
+        assert "$$" not in page and "$\\gamma" not in page and 'class="math' in page, name
