@@ -44,14 +44,16 @@ from .results import (ControlDiagnosticResult, CrossCheck, ImcLoop, ImcResult, L
 from .uncertain import UncertainMatrix, UncertainSystem, ureal, uss
 from .uncertain.robust import RobustStabilityMargin, WorstCaseGain, robust_stability, worst_case_gain
 from .synthesis import h2_state_feedback, h2_syn, hinf_state_feedback, hinf_syn, lqg
-from .systems import GeneralizedPlant, as_discrete, c2d, discretize_weight, feedback_loop, lft, spectral_radius
+from .systems import (GeneralizedPlant, as_discrete, c2d, discretize_weight, feedback_loop, lft, minreal,
+                      spectral_radius, tf2ss)
 from .verify import crosscheck, verify
 
 __version__ = "0.1.0"
 
 __all__ = [
     # systems
-    "as_discrete", "c2d", "discretize_weight", "GeneralizedPlant", "lft", "feedback_loop", "spectral_radius",
+    "as_discrete", "tf2ss", "minreal", "c2d", "discretize_weight", "GeneralizedPlant", "lft", "feedback_loop",
+    "spectral_radius",
     # analysis
     "hinf_norm", "h2_norm",
     # synthesis

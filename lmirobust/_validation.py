@@ -12,6 +12,7 @@ import numbers
 import control
 import numpy as np
 
+from ._realization import minimal, side_by_side
 from .exceptions import AssumptionError, DimensionError, InputTypeError, InvalidOptionError, TimebaseError
 
 __all__ = [
@@ -138,18 +139,26 @@ def _check_proper(tf, name: str) -> None:
                     "frequency (a discrete one: divide by a power of z)")
 
 
+def _mimo_realization(tf: control.TransferFunction) -> control.StateSpace:
+    """A minimal realization of a MIMO transfer function without slycot (:mod:`lmirobust._realization`)."""
+    side = side_by_side(tf)
+    A, B, C = minimal(side.A, side.B, side.C)
+    return control.StateSpace(A, B, C, side.D, tf.dt)
+
+
 def as_statespace(sys, name: str = "sys") -> control.StateSpace:
     """Return ``sys`` as a checked ``control.StateSpace`` (any timebase).
 
     Accepts a ``StateSpace``, a ``TransferFunction`` or an ``(A, B, C, D[, dt])``
     tuple.  Checks that the entries are real and finite and that the system has
-    at least one input and one output.
+    at least one input and one output.  A MIMO transfer function is realized
+    minimally without slycot (:mod:`lmirobust._realization`).
     """
     if isinstance(sys, tuple):
         ss = _from_matrices(sys, name)
     elif isinstance(sys, control.TransferFunction):
         _check_proper(sys, name)
-        ss = control.ss(sys)
+        ss = control.ss(sys) if sys.ninputs == sys.noutputs == 1 else _mimo_realization(sys)
     elif isinstance(sys, control.StateSpace):
         ss = sys
     else:

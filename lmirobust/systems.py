@@ -13,10 +13,11 @@ import control
 import numpy as np
 
 from . import _validation as V
+from ._realization import minimal
 from .exceptions import AssumptionError, DimensionError, InvalidOptionError, LmiRobustWarning, TimebaseError
 from .results import LoopMaps
 
-__all__ = ["as_discrete", "c2d", "discretize_weight", "GeneralizedPlant", "lft", "feedback_loop", "spectral_radius"]
+__all__ = ["as_discrete", "tf2ss", "minreal", "c2d", "discretize_weight", "GeneralizedPlant", "lft", "feedback_loop", "spectral_radius"]
 
 
 def as_discrete(sys, name: str = "sys") -> control.StateSpace:
@@ -52,6 +53,67 @@ def as_discrete(sys, name: str = "sys") -> control.StateSpace:
     0.1
     """
     return V.discrete_system(sys, name)
+
+
+def tf2ss(sys, name: str = "sys") -> control.StateSpace:
+    """A minimal state-space realization of a proper transfer function, MIMO included, without slycot.
+
+    python-control's ``control.ss(tf)`` needs slycot for a MIMO transfer function; this builds the
+    realization entry by entry and removes what is uncontrollable or unobservable
+    (:mod:`lmirobust._realization`).  The library's functions accept transfer functions and call it
+    themselves.
+
+    Parameters
+    ----------
+    sys : TransferFunction, StateSpace or tuple
+        Proper system, any time base (a ``StateSpace`` is only made minimal).
+    name : str
+        Name used in error messages.
+
+    Returns
+    -------
+    StateSpace
+        Same transfer function and time base.
+
+    Examples
+    --------
+    >>> import control, lmirobust as lr
+    >>> G = control.tf([[[1.0], [2.0]], [[2.0], [4.0]]], [[[1, 1], [1, 1]], [[1, 1], [1, 1]]])
+    >>> lr.tf2ss(G).nstates      # one pole at s = −1 with a residue [[1, 2], [2, 4]] of rank one
+    1
+    """
+    return minreal(V.as_statespace(sys, name))
+
+
+def minreal(sys, tol: float | None = None) -> control.StateSpace:
+    """The controllable and observable part of a system (same transfer function), without slycot.
+
+    As python-control's ``minreal`` for state-space systems (which needs slycot's TB01PD): orthonormal
+    bases of the controllable, then of the observable subspace (:mod:`lmirobust._realization`).
+
+    Parameters
+    ----------
+    sys : StateSpace, TransferFunction or tuple
+        The system, any time base.
+    tol : float, optional
+        A direction is kept when its singular value in a staircase step exceeds ``tol``; default
+        ``1e3·n·eps·max(1, ‖A‖, ‖B‖, ‖C‖)``.
+
+    Returns
+    -------
+    StateSpace
+        Minimal realization in orthonormal coordinates of the states kept.
+
+    Examples
+    --------
+    >>> import numpy as np, lmirobust as lr
+    >>> G = lr.minreal((np.diag([0.5, 0.2]), np.array([[1.0], [0.0]]), np.array([[1.0, 1.0]]), np.zeros((1, 1)), 1.0))
+    >>> G.nstates                # the second state is not driven by the input
+    1
+    """
+    ss = V.as_statespace(sys)
+    A, B, C = minimal(ss.A, ss.B, ss.C, tol)
+    return control.StateSpace(A, B, C, ss.D, ss.dt)
 
 
 def c2d(sys, dt: float, method: str = "zoh", prewarp_frequency: float | None = None) -> control.StateSpace:

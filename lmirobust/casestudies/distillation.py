@@ -21,7 +21,7 @@ import control
 import numpy as np
 
 from ..design.weights import performance_weight
-from ..systems import c2d, discretize_weight
+from ..systems import c2d, discretize_weight, minreal, tf2ss
 
 __all__ = ["MuProblem", "distillation_robust_performance"]
 
@@ -62,9 +62,9 @@ def distillation_robust_performance(dt: float = 0.1) -> MuProblem:
     The closed loop is N = [[−w_I T_I, −w_I K S], [w_P S G, w_P S]] (S&P eq. 8.32).
     Structure: Δ_I = diag(δ₁, δ₂) and a full 2×2 performance block.
     """
-    G = c2d(control.ss(control.tf([[[87.8], [-86.4]], [[108.2], [-109.6]]],
-                                  [[[75.0, 1.0], [75.0, 1.0]], [[75.0, 1.0], [75.0, 1.0]]])), dt, method="zoh")
-    G = control.minreal(G, verbose=False)
+    G = c2d(tf2ss(control.tf([[[87.8], [-86.4]], [[108.2], [-109.6]]],
+                             [[[75.0, 1.0], [75.0, 1.0]], [[75.0, 1.0], [75.0, 1.0]]])), dt, method="zoh")
+    G = minreal(G)
     wi = discretize_weight(control.tf([1.0, 0.2], [0.5, 1.0]), dt, name="w_I")
     wp = performance_weight(2.0, 0.05, 1e-4, dt)
     W_I = control.append(wi, wi)

@@ -20,7 +20,8 @@ MAY_IMPORT_CASESTUDIES = ("lmirobust.cli", "lmirobust.demo")
 BASE = ("lmirobust.systems", "lmirobust.results", "lmirobust.exceptions", "lmirobust.blocks")
 #: Internals the routes may use besides the base types.
 INTERNALS = ("lmirobust._validation", "lmirobust._assumptions", "lmirobust._frequency", "lmirobust._progress",
-             "lmirobust._parallel", "lmirobust._balance", "lmirobust._coordinates", "lmirobust.gramians",
+             "lmirobust._parallel", "lmirobust._balance", "lmirobust._coordinates", "lmirobust._realization",
+             "lmirobust.gramians",
              "lmirobust.sampled_data", "lmirobust.delays")
 
 
