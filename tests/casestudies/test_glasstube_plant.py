@@ -104,10 +104,30 @@ def test_uncertain_gains_sample_to_the_process_with_those_gains(measure, rng):
             assert np.abs(a - b).max() <= 1e-10 * np.abs(b).max()
 
 
+def _leaves(data, path=()):
+    """``(path, value)`` of every leaf of a JSON structure."""
+    if isinstance(data, dict):
+        for key in sorted(data):
+            yield from _leaves(data[key], path + (key,))
+    elif isinstance(data, list):
+        for k, item in enumerate(data):
+            yield from _leaves(item, path + (k,))
+    else:
+        yield path, data
+
+
 def test_stored_surrogate_is_what_the_script_writes():
+    """The same structure and strings, numbers to 1e-9 (another machine's BLAS differs in the last digit)."""
     import json
 
-    assert json.loads(plant.DATA.read_text()) == json.loads(json.dumps(make_surrogate.surrogate()))
+    stored = list(_leaves(json.loads(plant.DATA.read_text())))
+    written = list(_leaves(json.loads(json.dumps(make_surrogate.surrogate()))))
+    assert [p for p, _ in stored] == [p for p, _ in written]
+    for (path, a), (_, b) in zip(stored, written):
+        if isinstance(a, float) or isinstance(b, float):
+            assert b == pytest.approx(a, rel=1e-9, abs=1e-12), path
+        else:
+            assert a == b, path
 
 
 def test_bad_measure():
