@@ -283,6 +283,30 @@ def _weighted_error(ss, reduced, output_weight, input_weight) -> float:
     return hinf_bracket(A, B, C, D)[0]
 
 
+#: ``M_r``'s feedthrough is refused beyond this condition number: ``M_r⁻¹`` would amplify rounding by as much.
+SINGULAR_FACTOR_COND = 1e8
+
+
+def _check_reduced_factors(error, Dm, hsv, order):
+    """Refuse reduced factors that define no usable system (:func:`ncf_reduce`'s Raises).
+
+    ``[N M]`` is co-inner (``‖[N M]‖∞ = 1``), so a factor error of 1 or more means ``[N_r M_r]`` may be
+    anything, ``M_r`` singular included: ``M_r⁻¹N_r`` is then no approximation, whatever its numbers.  The
+    lowest order whose a-priori bound ``2Σ_{k>r}σ_k`` is below 1 is named in the message.
+    """
+    cond = float(np.linalg.cond(Dm)) if Dm.size else 1.0
+    if error < 1.0 and cond <= SINGULAR_FACTOR_COND:
+        return
+    tails = 2.0 * np.concatenate([np.cumsum(hsv[::-1])[::-1], [0.0]])
+    safe = int(np.argmax(tails < 1.0))
+    why = (f"the factor error ‖[N − N_r, M − M_r]‖∞ = {error:.4g} is not below 1 (the normalized factors "
+           "have norm 1, so the reduced ones need not describe the system at all)" if error >= 1.0 else
+           f"the reduced factor M_r is singular at infinity (its feedthrough has condition number {cond:.3g}), "
+           "so M_r⁻¹N_r has a feedthrough that amplifies rounding by as much")
+    raise InvalidOptionError(f"ncf_reduce to order {order}: {why}; the lowest order whose a-priori factor "
+                             f"bound is below 1 is {safe} (bound {tails[safe]:.4g}): ask for order >= {safe}")
+
+
 def ncf_reduce(sys, order: int | None = None, method: str = "spa", *, tol: float | None = None) -> ReductionResult:
     """Reduce any discrete system (stable or not, minimal or not) through its normalized left coprime factors.
 
@@ -301,6 +325,13 @@ def ncf_reduce(sys, order: int | None = None, method: str = "spa", *, tol: float
         ``reduced = M_r⁻¹N_r``; ``hsv`` of ``[N M]``; ``error_bound`` is the
         factor bound (6.78) on ``‖[N − N_r, M − M_r]‖∞`` and ``error`` its achieved
         value; ``factors = {"N", "M", "N_r", "M_r"}``.
+
+    Raises
+    ------
+    InvalidOptionError
+        The achieved factor error is 1 or more, or ``M_r`` is singular at infinity (condition number of
+        its feedthrough above :data:`SINGULAR_FACTOR_COND`): the message names the lowest order whose
+        a-priori bound is below 1.
     """
     ss = checks.discrete_system(sys)
     N, M, NM = normalized_lcf(ss)[:3]
@@ -308,6 +339,7 @@ def ncf_reduce(sys, order: int | None = None, method: str = "spa", *, tol: float
     m = ss.ninputs
     Ar, Br, Cr, Dr = (np.asarray(X, dtype=float) for X in (NMr.A, NMr.B, NMr.C, NMr.D))
     Bn, Bm, Dn, Dm = Br[:, :m], Br[:, m:], Dr[:, :m], Dr[:, m:]
+    _check_reduced_factors(error, Dm, hsv, NMr.nstates)
     Dmi = np.linalg.inv(Dm)
     reduced = control.StateSpace(Ar - Bm @ Dmi @ Cr, Bn - Bm @ Dmi @ Dn, Dmi @ Cr, Dmi @ Dn, ss.dt)
     Nr = control.StateSpace(Ar, Bn, Cr, Dn, ss.dt)

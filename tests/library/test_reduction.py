@@ -235,3 +235,23 @@ def test_bad_weights(rng):
         lr.balred(G, 2, input_weight=np.eye(3))
     with pytest.raises(lr.TimebaseError):
         lr.balred(G, 2, input_weight=control.ss([[0.5]], [[1, 0]], [[1], [0]], np.eye(2), 0.37))
+
+
+def _two_by_two_loop_shaping_controller():
+    """An 8-state controller of a 2×2 loop-shaping design (PI-like weights, integrators at 1 − 1e-6)."""
+    dt = 0.1
+    Gc = control.tf([[[1.0], [0.5]], [[0.2], [1.0]]], [[[1, 1], [1, 2]], [[1, 1.5], [1, 0.8]]])
+    w = control.ss(control.tf([0.5, -0.35], [1, -1 + 1e-6], dt))
+    return lr.ncfsyn(lr.c2d(Gc, dt), control.append(w, w), method="riccati").controller
+
+
+def test_ncf_reduce_refuses_an_order_whose_factors_mean_nothing():
+    """A factor error ≥ 1 (here 1.31, with M_r nearly singular: a reduced D of 9e4) is refused, naming the
+    lowest order whose a-priori bound is below 1; that order is accepted."""
+    K = _two_by_two_loop_shaping_controller()
+    assert K.nstates == 8
+    with pytest.raises(lr.InvalidOptionError, match=r"order 1: the factor error .* order >= 2"):
+        lr.ncf_reduce(K, 1)
+    result = lr.ncf_reduce(K, 2)
+    assert result.error < 1.0 and result.error <= result.error_bound * (1 + 1e-9)
+    assert np.max(np.abs(result.reduced.D)) < 10 * np.max(np.abs(K.D)) + 1.0
