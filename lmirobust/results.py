@@ -61,9 +61,16 @@ def _short(value: Any) -> str:
 
 
 class _ReprMixin:
+    """``repr``: the fields in one line, arrays and systems by shape; ``str`` (what ``print`` shows): the
+    one-line ``summary()`` where the result has one."""
+
     def __repr__(self) -> str:
         parts = (f"{f.name}={_short(getattr(self, f.name))}" for f in dataclasses.fields(self) if f.repr)
         return f"{type(self).__name__}({', '.join(parts)})"
+
+    def __str__(self) -> str:
+        summary = getattr(self, "summary", None)
+        return summary() if callable(summary) else repr(self)
 
 
 @dataclass(frozen=True, repr=False)
@@ -501,7 +508,8 @@ class LoopShapingResult(SynthesisResult):
     margin : float
         ``1/γ``, the NCF robust-stability margin the design guarantees.
     achieved_margin : float
-        ``b(G_s, K∞)`` recomputed on the closed loop.
+        ``b(G_s, K∞)`` recomputed on the closed loop of the *shaped* plant (the margin the design
+        guarantees is ``margin``).
     shaped_plant : StateSpace
         ``G_s = W2 G W1``.
     kinf : StateSpace
@@ -510,6 +518,11 @@ class LoopShapingResult(SynthesisResult):
         Static prefilter for tracking (3.84–3.85): the reference enters between
         ``K∞`` and ``W1`` through this gain, which makes the steady-state gain from
         ``r`` to ``y`` exactly ``I``.
+    plant_margin : float
+        ``b(G, K)`` of the loop that runs: the plant itself with the whole feedback controller
+        (``W1 K∞ W2``; for a 2-DOF design its feedback part), positive feedback.  It differs from
+        ``achieved_margin`` because the weights are not part of the plant's coprime factors
+        (:func:`lmirobust.ncf_margin` recomputes it).
     """
 
     margin: float = 0.0
@@ -517,6 +530,15 @@ class LoopShapingResult(SynthesisResult):
     shaped_plant: Any = None
     kinf: Any = None
     reference_gain: Any = None
+    plant_margin: float | None = None
+
+    def summary(self) -> str:
+        """:meth:`SynthesisResult.summary` and a line with the three margins."""
+        shaped = "" if not self.achieved_margin else f", achieved on the shaped plant b(G_s, K∞) = {self.achieved_margin:.6g}"
+        plant = "" if self.plant_margin is None else f", on the plant itself b(G, K) = {self.plant_margin:.6g}"
+        lines = super().summary().split("\n")
+        lines.insert(1, f"margins: guaranteed 1/γ = {self.margin:.6g}{shaped}{plant}")
+        return "\n".join(lines)
 
 
 @dataclass(frozen=True, repr=False)

@@ -23,10 +23,10 @@ import control
 import numpy as np
 
 from .. import _validation as checks
-from ..exceptions import AssumptionError, InvalidOptionError, LmiRobustWarning
+from ..exceptions import AssumptionError, DimensionError, InvalidOptionError, LmiRobustWarning
 from ..ncf import ncf_gamma_closed_form, ncf_plant
 from ..results import CrossCheck, LoopShapingResult, SynthesisResult, TwoDofResult
-from ..robust_stabilization import margin_on_plant, ncf_gamma_opt
+from ..robust_stabilization import margin_on_plant, ncf_gamma_opt, ncf_margin
 from ..systems import discretize_weight, feedback_loop, lft
 from ..verify import SYNTHESIS_TOL, compare_routes, enforce, verify, with_crosscheck
 
@@ -37,8 +37,11 @@ def _weight(W, size, dt, name):
     if W is None:
         return control.StateSpace([], [], [], np.eye(size), dt)
     Wd = discretize_weight(W, dt, name=name, allow_integrators=True)
+    if Wd.ninputs == Wd.noutputs == 1 and size > 1:      # a scalar weight w means w·I, as MATLAB's loopsyn
+        Wd = control.append(*([Wd] * size))
     if Wd.ninputs != size or Wd.noutputs != size:
-        raise AssumptionError(f"{name} must be square {size}x{size} (it is inverted implicitly: K = W1 K∞ W2)")
+        raise DimensionError(f"{name} is {Wd.noutputs}x{Wd.ninputs} but must be {size}x{size} (or a scalar weight, "
+                             f"which means w·I): it is inverted implicitly, K = W1 K∞ W2")
     zeros = control.zeros(Wd) if Wd.nstates else np.zeros(0)
     # Zeros on the unit circle are allowed: the bilinear map sends the zeros at s = ∞ of a strictly proper
     # weight (extra poles for roll-off) to z = −1.
@@ -58,7 +61,8 @@ def ncfsyn(G, W1=None, W2=None, method: str = "lmi", factor: float = 1.1, *, che
         Discrete plant, ``p × m`` (square or not: the NCF robust-stabilization problem does not
         need a square plant; the reference gain does).
     W1, W2 : system, constant or None
-        Pre- (``m × m``) and post-compensators (``p × p``) (minimum phase, no pole outside the unit
+        Pre- (``m × m``) and post-compensators (``p × p``; a SISO weight or a number ``w`` means
+        ``w·I``) (minimum phase, no pole outside the unit
         circle - integrators are allowed, e.g. the PI form of the thesis's (4.46);
         continuous ones are discretised by the bilinear map).  ``None`` is the identity.
     method : {"lmi", "riccati"}
@@ -104,7 +108,7 @@ def ncfsyn(G, W1=None, W2=None, method: str = "lmi", factor: float = 1.1, *, che
     reference_gain = _reference_gain(loop, Gs) if loop.stable else None
     return LoopShapingResult(K, res.closed_loop, gamma, method, res.certificates, res.solver, res.verification,
                              "hinf", gamma_opt, (), 1.0 / gamma, margin_on_plant(plant, kinf), shaped, kinf,
-                             reference_gain)
+                             reference_gain, plant_margin=ncf_margin(Gs, K, sign=1))
 
 
 
@@ -283,8 +287,9 @@ def lsdp_2dof(G, W1, Mo, rho: float = 1.0, method: str = "lmi", gamma: float | N
                                           K.dt) * _block_diag_ss(np.eye(p), W2d))
     certificates = {**res.certificates, "parrott_bound": bound, "plant": plant}
     return TwoDofResult(two_dof, res.closed_loop, res.gamma, method, certificates, res.solver, res.verification,
-                        "hinf", res.gamma_opt, res.history, 1.0 / res.gamma, 0.0, shaped, K, scale, prefilter,
-                        feedback, model_error)
+                        "hinf", res.gamma_opt, res.history, 1.0 / res.gamma, 0.0, shaped, K, scale,
+                        plant_margin=ncf_margin(Gs0, feedback, sign=1), prefilter=prefilter, feedback=feedback,
+                        model_error=model_error)
 
 
 def _block_diag_ss(D, W):

@@ -116,6 +116,19 @@ def test_ncfsyn_on_the_ifac_plant(method):
     assert np.allclose(inner.GS(1.0) * res.reference_gain[0, 0], 1.0, atol=1e-9)   # (3.84–3.85): unit DC gain
 
 
+def test_ncfsyn_reports_the_margin_of_the_loop_that_runs():
+    """``plant_margin`` is b(G, W1K∞W2), not the shaped plant's b(G_s, K∞): equal without weights (two
+    different NCF plants computed), different with them, and printed beside it."""
+    G = resonant_lag_plant(0.1)
+    plain = lr.ncfsyn(G, method="riccati", factor=1.1)
+    assert plain.plant_margin == pytest.approx(plain.achieved_margin, rel=1e-8)
+    W1 = lr.discretize_weight(2 * (s + 1) / (s + 1e-3), 0.1)
+    shaped = lr.ncfsyn(G, W1, method="riccati", factor=1.1)
+    assert shaped.plant_margin == pytest.approx(lr.ncf_margin(G, shaped.controller, sign=+1), rel=1e-12)
+    assert abs(shaped.plant_margin - shaped.achieved_margin) > 1e-3
+    assert f"b(G, K) = {shaped.plant_margin:.6g}" in str(shaped) and "b(G_s, K∞)" in str(shaped)
+
+
 def test_ncfsyn_with_integral_action_in_w1():
     # the thesis's PI form (4.46), W1 = 3.33 + a/s (a is garbled in the OCR; a = 1 here)
     G = resonant_lag_plant(0.1)
@@ -130,8 +143,11 @@ def test_ncfsyn_bad_inputs():
     G = resonant_lag_plant(0.1)
     with pytest.raises(lr.InvalidOptionError, match="below the optimum"):
         lr.ncfsyn(G, factor=0.9)
-    with pytest.raises(lr.AssumptionError, match="must be square 2x2"):
-        lr.ncfsyn(control.ss(np.eye(2) * 0.5, np.ones((2, 2)), np.ones((1, 2)), np.zeros((1, 2)), 0.1), W1=2.0)
+    wide = control.ss(np.eye(2) * 0.5, np.eye(2), np.ones((1, 2)), np.zeros((1, 2)), 0.1)
+    with pytest.raises(lr.DimensionError, match="W1 is 3x3 but must be 2x2"):
+        lr.ncfsyn(wide, W1=np.eye(3))
+    scalar, matrix = lr.ncfsyn(wide, W1=2.0, method="riccati"), lr.ncfsyn(wide, W1=2.0 * np.eye(2), method="riccati")
+    assert scalar.gamma == pytest.approx(matrix.gamma, rel=1e-9)           # a scalar weight means w·I
     with pytest.raises(lr.AssumptionError, match="minimum phase"):
         lr.ncfsyn(G, W1=lr.c2d((1 - s) / (s + 1), 0.1, method="bilinear"))
     with pytest.raises(lr.AssumptionError, match="not stable"):
