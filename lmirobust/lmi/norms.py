@@ -231,13 +231,48 @@ def _certified_near(A, B, C, D, scale, tail, lower, solver):
             level = lower * (1 + delta) / scale - tail
             try:
                 P, info = _feasible_brl(*realization, level, solver)
-                certified = _certified_level(*realization, P, level)
+                P, certified = _refined_certificate(*realization, P, level, solver)
             except SolverError:
                 continue
             value = _checked_value((certified + tail) * scale, lower)
             if lower >= value * (1 - HINF_BRACKET):
                 return value, realization, P, info
     return None
+
+
+#: Correction SDPs of a fixed-level bounded-real certificate (:func:`_refined_certificate`).
+BRL_REFINEMENTS = 2
+
+
+def _refined_certificate(A, B, C, D, P, level, solver):
+    """``(P, certified level)``: the solver's ``P`` at ``level``, corrected by up to :data:`BRL_REFINEMENTS` SDPs.
+
+    Iterative refinement, as for the H2 bound (:class:`_Refinement`): with ``M₀ = BRL(P, level)`` and
+    ``s = ‖M₀‖``, the bounded-real matrix of ``P + s·Δ`` is ``s·(M₀/s + L(Δ))`` with ``L`` the part linear in
+    ``P`` (``[[AᵀΔA − Δ, AᵀΔB, 0], [BᵀΔA, BᵀΔB, 0], [0, 0, 0]]``), so minimising the largest eigenvalue of
+    ``M₀/s + L(Δ)`` — data of unit size — applies the solver's relative accuracy to the correction, not to
+    ``P``.  Near the circle the fixed-level SDP leaves ``λmax(M₀)`` at a few 1e-12 *above* 0 in the
+    Lyapunov block, where raising γ does not help; one correction takes it below 0 (three resonances at
+    1 − 5e-7: +2.4e-12 → −4.7e-13).  ``‖Δ‖ ≤ 10‖P‖/s`` keeps the correction a correction.
+    """
+    for _ in range(BRL_REFINEMENTS):
+        try:
+            return P, _certified_level(A, B, C, D, P, level)
+        except SolverError:
+            pass
+        M0 = sym_np(brl_matrix(A, B, C, D, P, level))
+        s = float(np.linalg.norm(M0, 2))
+        n, m, p = A.shape[0], B.shape[1], C.shape[0]
+        delta, lam = cp.Variable((n, n), symmetric=True), cp.Variable()
+        linear = cp.bmat([[A.T @ delta @ A - delta, A.T @ delta @ B, np.zeros((n, p))],
+                          [B.T @ delta @ A, B.T @ delta @ B, np.zeros((m, p))],
+                          [np.zeros((p, n)), np.zeros((p, m)), np.zeros((p, p))]])
+        M = M0 / s + linear
+        solve(cp.Problem(cp.Minimize(lam), [(M + M.T) / 2 << lam * np.eye(M.shape[0]),
+                                            cp.norm(delta, 2) <= 10 * np.linalg.norm(P, 2) / s]),
+              solver=solver, margin=0.0, what="bounded-real certificate correction")
+        P = sym_np(P + s * delta.value)
+    return P, _certified_level(A, B, C, D, P, level)
 
 
 def _feasible_brl(A, B, C, D, level, solver):

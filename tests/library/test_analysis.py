@@ -90,6 +90,25 @@ def test_lightly_damped_peak_frequency():
     assert res.certificate["upper"] <= res.value * (1 + 1e-6)
 
 
+@pytest.mark.parametrize("seed", [58, 61, 111])
+def test_hinf_lmi_certifies_three_sharp_resonances_near_the_circle(seed):
+    """The modes of SLICOT AB13DD's documentation example and a third (ζ = 1e-5 … 1.4e-4), ZOH-sampled: poles
+    within 5e-7 … 2e-6 of the circle and peaks of 4e4–8e4.  The fixed-level bounded-real SDP left its
+    certificate 1e-12 infeasible; its correction SDP certifies σ̄(1 + 5e-7)."""
+    rng = np.random.default_rng(seed)
+    A = np.zeros((6, 6))
+    for k, (w2, c) in enumerate(((0.5, 2e-4), (1.0, 2e-5), (2.0, 2e-4 * np.sqrt(2.0)))):
+        A[2 * k:2 * k + 2, 2 * k:2 * k + 2] = [[0.0, 1.0], [-w2, -c]]
+    m, p = rng.integers(1, 3), rng.integers(1, 3)
+    G = control.sample_system(control.ss(A, rng.standard_normal((6, m)), rng.standard_normal((p, 6)),
+                                         rng.standard_normal((p, m))), rng.uniform(0.05, 0.5), method="zoh")
+    exact = lr.hinf_norm(G).value
+    lmi = lr.hinf_norm(G, method="lmi")
+    assert exact > 1e4 and lmi.value == pytest.approx(exact, rel=2e-6)
+    assert lmi.value >= exact * (1 - 1e-9)                  # an upper bound, certified by its P
+    assert lr.verify(lmi).passed
+
+
 def test_h2_lmi_refuses_rather_than_misleads_when_ill_conditioned():
     G = HARD["lightly damped, zeta=1e-4"]
     exact = lr.h2_norm(G).value
