@@ -9,13 +9,10 @@ Industrial Production Processes: A Discrete-Time Multi-Objective Approach*, PhD 
 (c. 1995), "the thesis" in the docstrings.
 """
 
-from .analysis import h2_norm, hinf_norm
-from .delays import DelayFactorization, add_delays, delay_factorization
-from .design import (feedback_from_imc, imc_2dof, imc_fir_syn, imc_from_feedback, imc_loop, imc_ncfsyn, imc_syn,
-                     lq_imf, lsdp_2dof, mixsyn, mixsyn_plant, musyn, ncfsyn, performance_weight, simulate_imc)
-from .design.control_diagnostics import (H2SeparationResult, control_diagnostic_syn, diagnostic_limits,
-                                          h2_control_diagnostic)
-from .design.moi import Inequality, MoiResult, moi
+import sys
+import types
+
+from . import _lazy
 from .exceptions import (
     AssumptionError,
     DimensionError,
@@ -24,29 +21,60 @@ from .exceptions import (
     InputTypeError,
     InvalidOptionError,
     IterationLimitError,
-    UnsupportedError,
     LmiRobustError,
     LmiRobustWarning,
     SolverError,
     TimebaseError,
+    UnsupportedError,
     VerificationError,
     VerificationWarning,
 )
-from .mu import mu_lower_bound, mu_sweep, mu_upper_bound, robust_performance
-from .ncf import CoprimeFactors, ncf
-from .plotting import mu_plot, sigma_plot
-from .robust_stabilization import ncf_gamma_opt, ncf_margin
-from .reduction import balred, hankel_singular_values, ncf_reduce
-from .results import (ControlDiagnosticResult, CrossCheck, ImcLoop, ImcResult, LoopMaps, LoopShapingResult, MuResult, MusynResult, MuSweep,
-                      NormResult,
-                      ReductionResult, RobustAnalysis, SolverInfo, SynthesisResult, TwoDofResult,
-                      VerificationReport)
-from .uncertain import UncertainMatrix, UncertainSystem, ureal, uss
-from .uncertain.robust import RobustStabilityMargin, WorstCaseGain, robust_stability, worst_case_gain
-from .synthesis import h2_state_feedback, h2_syn, hinf_state_feedback, hinf_syn, lqg
-from .systems import (GeneralizedPlant, as_discrete, c2d, discretize_weight, feedback_loop, lft, minreal,
-                      spectral_radius, tf2ss)
-from .verify import crosscheck, verify
+
+#: Where each public name lives.  They are imported on first use (PEP 562), so that ``import lmirobust`` and
+#: ``lmirobust --help`` do not pay for python-control, cvxpy and scipy before anything needs them.
+_SOURCES = {
+    **dict.fromkeys(['h2_norm', 'hinf_norm'], ".analysis"),
+    **dict.fromkeys(['DelayFactorization', 'add_delays', 'delay_factorization'], ".delays"),
+    **dict.fromkeys(['feedback_from_imc', 'imc_2dof', 'imc_fir_syn', 'imc_from_feedback', 'imc_loop', 'imc_ncfsyn',
+                     'imc_syn', 'lq_imf', 'lsdp_2dof', 'mixsyn', 'mixsyn_plant', 'musyn', 'ncfsyn',
+                     'performance_weight', 'simulate_imc'], ".design"),
+    **dict.fromkeys(['H2SeparationResult', 'control_diagnostic_syn', 'diagnostic_limits', 'h2_control_diagnostic'], ".design.control_diagnostics"),
+    **dict.fromkeys(['Inequality', 'MoiResult', 'moi'], ".design.moi"),
+    **dict.fromkeys(['mu_lower_bound', 'mu_sweep', 'mu_upper_bound', 'robust_performance'], ".mu"),
+    **dict.fromkeys(['CoprimeFactors', 'ncf'], ".ncf"),
+    **dict.fromkeys(['mu_plot', 'sigma_plot'], ".plotting"),
+    **dict.fromkeys(['ncf_gamma_opt', 'ncf_margin'], ".robust_stabilization"),
+    **dict.fromkeys(['balred', 'hankel_singular_values', 'ncf_reduce'], ".reduction"),
+    **dict.fromkeys(['ControlDiagnosticResult', 'CrossCheck', 'ImcLoop', 'ImcResult', 'LoopMaps', 'LoopShapingResult',
+                     'MuResult', 'MuSweep', 'MusynResult', 'NormResult', 'ReductionResult',
+                     'RobustAnalysis', 'SolverInfo', 'SynthesisResult', 'TwoDofResult',
+                     'VerificationReport'], ".results"),
+    **dict.fromkeys(['UncertainMatrix', 'UncertainSystem', 'ureal', 'uss'], ".uncertain"),
+    **dict.fromkeys(['RobustStabilityMargin', 'WorstCaseGain', 'robust_stability', 'worst_case_gain'], ".uncertain.robust"),
+    **dict.fromkeys(['h2_state_feedback', 'h2_syn', 'hinf_state_feedback', 'hinf_syn', 'lqg'], ".synthesis"),
+    **dict.fromkeys(['GeneralizedPlant', 'as_discrete', 'c2d', 'discretize_weight', 'feedback_loop', 'lft', 'minreal',
+                     'spectral_radius', 'tf2ss'], ".systems"),
+    **dict.fromkeys(['crosscheck', 'verify'], ".verify"),
+}
+#: Public functions that share their name with a module of the package (``lmirobust.verify``,
+#: ``lmirobust.ncf``): the import system would bind the module to the package attribute when the module is
+#: first imported; :class:`_Package` keeps the function there, as the eager imports of earlier versions did.
+_SHADOWED = frozenset(name for name in _SOURCES if _SOURCES[name] == f".{name}")
+
+
+__getattr__, __dir__ = _lazy.exports(__name__, _SOURCES)
+
+
+class _Package(types.ModuleType):
+    """The package module: a submodule named like a public function does not replace the function."""
+
+    def __setattr__(self, name, value):
+        if name in _SHADOWED and isinstance(value, types.ModuleType):
+            return
+        super().__setattr__(name, value)
+
+
+sys.modules[__name__].__class__ = _Package
 
 __version__ = "0.1.0"
 

@@ -174,7 +174,7 @@ def _add_demo(sub) -> None:
 
 def _add_ifac93(sub) -> None:
     """The ``ifac93`` subcommand."""
-    from .casestudies.ifac1993.designs import METHODS
+    from .casestudies.ifac1993.methods import METHODS
     ifac = sub.add_parser("ifac93", help="the IFAC 1993 benchmark (thesis chapter 4): MOI designs, time-varying "
                           "simulation, Tables 4.1–4.3")
     ifac.add_argument("--stress", type=int, choices=(1, 2, 3), help="stress level of one design (with --method)")

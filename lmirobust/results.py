@@ -533,7 +533,13 @@ class LoopShapingResult(SynthesisResult):
     plant_margin: float | None = None
 
     def summary(self) -> str:
-        """:meth:`SynthesisResult.summary` and a line with the three margins."""
+        """:meth:`SynthesisResult.summary` with a line of the three margins after the first.
+
+        Returns
+        -------
+        str
+            A few lines: the level, the margins, the verification report.
+        """
         shaped = "" if not self.achieved_margin else f", achieved on the shaped plant b(G_s, K∞) = {self.achieved_margin:.6g}"
         plant = "" if self.plant_margin is None else f", on the plant itself b(G, K) = {self.plant_margin:.6g}"
         lines = super().summary().split("\n")

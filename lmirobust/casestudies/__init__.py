@@ -8,7 +8,11 @@
 The library never imports these (a test reads the import graph); the console script and the demo run them.
 """
 
-from .distillation import MuProblem, distillation_robust_performance
-from .ifac1993 import NOMINAL_PARAMETERS, ifac1993_nominal, ifac1993_nominal_continuous, ifac1993_uncertain
+from .._lazy import exports
+
+_SOURCES = {**dict.fromkeys(["MuProblem", "distillation_robust_performance"], ".distillation"),
+            **dict.fromkeys(["NOMINAL_PARAMETERS", "ifac1993_nominal", "ifac1993_nominal_continuous",
+                             "ifac1993_uncertain"], ".ifac1993")}
+__getattr__, __dir__ = exports(__name__, _SOURCES)     # imported on first use (lmirobust._lazy)
 
 __all__ = ["ifac1993_nominal", "ifac1993_nominal_continuous", "ifac1993_uncertain", "distillation_robust_performance", "MuProblem"]

@@ -142,3 +142,23 @@ def test_base_types_import_nothing_above_them():
     for module in BASE:
         above = sorted(t for t in GRAPH[module] if not _in(t, *BASE, *INTERNALS, "lmirobust.plotting"))
         assert above == [], module
+
+
+def test_import_and_help_load_neither_control_nor_cvxpy():
+    """Public names are imported on first use (lmirobust._lazy): ``import lmirobust`` and the console script's
+    ``--help`` load none of the heavy dependencies; the first use of a name loads what it needs."""
+    import subprocess
+    import sys
+
+    code = ("import sys, contextlib, io, lmirobust\n"
+            "from lmirobust.cli import main\n"
+            "with contextlib.redirect_stdout(io.StringIO()):\n"
+            "    try:\n        main(['--help'])\n    except SystemExit:\n        pass\n"
+            "heavy = sorted(m for m in ('control', 'cvxpy', 'scipy', 'matplotlib') if m in sys.modules)\n"
+            "print(','.join(heavy) or '-')\n"
+            "lmirobust.hinf_norm\n"
+            "import types\n"
+            "print('control' in sys.modules, *(isinstance(f, types.FunctionType) for f in (lmirobust.verify, lmirobust.ncf)))\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.split() == ["-", "True", "True", "True"]      # verify and ncf: the functions, not the modules

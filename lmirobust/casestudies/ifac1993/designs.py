@@ -46,6 +46,7 @@ from ...design.moi import functionals as F
 from ...design.moi import DesignValue, Inequality, moi, on_step
 from ...design.moi.parameterisations import PARAMETERISATIONS
 from ...exceptions import InvalidOptionError, VerificationError
+from .methods import METHODS
 from .plant import DEFAULT_SAMPLE_TIME, ifac1993_nominal, vertex_plants
 
 #: Length (s) of the design step responses (longer than every settling bound).
@@ -54,8 +55,6 @@ DURATION = 30.0
 __all__ = ["DURATION", "METHODS", "BOUNDS", "METHOD_BOUNDS", "VALIDATION", "DesignProblem", "design_problem", "design",
            "validate", "stored_design", "stored_designs", "synthesis_crosscheck"]
 
-#: Method names of ``lmirobust ifac93 --method`` (``adaptive`` is the level-3 mixsyn design with Fig. 4.4).
-METHODS = ("pi", "pid", "lqg", "mixsyn", "lsdp", "lsdp-prefilter", "lsdp-2dof", "mu", "adaptive")
 
 #: εᵢ per stress level: rigid (4.36), (4.37), (4.40); relaxable rise (4.38) and settling (4.39).
 #: The rise-time bounds are a start: :func:`design` tightens them while admissible points exist.
