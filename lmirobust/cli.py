@@ -12,36 +12,50 @@ from pathlib import Path
 __all__ = ["main"]
 
 
+def _status(text: str) -> None:
+    """Say on stderr what is running before a long step, when someone is watching (a terminal, or
+    ``LMIROBUST_PROGRESS=1``; the rule of the progress bars, :mod:`lmirobust._progress`)."""
+    from ._progress import progress_enabled
+
+    if progress_enabled(None):
+        print(f"... {text}", file=sys.stderr, flush=True)
+
+
 def _demo(args) -> int:
     from .demo import demo_plants, format_table, run_demo
 
     start = time.perf_counter()
-    plants = demo_plants()
-    rows = run_demo(plants)
     width = args.width
     print("\n".join(textwrap.wrap("lmirobust demo: each quantity by the closed-form route and by the LMI route "
                                   "(SLICOT: ab13dd for H∞ norms, ab13md for μ; for μ the closed-form column is the "
-                                  "fast Osborne + BFGS route); sample time 0.1 s unless a T is named", width)) + "\n")
+                                  "fast Osborne + BFGS route); sample time 0.1 s unless a T is named", width)) + "\n",
+          flush=True)
+    _status("norms, syntheses, μ and IMC designs by both routes (about 10 s)")
+    plants = demo_plants()
+    rows = run_demo(plants)
     print(format_table(rows, width))
     from .demo import reduction_rows
 
-    print("\nModel reduction (Hammarling Cholesky factors, balanced SPA / truncation):\n")
+    print("\nModel reduction (Hammarling Cholesky factors, balanced SPA / truncation):\n", flush=True)
     print("\n".join(reduction_rows()))
     from .demo import dk_rows
 
     print("\n" + "\n".join(textwrap.wrap("D-K iteration (μ-synthesis), LV distillation column, input uncertainty + "
-                                         "performance, T = 0.1 min:", width)) + "\n")
+                                         "performance, T = 0.1 min:", width)) + "\n", flush=True)
+    _status("D-K iteration (about 15 s)")
     print("\n".join(dk_rows(width=width)))
     from .demo import real_parameter_rows
 
     print("\n" + "\n".join(textwrap.wrap("Real parameters: the IFAC 1993 loop (mixsyn K) over K, T1, T2, ω0, ζ each "
                                          "± 10 % (an assumed box; the thesis's table is damaged in the OCR), "
-                                         "bilinear LFT, margin certified on frequency arcs:", width)) + "\n")
+                                         "bilinear LFT, margin certified on frequency arcs:", width)) + "\n",
+          flush=True)
+    _status("the robust-stability margin over the parameter box, certified on frequency arcs (about 20 s)")
     print("\n".join(real_parameter_rows(width)))
     from .demo import control_diagnostic_rows
 
     print("\n" + "\n".join(textwrap.wrap("Integrated control and diagnostics (chapter 9): the 4-DOF H∞ design of "
-                                         "the jet-engine surrogate, Ts = 0.02 s:", width)) + "\n")
+                                         "the jet-engine surrogate, Ts = 0.02 s:", width)) + "\n", flush=True)
     print("\n".join(control_diagnostic_rows(width, both_routes=args.full)))
     failed = [r for r in rows if not r.verified]
     print(f"\n{len(rows)} rows, {len(failed)} failed verification, {time.perf_counter() - start:.1f} s")
@@ -136,6 +150,8 @@ def _glasstube(args) -> int:
     if args.crosscheck:
         print(f"Glass tube, measure {args.measure}, Type {args.type}: solving the design's H∞ problem by the LMI "
               "route (1-7 min) ...", flush=True)
+    _status(f"glass tube, measure {args.measure}, Type {args.type}: the stored design, its loop on the model bank "
+            "and the true process" + (" and the identification" if args.identify else "") + " (10–30 s)")
     study = run_study(args.measure, args.type, identify=args.identify, seed=args.seed, margin=args.margin,
                       crosscheck=args.crosscheck)
     return _write_study(study, args, write_figures, one_line=True)

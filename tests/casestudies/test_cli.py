@@ -44,6 +44,23 @@ def test_demo_command_writes_plots(tmp_path, capsys, monkeypatch):
     assert (tmp_path / "sigma-ifac-1993-4-1-zoh.png") in pngs                # named after the plant
 
 
+def test_long_steps_are_announced_when_someone_is_watching(capsys, monkeypatch):
+    """Before each long section the demo says on stderr what is running (a terminal, or LMIROBUST_PROGRESS=1);
+    in a pipe it is silent there (the other tests)."""
+    import lmirobust.demo as demo
+
+    for section in ("run_demo", "reduction_rows", "dk_rows", "real_parameter_rows", "control_diagnostic_rows"):
+        monkeypatch.setattr(demo, section, lambda *args, **kwargs: [])
+    monkeypatch.setattr(demo, "demo_plants", lambda: {})
+    monkeypatch.setenv("LMIROBUST_PROGRESS", "1")
+    assert main(["demo"]) == 0
+    err = capsys.readouterr().err
+    assert "... D-K iteration" in err and "... the robust-stability margin" in err and "... norms" in err
+    monkeypatch.setenv("LMIROBUST_PROGRESS", "0")
+    main(["demo"])
+    assert capsys.readouterr().err == ""
+
+
 def test_demo_table_fits_the_width_asked_for():
     from lmirobust.demo import DemoRow, format_table
 
