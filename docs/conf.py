@@ -13,7 +13,9 @@ autodoc_default_options = {"members": True}
 numpydoc_show_class_members = False
 numpydoc_class_members_toctree = False
 exclude_patterns = ["_build", "**.ipynb_checkpoints"]
-html_theme = "alabaster"
+html_theme = "furo"          # full-width code and tables (alabaster's fixed column made them scroll)
+copyright = "2026, lmirobust developers"
+nb_merge_streams = True       # a cell's printed lines in one block (a table printed row by row stays one table)
 suppress_warnings = ["autosummary.import_cycle"]
 # The notebooks write their formulas in dollar math ($…$, $$…$$, amsmath environments): myst parses them into
 # math nodes, which sphinx.ext.mathjax renders.

@@ -320,7 +320,10 @@ def hinf_syn(P, nmeas: int | None = None, ncon: int | None = None, method: str =
         ``None``: the (near-)optimal controller; a number: the controller at that
         level (``InfeasibleError`` below the optimum, with the optimum in the message).
     check : {True, False, "full"}
-        See the module docstring.
+        ``True`` (default): with ``method="lmi"`` the Riccati route is solved too and the optimal γ of
+        the two must agree to :data:`lmirobust.verify.SYNTHESIS_TOL`; ``"full"``: the second route for
+        ``method="riccati"`` as well; ``False``: no second route.  The closed-loop checks run always
+        (:mod:`lmirobust.synthesis`).
     strict : bool
         A failed verification raises ``VerificationError`` (``False``: warns).
     rtol : float
