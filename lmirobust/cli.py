@@ -100,6 +100,10 @@ def _ifac93(args) -> int:
     if args.table is None and args.method is None:
         print("lmirobust ifac93: --stress needs --method, one of " + ", ".join(METHODS), file=sys.stderr)
         return 2
+    if args.table is not None and args.method is not None:
+        print("lmirobust ifac93: --method is for one design (--stress S --method M); --table S runs every method",
+              file=sys.stderr)
+        return 2
     stress = args.table or args.stress
     study = run_study(stress, None if args.table is not None else [args.method], runs=args.runs, seed=args.seed,
                       redesign=args.redesign, margins=args.margins, crosscheck=args.crosscheck, echo=print)
@@ -110,11 +114,13 @@ def _ifac93(args) -> int:
         import matplotlib
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
-        method, result = next(iter(study.results.items()))
-        fig = benchmark_plot(result, f"IFAC 1993, stress level {stress}, {method}: {result.runs} runs")
-        fig.savefig(args.plot, dpi=110)
-        plt.close(fig)
-        print(f"wrote {args.plot}")
+        target = Path(args.plot)
+        for method, result in study.results.items():      # with --table one file per method: F-<method>.png
+            path = target if len(study.results) == 1 else target.with_name(f"{target.stem}-{method}{target.suffix}")
+            fig = benchmark_plot(result, f"IFAC 1993, stress level {stress}, {method}: {result.runs} runs")
+            fig.savefig(path, dpi=110)
+            plt.close(fig)
+            print(f"wrote {path}")
     return 0
 
 
@@ -206,7 +212,8 @@ def _add_ifac93(sub) -> None:
     ifac.add_argument("--crosscheck", action="store_true", help="solve each design's synthesis step again by the "
                       "LMI and the Riccati route now and print both levels and the gap (stored designs carry theirs; "
                       "about a second per design)")
-    ifac.add_argument("--plot", metavar="FILE", help="write the runs' outputs and inputs to FILE (PNG)")
+    ifac.add_argument("--plot", metavar="FILE", help="write the runs' outputs and inputs to FILE (PNG; with --table one "
+                      "file per method, FILE-<method>.png)")
     ifac.add_argument("--json", metavar="FILE", help="write the rows and controllers to FILE")
     ifac.set_defaults(func=_ifac93)
 
@@ -273,6 +280,11 @@ def main(argv: list[str] | None = None) -> int:
     except LmiRobustError as exc:
         print(f"lmirobust {args.command}: error: {str(exc).splitlines()[0]}", file=sys.stderr)
         return 2
+    except BrokenPipeError:          # the reader went away (``lmirobust … | head``): stop quietly
+        import os
+
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 1
 
 
 if __name__ == "__main__":

@@ -95,3 +95,17 @@ def test_a_library_error_is_one_line_with_exit_status_2(capsys, monkeypatch):
     assert main(["jetengine"]) == 2
     err = capsys.readouterr().err
     assert err == "lmirobust jetengine: error: the reduced controller does not stabilize the engine\n"
+
+
+def test_study_reports_fit_100_columns(capsys):
+    """The tables and prose of ``ifac93`` and ``glasstube`` at most 100 characters a line (they reached 139
+    and 209), violated bounds told apart from their bound, rise bounds in their natural form."""
+    from lmirobust.casestudies.glasstube.study import _violation
+
+    assert main(["ifac93", "--stress", "1", "--method", "pi", "--runs", "2"]) == 0
+    assert main(["glasstube"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert max(len(line) for line in lines) <= 100, max(lines, key=len)
+    assert any("μ box margin" in line for line in lines)                       # the margin column has a header
+    assert _violation("od_overshoot", 1.0004, 1.0) == "od_overshoot 1.0004 > 1"
+    assert _violation("wt_rise", -0.1757, -0.18) == "wt_rise: min y 0.1757 < 0.18"

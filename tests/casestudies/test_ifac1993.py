@@ -209,11 +209,13 @@ def test_cli_json_layout(tmp_path, capsys):
 
 def test_cli_table_prints_every_method_beside_the_thesis(tmp_path, capsys):
     out = tmp_path / "table.json"
-    assert main(["ifac93", "--table", "1", "--runs", "2", "--json", str(out)]) == 0
+    assert main(["ifac93", "--table", "1", "--runs", "2", "--json", str(out), "--plot", str(tmp_path / "F.png")]) == 0
     text = capsys.readouterr().out
     assert "thesis" in text and "pi (4.42)" in text
     methods = [r["method"] for r in json.loads(out.read_text())["rows"]]
     assert set(methods) <= set(METHODS) and "lqg" in methods
+    # --plot with --table: one figure per method (it used to plot the first method only, silently)
+    assert sorted(p.name for p in tmp_path.glob("F-*.png")) == sorted(f"F-{m}.png" for m in set(methods))
 
 
 def test_cli_refuses_an_unknown_method_and_a_missing_stress(capsys):
@@ -221,6 +223,8 @@ def test_cli_refuses_an_unknown_method_and_a_missing_stress(capsys):
         main(["ifac93", "--stress", "1", "--method", "fuzzy"])
     assert exc.value.code == 2
     assert main(["ifac93", "--method", "pi"]) == 2
+    assert main(["ifac93", "--table", "1", "--method", "pi"]) == 2          # --method would be ignored
+    assert "--method is for one design" in capsys.readouterr().err
 
 
 def _response(sys, theta):

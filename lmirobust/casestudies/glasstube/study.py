@@ -13,6 +13,7 @@ and with ``identify=True`` runs the identification pipeline of chapter 7 (Table 
 from __future__ import annotations
 
 import dataclasses
+import textwrap
 
 import numpy as np
 
@@ -22,6 +23,9 @@ from . import parametric, plant
 from .comparison import interaction_table
 from .designs import design, evaluate, stored_crosscheck, synthesis_crosscheck
 from .performance import full_reference, noise_suppression, reduce, trend_response
+
+#: Width of the report's lines.
+WIDTH = 100
 
 __all__ = ["GlassTubeStudy", "run_study", "THESIS_TABLE_8_4", "THESIS_TABLE_8_5", "THESIS_TABLE_7_4",
            "REDUCTION_ORDERS", "REDUCTION_TOLERANCE"]
@@ -36,6 +40,15 @@ THESIS_TABLE_7_4 = {"WT": (0.1820, 0.1795), "OD": (0.1896, 0.2069)}
 REDUCTION_ORDERS = (15, 18, 20)
 #: Largest step-response difference (fraction of the step) of an "indistinguishable" reduced controller.
 REDUCTION_TOLERANCE = 0.01
+
+
+def _violation(name: str, value: float, bound: float) -> str:
+    """``name value > bound`` with enough digits to tell them apart; a rise bound (the thesis's φ = −min y ≤
+    −0.18, specs.py) in its natural form, ``min y 0.1757 < 0.18``."""
+    digits = next((d for d in range(4, 11) if f"{value:.{d}g}" != f"{bound:.{d}g}"), 10)
+    if name.endswith("_rise"):
+        return f"{name}: min y {-value:.{digits}g} < {-bound:.{digits}g}"
+    return f"{name} {value:.{digits}g} > {bound:.{digits}g}"
 
 
 @dataclasses.dataclass(frozen=True)
@@ -129,15 +142,18 @@ class GlassTubeStudy:
                  f"delays (s) WT {self.delays_s[0].tolist()} OD {self.delays_s[1].tolist()} (Table 8.3)"]
         if self.identification is not None:
             lines += _identification_rows(self.identification)
-        lines.append(f"{'model':<6} {'stable':>6} {'specs':>6} {'WT→OD %':>8} {'OD→WT %':>8} "
-                     f"{'LQ-IMF WT→OD %':>15} {'OD→WT %':>8}  violated bounds (value > bound)")
+        lines.append("Interaction (%, WT→OD and OD→WT) of this design and of the LQ-IMF baseline on each model:")
+        lines.append(f"{'':<19} {'this design':>13} {'LQ-IMF':>14}")
+        lines.append(f"{'model':<6} {'stable':>6} {'specs':>5} {'WT→OD':>6} {'OD→WT':>6} {'WT→OD':>7} {'OD→WT':>6}  "
+                     "bounds violated")
         for name, row in self.bank.items():
             lq = self.interaction[name]["lq_imf"]
             imc = row["interaction_pct"] or (np.nan, np.nan)
-            lq_text = f"{lq[0]:>15.1f} {lq[1]:>8.1f}" if lq is not None else f"{'unstable':>15} {'':>8}"
-            violated = ", ".join(f"{k} {v:.4g} > {b:.4g}" for k, (v, b) in (row["violated"] or {}).items())
-            lines.append(f"{name:<6} {str(row['stable']):>6} {str(row['specs_met']):>6} {imc[0]:>8.1f} "
-                         f"{imc[1]:>8.1f} {lq_text}  {violated or '-'}")
+            lq_text = f"{lq[0]:>7.1f} {lq[1]:>6.1f}" if lq is not None else f"{'unstable':>7} {'':>6}"
+            violated = ", ".join(_violation(k, v, b) for k, (v, b) in (row["violated"] or {}).items())
+            row_text = (f"{name:<6} {str(row['stable']):>6} {str(row['specs_met']):>5} {imc[0]:>6.1f} "
+                        f"{imc[1]:>6.1f} {lq_text}  {violated or '-'}")
+            lines += textwrap.wrap(row_text, WIDTH, subsequent_indent=" " * 44)
         t84 = THESIS_TABLE_8_4[m][2 * (ty - 1):2 * ty]
         r = self.reduction
         if r["reduction"] is None:
@@ -171,7 +187,8 @@ class GlassTubeStudy:
         lines.append(f"Slow trend (ramp output disturbance, Figs 8.26–8.28): error after {tr['minutes']:.0f} min "
                      f"WT {tr['final_error'][0]:.2e}, OD {tr['final_error'][1]:.2e} mm "
                      f"(Type {ty}: {'offset ∝ slope' if ty == 1 else 'tends to zero'})")
-        return lines
+        return [wrapped for line in lines
+                for wrapped in (textwrap.wrap(line, WIDTH, subsequent_indent="  ") if len(line) > WIDTH else [line])]
 
 
 def _identification_rows(ident) -> list:

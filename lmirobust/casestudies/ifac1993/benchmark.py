@@ -181,20 +181,29 @@ def method_controller(method: str, stress: int, *, redesign: bool = False, seed:
     return MethodDesign(built.controller, adaptive, record)
 
 
-def format_row(row: dict, thesis=None) -> str:
-    """One line of a table: our numbers, then the thesis's (overshoot, undershoot, rise) if any."""
-    text = (f"{row['method']:<15} {row['max_overshoot']:6.3f} {row['max_undershoot']:6.3f} "
-            f"{row['max_rise_time']:6.2f} {row['max_rise_time_from_step']:6.2f} {row['max_settling_time']:6.2f} "
-            f"{row['max_abs_y']:6.3f} {row['max_abs_u']:6.2f}  {'yes' if row['within_limit'] else 'NO ':<4}"
-            f"{'yes' if row['corners_stable'] else 'NO '}")
-    if thesis is not None:
-        rise = "> 10" if thesis[2] == INF else f"{thesis[2]:.1f}"
-        text += f"   | {thesis[0]:.2f} {thesis[1]:.2f} {rise:>4}"
-    return text
+def format_row(row: dict, thesis=None, margin=None) -> str:
+    """One line of a table (at most 100 characters): our numbers, the thesis's (overshoot, undershoot, rise)
+    if any, and the real-μ box margin ``[certified, destabilising]`` if given (:data:`HEADER`)."""
+    text = (f"{row['method']:<14} {row['max_overshoot']:5.3f} {row['max_undershoot']:5.3f} "
+            f"{row['max_rise_time']:5.2f} {row['max_rise_time_from_step']:5.2f} {row['max_settling_time']:5.2f} "
+            f"{row['max_abs_y']:5.3f} {row['max_abs_u']:5.2f} {'yes' if row['within_limit'] else 'NO':>4} "
+            f"{'yes' if row['corners_stable'] else 'NO':>4}")
+    rise = "" if thesis is None else ("> 10" if thesis[2] == INF else f"{thesis[2]:.1f}")
+    text += " |" + ("" if thesis is None else f" {thesis[0]:.2f} {thesis[1]:.2f} {rise:>4}").ljust(16)
+    if margin is not None:
+        text += " [{:.3f}, {:.3f}]".format(*margin)
+    return text.rstrip()
 
 
-HEADER = ("method          over.  under. rise   rise₀  settle max|y| max|u|  |y|≤1.5 corners   | thesis: over. "
-          "under. rise")
+#: The header of :func:`format_row`'s columns (explained by :data:`LEGEND`).
+HEADER = (f"{'method':<14} {'over.':>5} {'undr.':>5} {'rise':>5} {'rise₀':>5} {'settl':>5} {'|y|':>5} {'|u|':>5} "
+          f"{'≤1.5':>4} {'crnr':>4} |{' ov.  un. rise':<16} μ box margin")
+#: What the columns of :data:`HEADER` are.
+LEGEND = ("Columns, each the worst over the runs: overshoot, undershoot, rise (the thesis's −0.8 → +0.8), rise₀ "
+          "(4.38, from the step), settling time (within the 10-s half-period of the set-point square wave: 9.98 means "
+          "not settled before the next step), max |y|, max |u|; |y| ≤ 1.5 in every run; stable at every corner "
+          "of the box; | the thesis's overshoot, undershoot and rise; the real-μ margin over the box (bilinear "
+          "family; certified, destabilising).")
 
 
 def parametric_margin(controller, stress: int):

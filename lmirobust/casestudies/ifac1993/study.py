@@ -7,12 +7,16 @@ and the real-μ margin over the level's box when asked.
 
 from __future__ import annotations
 
+import textwrap
 from dataclasses import dataclass, field
 
 from ...exceptions import InvalidOptionError
 from . import benchmark as B
 from ...design.moi.parameterisations import design_crosscheck
 from .designs import METHODS, design_problem, synthesis_crosscheck
+
+#: Width of the report's prose lines (the table rows are at most 100 characters too).
+WIDTH = 100
 
 __all__ = ["IfacStudy", "run_study", "table_methods"]
 
@@ -59,9 +63,9 @@ class IfacStudy:
 
 
 def _header(stress, runs, seed, redesign) -> list[str]:
-    return [f"IFAC 1993 benchmark, stress level {stress}: {runs} runs of 20 s, seed {seed}; MOI designs "
-            f"({'designed now' if redesign else 'stored'}); rise = thesis's −0.8→+0.8, rise₀ = (4.38) from the step",
-            B.HEADER]
+    intro = (f"IFAC 1993 benchmark, stress level {stress}: {runs} runs of 20 s, seed {seed}; MOI designs "
+             f"({'designed now' if redesign else 'stored'}).  {B.LEGEND}")
+    return textwrap.wrap(intro, WIDTH) + [B.HEADER]
 
 
 def _method_row(method, stress, runs, seed, redesign, margins, crosscheck):
@@ -87,17 +91,18 @@ def _crosscheck_text(row) -> str:
     """``LMI γ …, Riccati γ …, gap …`` of a row's cross-check, for the ``--crosscheck`` table."""
     check = row.get("crosscheck")
     if check is None:
-        return "   no synthesis step to cross-check"
-    return (f"   LMI {check['lmi_gamma']:.8g}, Riccati {check['riccati_gamma']:.8g}, gap {check['rel_gap']:.1e} "
-            f"({check['seconds']:.2f} s)")
+        return "    cross-check: no synthesis step"
+    return (f"    cross-check: LMI {check['lmi_gamma']:.8g}, Riccati {check['riccati_gamma']:.8g}, gap "
+            f"{check['rel_gap']:.1e} ({check['seconds']:.2f} s)")
 
 
 def _published_lines(stress, runs, seed, thesis) -> list[str]:
-    lines = [f"\nThe thesis's own controllers where the OCR keeps them (readings: {len(B.READINGS)} noted in "
-             "lmirobust.casestudies.ifac1993.benchmark.READINGS):"]
+    lines = [""] + textwrap.wrap(f"The thesis's own controllers where the OCR keeps them (readings: "
+                                 f"{len(B.READINGS)} noted in lmirobust.casestudies.ifac1993.benchmark.READINGS):",
+                                 WIDTH)
     for method, (K, adaptive, eq) in B.published_controllers(stress).items():
         row, _ = B.benchmark_row(method, stress, K, adaptive=adaptive, runs=runs, seed=seed)
-        lines.append(B.format_row({**row, "method": f"{method} ({eq})"[:15]}, thesis.get(method)))
+        lines.append(B.format_row({**row, "method": f"{method} ({eq})"[:14]}, thesis.get(method)))
     return lines
 
 
@@ -149,9 +154,9 @@ def run_study(stress: int, methods=None, *, runs: int = 15, seed: int = 0, redes
             continue
         study.rows.append(row)
         study.results[method] = result
-        margin_text = ("   μ margin (bilinear family) [{:.3f}, {:.3f}]".format(*row["real_mu_margin"])
-                       if "real_mu_margin" in row else "")
-        say(B.format_row(row, thesis.get(method)) + margin_text + (_crosscheck_text(row) if crosscheck else ""))
+        say(B.format_row(row, thesis.get(method), row.get("real_mu_margin")))
+        if crosscheck:
+            say(_crosscheck_text(row))
     if table if published is None else published:
         for line in _published_lines(stress, runs, seed, thesis):
             say(line)
