@@ -62,8 +62,22 @@ def sigma_plot(sys, norm=None, omega=None, ax=None, title: str | None = None):
     ax.grid(True, which="both", alpha=0.3)
     if title:
         ax.set_title(title)
-    fig.tight_layout()
+    clip_log_limits(ax, sv)
     return fig
+
+
+def clip_log_limits(ax, values, decades: float = 8.0) -> None:
+    """Limit a logarithmic y axis to the curves' meaningful range: at most ``decades`` below the largest value
+    (a numerically zero σ̲ of 1e-16 would otherwise squeeze every curve into the top of the panel) and at most
+    four decades above the 90th percentile (a bound that runs off to 1e13 near a zero)."""
+    parts = values if isinstance(values, (list, tuple)) else [values]
+    v = np.concatenate([np.ravel(np.asarray(x, dtype=float)) for x in parts]) if parts else np.zeros(0)
+    v = v[np.isfinite(v) & (v > 0)]
+    if v.size == 0:
+        return
+    top = min(float(v.max()), 1e4 * float(np.percentile(v, 90)))
+    bottom = max(float(v.min()), top * 10.0 ** -decades)
+    ax.set_ylim(bottom / 1.5, top * 1.5)
 
 
 def _lowest_frequency(ss, T, nyquist) -> float:
@@ -121,9 +135,10 @@ def mu_plot(sweep, ax=None, title: str | None = None, label: str | None = None, 
 
 
 def _figure(ax):
-    """``(figure, axes)``: a new 6.4×4 figure when ``ax`` is None (matplotlib imported lazily)."""
+    """``(figure, axes)``: a new 6.4×4 figure with constrained layout when ``ax`` is None (matplotlib imported
+    lazily); a given ``ax`` keeps its figure's layout."""
     if ax is not None:
         return ax.figure, ax
     import matplotlib.pyplot as plt
 
-    return plt.subplots(figsize=(6.4, 4.0))
+    return plt.subplots(figsize=(6.4, 4.0), layout="constrained")      # labels kept whole by savefig

@@ -6,6 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ...plotting import clip_log_limits
 from . import plant
 from .comparison import baseline, baseline_loop, robustness_bounds, sigma_curves
 from .designs import bank as bank_models
@@ -18,22 +19,23 @@ def step_figure(study):
     """Fig. 8.19–8.24 style: the two step responses (outputs and inputs) on every bank model."""
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(2, 2, figsize=(10, 6), sharex=True)
-    for name, Gp in bank_models(study.measure).items():
-        loop = study.design.loop(Gp)
+    fig, axes = plt.subplots(2, 2, figsize=(10, 6), sharex=True, layout="constrained")
+    models = bank_models(study.measure)
+    for name in sorted(models, key=lambda n: n == "true"):        # the true process last, on top of the bank
+        loop = study.design.loop(models[name])
         if not loop.stable:
             continue
         t, responses = step_responses(loop, study.measure)
+        style = {"lw": 1.4, "zorder": 3} if name == "true" else {"lw": 0.8, "zorder": 2}
         for k, (y, u) in enumerate(responses):
-            axes[0, k].plot(t / 60, y.T, lw=0.8, color="C0" if name == "true" else "0.6")
-            axes[1, k].plot(t / 60, u.T, lw=0.8, color="C1" if name == "true" else "0.7")
+            axes[0, k].plot(t / 60, y.T, color="C0" if name == "true" else "0.6", **style)
+            axes[1, k].plot(t / 60, u.T, color="C1" if name == "true" else "0.7", **style)
     for k, title in enumerate(("WT step 0.2 mm", "OD step 1.0 mm")):
         axes[0, k].set_title(title)
         axes[1, k].set_xlabel("t (min)")
     axes[0, 0].set_ylabel("WT, OD (mm)")
     axes[1, 0].set_ylabel("MP, DS")
     fig.suptitle(f"Measure {study.measure}, Type {study.tracking_type}: steps on the bank (true process coloured)")
-    fig.tight_layout()
     return fig
 
 
@@ -43,7 +45,7 @@ def sigma_figure(study):
 
     omega = np.logspace(-4, np.log10(np.pi / plant.SAMPLE_TIME), 300)
     lq = baseline(study.measure)
-    fig, axes = plt.subplots(1, 3, figsize=(13, 4))
+    fig, axes = plt.subplots(1, 3, figsize=(13, 4), layout="constrained")
     for label, loop, style in (("2-DOF IMC", study.design.loop(), "-"),
                                ("LQ-IMF", baseline_loop(lq, study.measure), "--")):
         curves = sigma_curves(loop, omega)
@@ -51,16 +53,17 @@ def sigma_figure(study):
             ax.loglog(omega, curves[key][:, 0], style, label=f"{label} σ̄")
             ax.loglog(omega, curves[key][:, 1], style, lw=0.7, label=f"{label} σ̲")
     for ax, key in zip(axes[:2], ("S", "T")):
+        clip_log_limits(ax, [line.get_ydata() for line in ax.get_lines()])
         ax.set_title(f"{key} (output)")
         ax.set_xlabel("ω (rad/s)")
         ax.legend(fontsize=7)
     bounds = robustness_bounds(study.design.result.controller, study.design.internal_model, omega)
     axes[2].loglog(omega, bounds["additive"], label="additive 1/σ̄(Q₂)")
     axes[2].loglog(omega, bounds["multiplicative"], label="multiplicative 1/σ̄(G̃Q₂)")
+    clip_log_limits(axes[2], [bounds["additive"], bounds["multiplicative"]])
     axes[2].set_title("robust-stability bounds (Fig. 8.17)")
     axes[2].set_xlabel("ω (rad/s)")
     axes[2].legend(fontsize=7)
-    fig.tight_layout()
     return fig
 
 
@@ -69,14 +72,13 @@ def trend_figure(study):
     import matplotlib.pyplot as plt
 
     tr = study.trend
-    fig, axes = plt.subplots(1, 2, figsize=(10, 3.5))
+    fig, axes = plt.subplots(1, 2, figsize=(10, 3.5), layout="constrained")
     for k, name in enumerate(("WT", "OD")):
         axes[k].plot(tr["t"] / 60, tr["open"][k], "k--", lw=0.8, label="open loop")
         axes[k].plot(tr["t"] / 60, tr["closed"][k], label=f"Type {study.tracking_type}")
         axes[k].set_title(f"{name}: ramp disturbance")
         axes[k].set_xlabel("t (min)")
         axes[k].legend(fontsize=8)
-    fig.tight_layout()
     return fig
 
 

@@ -23,7 +23,8 @@ def benchmark_plot(result, title: str = ""):
 
     results = [result] if not isinstance(result, (list, tuple)) else list(result)
     if len(results) == 1:
-        fig, (ax_y, ax_u) = plt.subplots(2, 1, figsize=(8, 6), sharex=True, height_ratios=(2, 1))
+        fig, (ax_y, ax_u) = plt.subplots(2, 1, figsize=(8, 6), sharex=True, height_ratios=(2, 1),
+                                         layout="constrained")
         _output_window(ax_y, results[0])
         for u in results[0].u:
             ax_u.plot(results[0].t, u, lw=0.6)
@@ -33,13 +34,13 @@ def benchmark_plot(result, title: str = ""):
         ax_u.set_xlabel("time (s)")
         axes = [ax_y]
     else:
-        fig, axes = plt.subplots(1, len(results), figsize=(4.5 * len(results), 3.8), sharey=True)
+        fig, axes = plt.subplots(1, len(results), figsize=(4.5 * len(results), 3.8), sharey=True,
+                                 layout="constrained")
         for ax, res in zip(axes, results):
             _output_window(ax, res)
             ax.set_xlabel("time (s)")
     if title:
         fig.suptitle(title)
-    fig.tight_layout()
     return fig
 
 

@@ -36,7 +36,7 @@ def design_figures(result, reduced, folder) -> list:
     folder.mkdir(parents=True, exist_ok=True)
     dt = result.controller.dt
     omega = np.logspace(-1, np.log10(0.95 * np.pi / dt), 300)
-    fig, axes = plt.subplots(2, 2, figsize=(10, 7))
+    fig, axes = plt.subplots(2, 2, figsize=(10, 7), layout="constrained")
     for ax, (key, title) in zip(axes.flat, [("T_yp_wc", "command → output (Fig. 9.14)"),
                                             ("Ti", "input complementary sensitivity (Fig. 9.13)"),
                                             ("T_eta_na", "failure → diagnostic (Fig. 9.17)"),
@@ -46,12 +46,11 @@ def design_figures(result, reduced, folder) -> list:
         ax.set_xlabel("ω (rad/s)")
         ax.set_ylabel("σ (dB)")
         ax.grid(True, which="both", alpha=0.3)
-    fig.tight_layout()
     paths = [folder / "maps.png"]
     fig.savefig(paths[0], dpi=110)
     plt.close(fig)
     full, small = failure_scenario(result), failure_scenario(result, reduced)
-    fig, axes = plt.subplots(3, 1, figsize=(9, 8), sharex=True)
+    fig, axes = plt.subplots(3, 1, figsize=(9, 8), sharex=True, layout="constrained")
     axes[0].plot(full["t"], full["w_c"].T, "--")
     axes[0].plot(full["t"], full["n_a"].T)
     axes[0].set_title("command (dashed) and actuator failures (Fig. 9.15)")
@@ -64,7 +63,6 @@ def design_figures(result, reduced, folder) -> list:
     axes[2].set_xlabel("t (s)")
     for ax in axes:
         ax.grid(True, alpha=0.3)
-    fig.tight_layout()
     paths.append(folder / "scenario.png")
     fig.savefig(paths[1], dpi=110)
     plt.close(fig)
