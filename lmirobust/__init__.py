@@ -51,6 +51,7 @@ _SOURCES = {
                      'VerificationReport'], ".results"),
     **dict.fromkeys(['UncertainMatrix', 'UncertainSystem', 'ureal', 'uss'], ".uncertain"),
     **dict.fromkeys(['RobustStabilityMargin', 'WorstCaseGain', 'robust_stability', 'worst_case_gain'], ".uncertain.robust"),
+    **dict.fromkeys(['WorstCaseResponse', 'worst_case_step'], ".uncertain.worst_case"),
     **dict.fromkeys(['h2_state_feedback', 'h2_syn', 'hinf_state_feedback', 'hinf_syn', 'lqg'], ".synthesis"),
     **dict.fromkeys(['GeneralizedPlant', 'as_discrete', 'c2d', 'discretize_weight', 'feedback_loop', 'lft', 'minreal',
                      'spectral_radius', 'tf2ss'], ".systems"),
@@ -95,6 +96,7 @@ __all__ = [
     "MuSweep", "RobustAnalysis",
     # uncertain parameters (real μ)
     "ureal", "uss", "UncertainMatrix", "UncertainSystem", "worst_case_gain", "RobustStabilityMargin", "WorstCaseGain",
+    "worst_case_step", "WorstCaseResponse",
     # the method of inequalities (chapter 4)
     "moi", "MoiResult", "Inequality",
     # integrated control and diagnostics (chapter 9)
