@@ -106,7 +106,8 @@ def _ifac93(args) -> int:
         return 2
     stress = args.table or args.stress
     study = run_study(stress, None if args.table is not None else [args.method], runs=args.runs, seed=args.seed,
-                      redesign=args.redesign, margins=args.margins, crosscheck=args.crosscheck, echo=print)
+                      redesign=args.redesign, margins=args.margins, crosscheck=args.crosscheck, echo=print,
+                      worst_case=args.worst_case)
     if args.json:
         Path(args.json).write_text(json.dumps(study.to_json(), indent=1) + "\n")
         print(f"wrote {args.json}")
@@ -214,6 +215,9 @@ def _add_ifac93(sub) -> None:
                       "about a second per design)")
     ifac.add_argument("--plot", metavar="FILE", help="write the runs' outputs and inputs to FILE (PNG; with --table one "
                       "file per method, FILE-<method>.png)")
+    ifac.add_argument("--worst-case", action="store_true", help="also the worst frozen-parameter step of the "
+                      "level's box (every corner and a search inside; 5-10 s per design): a line under each row "
+                      "and worst_case in the JSON rows")
     ifac.add_argument("--json", metavar="FILE", help="write the rows and controllers to FILE")
     ifac.set_defaults(func=_ifac93)
 

@@ -307,3 +307,28 @@ def test_mixsyn_tracks_a_constant_set_point_at_the_nominal_plant(method, stress)
     assert abs(y - 1.0) <= 1e-4, y
     run = simulate_benchmark(K, stress, runs=1, noise=0.0, vary=False, adaptive=adaptive, duration=1.0)
     assert run.y[0, 0] == pytest.approx(-y, abs=1e-8)       # the runs start at rest at r = −1
+
+
+def test_worst_case_column_over_the_level_2_box(tmp_path):
+    """``--worst-case``: the worst frozen-parameter step of the box, at least every one of the 32 corners
+    (simulated here one by one); the stored level-2 LSDP design exceeds |y| = 1.5 there (issue: robust over
+    the whole box), at T1 4.7, T2 0.5, ω0 2.5, K 1.15."""
+    import itertools
+
+    from lmirobust.casestudies.ifac1993 import benchmark as Bm
+    from lmirobust.casestudies.ifac1993.plant import ifac1993_complete_continuous, parameter_box
+    from lmirobust.design.moi import functionals as F
+    from lmirobust.sampled_data import sampled_step
+
+    out = tmp_path / "wc.json"
+    assert main(["ifac93", "--stress", "2", "--method", "lsdp", "--runs", "2", "--worst-case", "--json",
+                 str(out)]) == 0
+    worst = json.loads(out.read_text())["rows"][0]["worst_case"]
+    assert set(worst) == {"max_abs_y", "max_abs_u", "max_rise_time", "parameters"}
+    K = Bm.method_controller("lsdp", 2).controller
+    box = parameter_box(2)
+    corners = [dict(zip(box, c)) for c in itertools.product(*box.values())]
+    peaks = [F.max_abs_output(sampled_step(ifac1993_complete_continuous(**p), K, duration=20.0)) for p in corners]
+    assert len(corners) == 32 and worst["max_abs_y"] >= max(peaks) - 1e-9
+    assert worst["max_abs_y"] > 1.5
+    assert worst["parameters"]["w0"] == pytest.approx(2.5) and worst["parameters"]["K"] == pytest.approx(1.15)

@@ -22,12 +22,13 @@ from ...sampled_data import closed_loop_at_samples
 from ...systems import c2d, spectral_radius
 from .._store import system_json as controller_json
 from .figures import benchmark_plot
-from .plant import DEFAULT_SAMPLE_TIME, ifac1993_nominal, vertex_plants
+from .plant import (DEFAULT_SAMPLE_TIME, ifac1993_complete_continuous, ifac1993_nominal, parameter_box,
+                    vertex_plants)
 from .simulation import simulate_benchmark
 
 __all__ = ["THESIS_TABLES", "READINGS", "published_controllers", "benchmark_row", "corner_stability",
            "controller_json", "MethodDesign", "method_controller", "format_row", "benchmark_plot", "HEADER",
-           "parametric_margin"]
+           "parametric_margin", "worst_case_row"]
 
 INF = float("inf")
 THESIS_TABLES = {
@@ -204,6 +205,28 @@ LEGEND = ("Columns, each the worst over the runs: overshoot, undershoot, rise (t
           "not settled before the next step), max |y|, max |u|; |y| ≤ 1.5 in every run; stable at every corner "
           "of the box; | the thesis's overshoot, undershoot and rise; the real-μ margin over the box (bilinear "
           "family; certified, destabilising).")
+
+
+def worst_case_row(controller, stress: int, *, max_evaluations: int = 150) -> dict:
+    """The worst frozen-parameter step (−1 → +1, 20 s) of the level's box: max |y|, max |u|, rise₀ (4.38).
+
+    Each by :func:`lmirobust.worst_case_step` on the complete plant (4.2), ZOH-sampled with
+    ``controller`` — every corner of the box and a search inside.  ``parameters``: where max |y| is
+    reached.  Frozen parameters only: the benchmark's own simulation covers the time-varying ones.
+    """
+    from ...design.moi import functionals as F
+    from ...uncertain.worst_case import worst_case_step
+
+    box = parameter_box(stress)
+
+    def plant(p):
+        return ifac1993_complete_continuous(**p)
+
+    worst = {name: worst_case_step(plant, controller, box, f, duration=20.0, starts=2,
+                                   max_evaluations=max_evaluations)
+             for name, f in (("max_abs_y", F.max_abs_output), ("max_abs_u", F.max_abs_input),
+                             ("max_rise_time", F.rise_time))}
+    return {**{k: float(v.value) for k, v in worst.items()}, "parameters": worst["max_abs_y"].parameters}
 
 
 def parametric_margin(controller, stress: int):

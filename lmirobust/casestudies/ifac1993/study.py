@@ -68,10 +68,12 @@ def _header(stress, runs, seed, redesign) -> list[str]:
     return textwrap.wrap(intro, WIDTH) + [B.HEADER]
 
 
-def _method_row(method, stress, runs, seed, redesign, margins, crosscheck):
+def _method_row(method, stress, runs, seed, redesign, margins, crosscheck, worst_case=False):
     """``(row, result)`` of one method; ``InvalidOptionError`` when it has no design at this level."""
     K, adaptive, info = B.method_controller(method, stress, redesign=redesign, seed=seed)
     row, result = B.benchmark_row(method, stress, K, adaptive=adaptive, runs=runs, seed=seed)
+    if worst_case and not adaptive:
+        row["worst_case"] = B.worst_case_row(K, stress)
     if margins:
         margin = B.parametric_margin(K, stress)
         row["real_mu_margin"] = [margin.margin, margin.margin_upper]
@@ -96,6 +98,13 @@ def _crosscheck_text(row) -> str:
             f"{check['rel_gap']:.1e} ({check['seconds']:.2f} s)")
 
 
+def _worst_case_text(worst) -> str:
+    """The ``--worst-case`` line under a row: the worst frozen parameters of the box and where."""
+    where = " ".join(f"{k}={v:.3g}" for k, v in worst["parameters"].items())
+    return (f"    worst frozen: |y| {worst['max_abs_y']:.3f} at {where}; |u| {worst['max_abs_u']:.2f}, "
+            f"rise₀ {worst['max_rise_time']:.2f}")
+
+
 def _published_lines(stress, runs, seed, thesis) -> list[str]:
     lines = [""] + textwrap.wrap(f"The thesis's own controllers where the OCR keeps them (readings: "
                                  f"{len(B.READINGS)} noted in lmirobust.casestudies.ifac1993.benchmark.READINGS):",
@@ -108,7 +117,7 @@ def _published_lines(stress, runs, seed, thesis) -> list[str]:
 
 def run_study(stress: int, methods=None, *, runs: int = 15, seed: int = 0, redesign: bool = False,
               margins: bool = False, crosscheck: bool = False, published: bool | None = None,
-              echo=None) -> IfacStudy:
+              echo=None, worst_case: bool = False) -> IfacStudy:
     """Every method's benchmark row at ``stress`` (Tables 4.1–4.3).
 
     Parameters
@@ -129,6 +138,10 @@ def run_study(stress: int, methods=None, *, runs: int = 15, seed: int = 0, redes
         Also the rows of the thesis's own controllers (default: when ``methods`` is the whole table).
     echo : callable, optional
         Called with each report line as soon as it is made (the CLI passes ``print``).
+    worst_case : bool
+        Also the worst frozen-parameter step of the level's box (:func:`lmirobust.worst_case_step`: every
+        corner and a search inside, 5–10 s per design): ``row["worst_case"]`` = ``{"max_abs_y",
+        "max_abs_u", "max_rise_time", "parameters"}`` (``parameters`` where max |y| is reached).
 
     Returns
     -------
@@ -148,13 +161,15 @@ def run_study(stress: int, methods=None, *, runs: int = 15, seed: int = 0, redes
     thesis = B.THESIS_TABLES[stress]
     for method in methods:
         try:
-            row, result = _method_row(method, stress, runs, seed, redesign, margins, crosscheck)
+            row, result = _method_row(method, stress, runs, seed, redesign, margins, crosscheck, worst_case)
         except InvalidOptionError as exc:            # no stored design for this level: reported, not fatal
             say(f"{method:<15} no design: {exc}")
             continue
         study.rows.append(row)
         study.results[method] = result
         say(B.format_row(row, thesis.get(method), row.get("real_mu_margin")))
+        if "worst_case" in row:
+            say(_worst_case_text(row["worst_case"]))
         if crosscheck:
             say(_crosscheck_text(row))
     if table if published is None else published:
