@@ -43,6 +43,7 @@ _SOURCES = {
     **dict.fromkeys(['mu_lower_bound', 'mu_sweep', 'mu_upper_bound', 'robust_performance'], ".mu"),
     **dict.fromkeys(['CoprimeFactors', 'ncf'], ".ncf"),
     **dict.fromkeys(['mu_plot', 'sigma_plot'], ".plotting"),
+    **dict.fromkeys(['DiskMargin', 'diskmargin'], ".margins"),
     **dict.fromkeys(['ncf_gamma_opt', 'ncf_margin'], ".robust_stabilization"),
     **dict.fromkeys(['balred', 'hankel_singular_values', 'ncf_reduce'], ".reduction"),
     **dict.fromkeys(['ControlDiagnosticResult', 'CrossCheck', 'ImcLoop', 'ImcResult', 'LoopMaps', 'LoopShapingResult',
@@ -84,7 +85,7 @@ __all__ = [
     "as_discrete", "tf2ss", "minreal", "c2d", "discretize_weight", "GeneralizedPlant", "lft", "feedback_loop",
     "spectral_radius",
     # analysis
-    "hinf_norm", "h2_norm",
+    "hinf_norm", "h2_norm", "diskmargin", "DiskMargin",
     # synthesis
     "hinf_syn", "h2_syn", "hinf_state_feedback", "h2_state_feedback", "lqg", "mixsyn", "mixsyn_plant",
     "performance_weight", "musyn", "MusynResult",

@@ -340,6 +340,9 @@ ROUTES = {
                                    "circle or a stability crossing"),
     "worst_case_gain": _one_route("bracketed by a mixed-μ upper bound and a verified worst parameter point"),
     "imc_fir_syn": _one_route("a convex FIR bound on the rational optimum, verified on its closed loop"),
+    "diskmargin": Routes("lmi", "pencil", "pencil", "disk margin", NORM_TOL, value="alpha"),
+    "worst_case_step": _one_route("the value returned is attained by the response returned (at least every "
+                                  "corner's); a finite search does not certify that nothing inside is worse"),
 }
 
 

@@ -79,6 +79,9 @@ def worst_case_step(plant, controller, box: dict, functional, *, starts: int = 3
                     max_evaluations: int = 400, **step) -> WorstCaseResponse:
     """The largest value of ``functional`` of the step response over a box of frozen parameters.
 
+    One route, verified independently: the value returned is attained by the response returned (and is at
+    least every corner's); what the search does not certify is in the module docstring.
+
     Parameters
     ----------
     plant : callable

@@ -89,7 +89,8 @@ def test_every_public_function_with_a_method_is_in_the_route_registry():
 
 
 @pytest.mark.parametrize("name", ["balred", "ncf_reduce", "hankel_singular_values", "ncf_margin", "mu_lower_bound",
-                                  "delay_factorization", "ncf", "robust_stability", "worst_case_gain"])
+                                  "delay_factorization", "ncf", "robust_stability", "worst_case_gain",
+                                  "worst_case_step"])
 def test_crosscheck_of_a_one_route_function_says_how_it_is_verified(name):
     from lmirobust.verify import ROUTES
 
