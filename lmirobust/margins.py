@@ -104,8 +104,9 @@ def disk_phase(alpha: float, skew: float = 0.0) -> float:
     return float(np.degrees(np.arccos(np.clip(cosine, -1.0, 1.0))))
 
 
-def diskmargin(L, skew: float = 0.0, *, method: str = "pencil") -> DiskMargin:
-    """Disk margin of the negative-feedback loop of ``L`` (module docstring).
+def diskmargin(L, C=None, skew: float = 0.0, *, sign: int = -1, method: str = "pencil"):
+    """Disk margin of the negative-feedback loop of ``L`` (module docstring); with a plant and a controller,
+    the margins at the plant's input and output (MATLAB ``[DMI, DMO] = diskmargin(P, C)``).
 
     One route per call for the H∞ norms (``method``); the other route is a ``method=`` away
     (``crosscheck`` compares them).  MIMO loops get the loop-at-a-time margins and the multiloop
@@ -114,15 +115,23 @@ def diskmargin(L, skew: float = 0.0, *, method: str = "pencil") -> DiskMargin:
     Parameters
     ----------
     L : system
-        Discrete loop transfer function, square (``m × m``), negative feedback ``u = −y``.
+        Discrete loop transfer function, square (``m × m``), negative feedback ``u = −y``; or, with ``C``,
+        the plant ``P``.
+    C : system or float, optional
+        Controller of ``P`` in the loop ``u = sign·C y``: the result is the pair ``(input, output)`` of
+        the margins of ``−sign·C P`` (broken at the plant input) and ``−sign·P C`` (at its output).  A
+        number here is the skew (``diskmargin(L, σ)``, as MATLAB).
     skew : float
         σ: 0 balanced (default, as MATLAB), 1 ``S``-based, −1 ``T``-based.
+    sign : {-1, +1}
+        With ``C``: ``-1`` (default, as MATLAB) negative feedback ``u = −C y``; ``+1`` the library's own
+        loop ``u = C y`` (loop shaping, IMC).
     method : {"pencil", "lmi"}
         Route of the H∞ norms.
 
     Returns
     -------
-    DiskMargin
+    DiskMargin, or (DiskMargin, DiskMargin) with ``C``
         ``alpha = 0`` (and gains ``(1, 1)``, phase 0) when the closed loop is unstable.
 
     Examples
@@ -132,6 +141,10 @@ def diskmargin(L, skew: float = 0.0, *, method: str = "pencil") -> DiskMargin:
     >>> print(dm)                                                 # |S − 1/2| peaks at z = −1
     disk margin α = 1: gain [0.333333, 3], phase ±53.13° at ω = 3.14159 rad/s
     """
+    if isinstance(C, (int, float, np.floating, np.integer)):     # diskmargin(L, σ), as MATLAB
+        C, skew = None, C
+    if C is not None:
+        return _input_output(L, C, skew, sign, method)
     Ls = V.discrete_system(L, "L")
     if Ls.ninputs != Ls.noutputs:
         raise InvalidOptionError(f"L must be square (a loop transfer function), got {Ls.noutputs}x{Ls.ninputs}")
@@ -147,6 +160,19 @@ def diskmargin(L, skew: float = 0.0, *, method: str = "pencil") -> DiskMargin:
         return _from_norm(hinf_norm(M, method=method), skew, method)
     per_channel = tuple(_from_norm(hinf_norm(M[i, i], method=method), skew, method) for i in range(m))
     return _multiloop(M, skew, method, per_channel)
+
+
+def _input_output(P, C, skew, sign, method):
+    """``(margin at the plant input, margin at its output)`` of the loop ``u = sign·C y``."""
+    if sign not in (-1, 1):
+        raise InvalidOptionError(f"sign must be -1 (negative feedback, as MATLAB) or +1, got {sign!r}")
+    Ps, Cs = V.discrete_system(P, "P"), V.discrete_system(C, "C")
+    if (Cs.ninputs, Cs.noutputs) != (Ps.noutputs, Ps.ninputs):
+        raise InvalidOptionError(f"C must be {Ps.ninputs}x{Ps.noutputs} for a {Ps.noutputs}x{Ps.ninputs} plant, got "
+                                 f"{Cs.noutputs}x{Cs.ninputs}")
+    gain = -float(sign)             # the negative-feedback loop transfer of u = sign·C y is −sign·C P
+    return (diskmargin(gain * (Cs * Ps), skew=skew, method=method),
+            diskmargin(gain * (Ps * Cs), skew=skew, method=method))
 
 
 def _from_norm(norm, skew, method) -> DiskMargin:

@@ -82,3 +82,21 @@ def test_bad_inputs():
         lr.diskmargin(control.ss([[0.5]], [[1.0]], [[1.0], [1.0]], [[0.0], [0.0]], 1.0))
     with pytest.raises(lr.TimebaseError):
         lr.diskmargin(control.tf([1.0], [1.0, 1.0]))
+
+
+def test_plant_and_controller_give_the_input_and_output_margins():
+    """``diskmargin(P, C)`` as MATLAB: the loop broken at the plant input (C P) and at its output (P C), negative
+    feedback by default; ``sign=+1`` for the library's own ``u = C y``; equal for SISO."""
+    dt = 0.1
+    P = lr.c2d(control.ss([[0, 1], [-2, -0.5]], [[0, 1], [1, 0]], [[1, 0], [0, 1]], np.zeros((2, 2))), dt)
+    C = control.ss([], [], [], [[1.5, 0.2], [0.0, 0.8]], dt)
+    at_input, at_output = lr.diskmargin(P, C)
+    assert at_input.alpha == pytest.approx(lr.diskmargin(C * P).alpha, rel=1e-12)
+    assert at_output.alpha == pytest.approx(lr.diskmargin(P * C).alpha, rel=1e-12)
+    assert abs(at_input.alpha - at_output.alpha) > 1e-3                    # MIMO: the two places differ
+    flipped = lr.diskmargin(P, -1.0 * C, sign=+1)
+    assert flipped[0].alpha == pytest.approx(at_input.alpha, rel=1e-12)
+    G, K = LOOPS["lightly damped"], control.tf([1.0], [1.0], 0.1)
+    siso = lr.diskmargin(G, K)
+    assert siso[0].alpha == pytest.approx(siso[1].alpha, rel=1e-9) == lr.diskmargin(G).alpha
+    assert lr.diskmargin(G, 1.0).skew == 1.0                                # a number is the skew
