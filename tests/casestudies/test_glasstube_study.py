@@ -158,6 +158,14 @@ def test_interaction_against_the_lq_imf_baseline(studies, measure, tracking_type
     for k, step in enumerate(("WT step", "OD step")):
         if step not in shortfall:
             assert ratios[k] < 1.0, step
+    # every model, the true process included: below the baseline, or the report's row says where it is not
+    lines = s.report()
+    for name, row in s.interaction.items():
+        start = next(i for i, line in enumerate(lines) if line.startswith(f"{name} "))
+        end = next(i for i in range(start + 1, len(lines) + 1) if i == len(lines) or not lines[i].startswith(" " * 40))
+        text = " ".join(lines[start:end])                        # the row and its wrapped continuation lines
+        for k, label in enumerate(("WT→OD", "OD→WT")):
+            assert (row["imc_2dof"][k] > row["lq_imf"][k]) == (f"{label} above LQ-IMF" in text), (name, label)
 
 
 @pytest.mark.parametrize("measure,tracking_type", CASES)

@@ -145,12 +145,16 @@ class GlassTubeStudy:
         lines.append("Interaction (%, WT→OD and OD→WT) of this design and of the LQ-IMF baseline on each model:")
         lines.append(f"{'':<19} {'this design':>13} {'LQ-IMF':>14}")
         lines.append(f"{'model':<6} {'stable':>6} {'specs':>5} {'WT→OD':>6} {'OD→WT':>6} {'WT→OD':>7} {'OD→WT':>6}  "
-                     "bounds violated")
+                     "bounds violated; interaction above LQ-IMF")
         for name, row in self.bank.items():
             lq = self.interaction[name]["lq_imf"]
             imc = row["interaction_pct"] or (np.nan, np.nan)
             lq_text = f"{lq[0]:>7.1f} {lq[1]:>6.1f}" if lq is not None else f"{'unstable':>7} {'':>6}"
-            violated = ", ".join(_violation(k, v, b) for k, (v, b) in (row["violated"] or {}).items())
+            violated = [_violation(k, v, b) for k, (v, b) in (row["violated"] or {}).items()]
+            if lq is not None:      # the thesis's claim is "below the LQ-IMF baseline": say where it is not
+                violated += [f"{step} above LQ-IMF" for step, ours, base in zip(("WT→OD", "OD→WT"), imc, lq)
+                             if ours > base]
+            violated = ", ".join(violated)
             row_text = (f"{name:<6} {str(row['stable']):>6} {str(row['specs_met']):>5} {imc[0]:>6.1f} "
                         f"{imc[1]:>6.1f} {lq_text}  {violated or '-'}")
             lines += textwrap.wrap(row_text, WIDTH, subsequent_indent=" " * 44)
