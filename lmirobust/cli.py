@@ -215,9 +215,9 @@ def _add_ifac93(sub) -> None:
                       "about a second per design)")
     ifac.add_argument("--plot", metavar="FILE", help="write the runs' outputs and inputs to FILE (PNG; with --table one "
                       "file per method, FILE-<method>.png)")
-    ifac.add_argument("--worst-case", action="store_true", help="also the worst frozen-parameter step of the "
-                      "level's box (every corner and a search inside; 5-10 s per design): a line under each row "
-                      "and worst_case in the JSON rows")
+    ifac.add_argument("--worst-case", action="store_true", help="compute the worst frozen-parameter step of the "
+                      "level's box now (every corner and a search inside; 5-10 s per design) instead of reading "
+                      "the stored one (shown under each row, worst_case in the JSON rows)")
     ifac.add_argument("--json", metavar="FILE", help="write the rows and controllers to FILE")
     ifac.set_defaults(func=_ifac93)
 

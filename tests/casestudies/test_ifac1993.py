@@ -325,6 +325,11 @@ def test_worst_case_column_over_the_level_2_box(tmp_path):
                  str(out)]) == 0
     worst = json.loads(out.read_text())["rows"][0]["worst_case"]
     assert set(worst) == {"max_abs_y", "max_abs_u", "max_rise_time", "parameters"}
+    # the stored worst case (regenerate --worst-case) is what this recomputation gives
+    assert main(["ifac93", "--stress", "2", "--method", "lsdp", "--runs", "2", "--json", str(out)]) == 0
+    stored = json.loads(out.read_text())["rows"][0]["worst_case"]
+    for key in ("max_abs_y", "max_abs_u", "max_rise_time"):
+        assert stored[key] == pytest.approx(worst[key], rel=1e-6), key
     K = Bm.method_controller("lsdp", 2).controller
     box = parameter_box(2)
     corners = [dict(zip(box, c)) for c in itertools.product(*box.values())]

@@ -208,10 +208,10 @@ LEGEND = ("Columns, each the worst over the runs: overshoot, undershoot, rise (t
 
 
 def worst_case_row(controller, stress: int, *, max_evaluations: int = 150) -> dict:
-    """The worst frozen-parameter step (−1 → +1, 20 s) of the level's box: max |y|, max |u|, rise₀ (4.38).
+    """The worst frozen-parameter step (−1 → +1, 20 s) of the level's box: max ``|y|``, max ``|u|``, rise₀ (4.38).
 
     Each by :func:`lmirobust.worst_case_step` on the complete plant (4.2), ZOH-sampled with
-    ``controller`` — every corner of the box and a search inside.  ``parameters``: where max |y| is
+    ``controller`` — every corner of the box and a search inside.  ``parameters``: where max ``|y|`` is
     reached.  Frozen parameters only: the benchmark's own simulation covers the time-varying ones.
     """
     from ...design.moi import functionals as F

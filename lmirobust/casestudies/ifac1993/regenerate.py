@@ -8,7 +8,8 @@ with ``--levels`` only those levels are redesigned, a level above 1 starting fro
 of the level below.  Each record keeps the result of the validation runs
 (:func:`~lmirobust.casestudies.ifac1993.designs.validate`); the real-μ margins of a redesigned level
 must be recomputed (``--margins``), and so must the cross-check of its synthesis step by the LMI route
-(``--crosscheck``: each record's ``crosscheck``, which ``lmirobust ifac93`` shows in its ``--json`` rows).
+(``--crosscheck``: each record's ``crosscheck``, which ``lmirobust ifac93`` shows in its ``--json`` rows), and
+its worst frozen-parameter step over the box (``--worst-case``: each record's ``worst_case``).
 Methods run in parallel processes with ``--jobs``; the file is updated, not replaced, so methods
 can be regenerated one at a time.
 """
@@ -74,6 +75,18 @@ def margins(method: str, levels=None) -> dict:
     return out
 
 
+def worst_cases(method: str, levels=None) -> dict:
+    """``{stress: worst_case}``: the worst frozen-parameter step of a method's stored designs over their boxes."""
+    from .benchmark import method_controller, worst_case_row
+    out = {}
+    for stress in [s for s in LEVELS.get(method, (1, 2, 3)) if levels is None or s in levels]:
+        K, adaptive, _ = method_controller(method, stress)
+        if not adaptive:
+            out[str(stress)] = worst_case_row(K, stress)
+            print(f"{method} stress {stress}: {out[str(stress)]}", flush=True)
+    return out
+
+
 def crosschecks(method: str, levels=None) -> dict:
     """``{stress: crosscheck}``: the synthesis steps of a method's stored designs by both routes."""
     out = {}
@@ -94,13 +107,17 @@ def main(argv=None):
                         "of the stored designs over their parameter boxes")
     parser.add_argument("--crosscheck", action="store_true", help="only (re)compute the cross-check of the stored "
                         "designs' synthesis steps by the LMI route")
+    parser.add_argument("--worst-case", action="store_true", help="only (re)compute the worst frozen-parameter step "
+                        "of the stored designs over their parameter boxes")
     args = parser.parse_args(argv)
-    only = "real_mu_margin" if args.margins else "crosscheck" if args.crosscheck else None
+    only = ("real_mu_margin" if args.margins else "crosscheck" if args.crosscheck
+            else "worst_case" if args.worst_case else None)
     # one BLAS thread per worker: OpenBLAS threads of several processes on few cores spin against each other
     # (measured: a 15-run benchmark simulation 0.9 s alone, 37 s beside two busy workers)
     os.environ["OPENBLAS_NUM_THREADS"] = os.environ["OMP_NUM_THREADS"] = "1"
     with ProcessPoolExecutor(args.jobs, mp_context=multiprocessing.get_context("spawn")) as pool:
-        work = {"real_mu_margin": margins, "crosscheck": crosschecks, None: design_method}[only]
+        work = {"real_mu_margin": margins, "crosscheck": crosschecks, "worst_case": worst_cases,
+                None: design_method}[only]
         futures = {pool.submit(work, m, *((args.levels,) if only else (args.seed, args.levels))): m
                    for m in args.methods}
         for future in as_completed(futures):          # each method is saved as soon as it is done

@@ -74,6 +74,8 @@ def _method_row(method, stress, runs, seed, redesign, margins, crosscheck, worst
     row, result = B.benchmark_row(method, stress, K, adaptive=adaptive, runs=runs, seed=seed)
     if worst_case and not adaptive:
         row["worst_case"] = B.worst_case_row(K, stress)
+    elif isinstance(info, dict) and "worst_case" in info and not adaptive:
+        row["worst_case"] = info["worst_case"]
     if margins:
         margin = B.parametric_margin(K, stress)
         row["real_mu_margin"] = [margin.margin, margin.margin_upper]
@@ -139,9 +141,10 @@ def run_study(stress: int, methods=None, *, runs: int = 15, seed: int = 0, redes
     echo : callable, optional
         Called with each report line as soon as it is made (the CLI passes ``print``).
     worst_case : bool
-        Also the worst frozen-parameter step of the level's box (:func:`lmirobust.worst_case_step`: every
-        corner and a search inside, 5–10 s per design): ``row["worst_case"]`` = ``{"max_abs_y",
-        "max_abs_u", "max_rise_time", "parameters"}`` (``parameters`` where max |y| is reached).
+        Compute the worst frozen-parameter step of the level's box now (:func:`lmirobust.worst_case_step`:
+        every corner and a search inside, 5–10 s per design) instead of reading the stored one:
+        ``row["worst_case"]`` = ``{"max_abs_y", "max_abs_u", "max_rise_time", "parameters"}``
+        (``parameters`` where max ``|y|`` is reached), shown under each row.
 
     Returns
     -------
