@@ -337,3 +337,22 @@ def test_worst_case_column_over_the_level_2_box(tmp_path):
     assert len(corners) == 32 and worst["max_abs_y"] >= max(peaks) - 1e-9
     assert worst["max_abs_y"] > 1.5
     assert worst["parameters"]["w0"] == pytest.approx(2.5) and worst["parameters"]["K"] == pytest.approx(1.15)
+
+
+def test_every_stored_design_has_a_held_out_validation():
+    """``regenerate --holdout``: 1000 time-varying runs with a seed no design step used (the tables use 0, the
+    MOI acceptance 1993), stored per record and carried by the JSON rows as ``validation``."""
+    from lmirobust.casestudies.ifac1993 import benchmark as Bm
+    from lmirobust.casestudies.ifac1993.designs import HOLDOUT, VALIDATION
+
+    assert HOLDOUT["seed"] not in (0, VALIDATION["seed"]) and HOLDOUT["runs"] >= 1000
+    records = stored_designs()
+    for method, levels in records.items():
+        for stress, record in levels.items():
+            holdout = record["holdout"]
+            assert (holdout["runs"], holdout["seed"]) == (HOLDOUT["runs"], HOLDOUT["seed"]), (method, stress)
+            assert holdout["passed"] == (holdout["max_abs_y"] <= 1.5 and holdout["max_abs_u"] <= 5.0), (method, stress)
+    # the first 50 of those runs, recomputed, cannot be worse than all 1000 stored
+    K = Bm.method_controller("lsdp", 2).controller
+    again = validate("lsdp", 2, K, runs=50, seed=HOLDOUT["seed"])
+    assert again["max_abs_y"] <= records["lsdp"]["2"]["holdout"]["max_abs_y"] * (1 + 1e-9)

@@ -92,6 +92,8 @@ PEAK = 1.3
 MAX_INPUT = 4.8
 #: Benchmark runs that validate an accepted design (:func:`validate`); the seed is not the tables' 0.
 VALIDATION = {"runs": 30, "seed": 1993}
+#: Held-out runs of a stored design (``regenerate --holdout``): a seed no design step has seen.
+HOLDOUT = {"runs": 1000, "seed": 2026}
 #: How much :func:`design` lowers ε₁ = ε₂ when an admissible point fails validation, and how often.
 PEAK_STEP = 0.05
 MAX_LOWERINGS = 3
@@ -283,8 +285,9 @@ def _tightened(problem, start, restarts, rng, options):
     return trial, total
 
 
-def validate(method: str, stress: int, controller) -> dict:
-    """The benchmark's hard limits on :data:`VALIDATION` runs, independent of the tables' seed-0 runs.
+def validate(method: str, stress: int, controller, runs: int | None = None, seed: int | None = None) -> dict:
+    """The benchmark's hard limits on :data:`VALIDATION` runs (or ``runs`` with ``seed``), independent of the
+    tables' seed-0 runs.
 
     Parameters
     ----------
@@ -293,6 +296,8 @@ def validate(method: str, stress: int, controller) -> dict:
     stress : {1, 2, 3}
     controller : StateSpace
         ``[r; y] → u``.
+    runs, seed : int, optional
+        Default :data:`VALIDATION` (the runs the design step accepts on; :data:`HOLDOUT` for held-out ones).
 
     Returns
     -------
@@ -301,8 +306,10 @@ def validate(method: str, stress: int, controller) -> dict:
         ``passed`` (``|y| ≤ 1.5`` in every run and ``max |u| ≤ 5``).
     """
     from .simulation import simulate_benchmark
-    result = simulate_benchmark(controller, stress, adaptive=method == "adaptive", **VALIDATION)
-    return {"max_abs_y": float(result.max_abs_y), "max_abs_u": float(result.max_abs_u), **VALIDATION,
+    how = {"runs": VALIDATION["runs"] if runs is None else int(runs),
+           "seed": VALIDATION["seed"] if seed is None else int(seed)}
+    result = simulate_benchmark(controller, stress, adaptive=method == "adaptive", **how)
+    return {"max_abs_y": float(result.max_abs_y), "max_abs_u": float(result.max_abs_u), **how,
             "passed": bool(result.within_limit and result.max_abs_u <= 5.0)}
 
 

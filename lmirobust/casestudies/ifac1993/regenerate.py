@@ -9,7 +9,8 @@ of the level below.  Each record keeps the result of the validation runs
 (:func:`~lmirobust.casestudies.ifac1993.designs.validate`); the real-μ margins of a redesigned level
 must be recomputed (``--margins``), and so must the cross-check of its synthesis step by the LMI route
 (``--crosscheck``: each record's ``crosscheck``, which ``lmirobust ifac93`` shows in its ``--json`` rows), and
-its worst frozen-parameter step over the box (``--worst-case``: each record's ``worst_case``).
+its worst frozen-parameter step over the box (``--worst-case``: each record's ``worst_case``), and its
+held-out validation (``--holdout``: 1000 time-varying runs with a seed no design step used).
 Methods run in parallel processes with ``--jobs``; the file is updated, not replaced, so methods
 can be regenerated one at a time.
 """
@@ -87,6 +88,17 @@ def worst_cases(method: str, levels=None) -> dict:
     return out
 
 
+def holdouts(method: str, levels=None) -> dict:
+    """``{stress: validation}``: :data:`~.designs.HOLDOUT` runs of a method's stored designs (unseen seeds)."""
+    from .benchmark import method_controller
+    from .designs import HOLDOUT
+    out = {}
+    for stress in [s for s in LEVELS.get(method, (1, 2, 3)) if levels is None or s in levels]:
+        out[str(stress)] = validate(method, stress, method_controller(method, stress).controller, **HOLDOUT)
+        print(f"{method} stress {stress}: {out[str(stress)]}", flush=True)
+    return out
+
+
 def crosschecks(method: str, levels=None) -> dict:
     """``{stress: crosscheck}``: the synthesis steps of a method's stored designs by both routes."""
     out = {}
@@ -109,15 +121,17 @@ def main(argv=None):
                         "designs' synthesis steps by the LMI route")
     parser.add_argument("--worst-case", action="store_true", help="only (re)compute the worst frozen-parameter step "
                         "of the stored designs over their parameter boxes")
+    parser.add_argument("--holdout", action="store_true", help="only (re)compute the held-out validation of the "
+                        "stored designs (1000 time-varying runs, a seed no design step used)")
     args = parser.parse_args(argv)
     only = ("real_mu_margin" if args.margins else "crosscheck" if args.crosscheck
-            else "worst_case" if args.worst_case else None)
+            else "worst_case" if args.worst_case else "holdout" if args.holdout else None)
     # one BLAS thread per worker: OpenBLAS threads of several processes on few cores spin against each other
     # (measured: a 15-run benchmark simulation 0.9 s alone, 37 s beside two busy workers)
     os.environ["OPENBLAS_NUM_THREADS"] = os.environ["OMP_NUM_THREADS"] = "1"
     with ProcessPoolExecutor(args.jobs, mp_context=multiprocessing.get_context("spawn")) as pool:
         work = {"real_mu_margin": margins, "crosscheck": crosschecks, "worst_case": worst_cases,
-                None: design_method}[only]
+                "holdout": holdouts, None: design_method}[only]
         futures = {pool.submit(work, m, *((args.levels,) if only else (args.seed, args.levels))): m
                    for m in args.methods}
         for future in as_completed(futures):          # each method is saved as soon as it is done

@@ -76,6 +76,8 @@ def _method_row(method, stress, runs, seed, redesign, margins, crosscheck, worst
         row["worst_case"] = B.worst_case_row(K, stress)
     elif isinstance(info, dict) and "worst_case" in info and not adaptive:
         row["worst_case"] = info["worst_case"]
+    if isinstance(info, dict) and "holdout" in info and not adaptive:
+        row["validation"] = {k: info["holdout"][k] for k in ("runs", "seed", "max_abs_y", "max_abs_u", "passed")}
     if margins:
         margin = B.parametric_margin(K, stress)
         row["real_mu_margin"] = [margin.margin, margin.margin_upper]
@@ -105,6 +107,14 @@ def _worst_case_text(worst) -> str:
     where = " ".join(f"{k}={v:.3g}" for k, v in worst["parameters"].items())
     return (f"    worst frozen: |y| {worst['max_abs_y']:.3f} at {where}; |u| {worst['max_abs_u']:.2f}, "
             f"rise₀ {worst['max_rise_time']:.2f}")
+
+
+def _validation_text(validation) -> str:
+    """The held-out validation line under a row (``regenerate --holdout``)."""
+    v = validation
+    verdict = "within the limits" if v["passed"] else "BREAKS |y| ≤ 1.5 or |u| ≤ 5"
+    return (f"    held-out: {v['runs']} time-varying runs (seed {v['seed']}): |y| {v['max_abs_y']:.3f}, "
+            f"|u| {v['max_abs_u']:.2f}, {verdict}")
 
 
 def _published_lines(stress, runs, seed, thesis) -> list[str]:
@@ -149,6 +159,10 @@ def run_study(stress: int, methods=None, *, runs: int = 15, seed: int = 0, redes
     Returns
     -------
     IfacStudy
+        Each row also carries, from the stored record, ``worst_case`` (above) and ``validation`` =
+        ``{"runs", "seed", "max_abs_y", "max_abs_u", "passed"}``: the held-out time-varying runs
+        (:data:`~lmirobust.casestudies.ifac1993.designs.HOLDOUT`, a seed no design step used); both are
+        shown under the row.
     """
     table = methods is None
     methods = table_methods(stress) if table else list(methods)
@@ -173,6 +187,8 @@ def run_study(stress: int, methods=None, *, runs: int = 15, seed: int = 0, redes
         say(B.format_row(row, thesis.get(method), row.get("real_mu_margin")))
         if "worst_case" in row:
             say(_worst_case_text(row["worst_case"]))
+        if "validation" in row:
+            say(_validation_text(row["validation"]))
         if crosscheck:
             say(_crosscheck_text(row))
     if table if published is None else published:
