@@ -82,7 +82,10 @@ def tf2ss(sys, name: str = "sys") -> control.StateSpace:
     >>> lr.tf2ss(G).nstates      # one pole at s = −1 with a residue [[1, 2], [2, 4]] of rank one
     1
     """
-    return minreal(V.as_statespace(sys, name))
+    ss = V.as_statespace(sys, name)
+    if isinstance(sys, control.TransferFunction) and (sys.ninputs > 1 or sys.noutputs > 1):
+        return ss                 # as_statespace realized it minimally already (lmirobust._realization)
+    return minreal(ss)
 
 
 def minreal(sys, tol: float | None = None) -> control.StateSpace:

@@ -100,3 +100,26 @@ def test_plant_and_controller_give_the_input_and_output_margins():
     siso = lr.diskmargin(G, K)
     assert siso[0].alpha == pytest.approx(siso[1].alpha, rel=1e-9) == lr.diskmargin(G).alpha
     assert lr.diskmargin(G, 1.0).skew == 1.0                                # a number is the skew
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_margins_are_invariant_under_state_coordinates_and_diagonal_channel_scaling(seed):
+    """Disk margins are properties of the loop: a state similarity of condition ~1e8 changes nothing, and
+    the loop-at-a-time and multiloop margins (diagonal Δ) do not move under L → D L D⁻¹ with a diagonal D
+    of condition 1e4 (it commutes with the structure)."""
+    rng = np.random.default_rng(seed)
+    dt = 0.05
+    P = lr.c2d(control.ss([[0, 10], [-10, 0]], np.eye(2), [[1, 10], [-10, 1]], np.zeros((2, 2))), dt)
+    L = control.ss(P * control.ss([], [], [], [[1, -2], [0, 1]], dt))
+    base = lr.diskmargin(L)
+    Q, _ = np.linalg.qr(rng.standard_normal((L.nstates, L.nstates)))
+    T = Q @ np.diag(np.logspace(0, 4, L.nstates))
+    Ti = np.linalg.inv(T)
+    moved = lr.diskmargin(control.ss(Ti @ L.A @ T, Ti @ L.B, L.C @ T, L.D, dt))
+    D = np.diag([1.0, 10.0 ** rng.uniform(-4, 4)])
+    scaled = lr.diskmargin(control.ss(L.A, L.B @ np.linalg.inv(D), D @ L.C, D @ L.D @ np.linalg.inv(D), dt))
+    for other in (moved, scaled):
+        for a, b in zip(other.loop_at_a_time, base.loop_at_a_time):
+            assert a.alpha == pytest.approx(b.alpha, rel=1e-6)
+        assert other.upper == pytest.approx(base.upper, rel=1e-3)
+        assert other.alpha <= base.upper * (1 + 1e-6) and base.alpha <= other.upper * (1 + 1e-6)
