@@ -93,8 +93,10 @@ def worst_case_step(plant, controller, box: dict, functional, *, starts: int = 3
         (give ``dt=`` in ``step``).
     box : dict
         ``name → (low, high)``.
-    functional : callable
-        ``functional(response) -> float``, e.g. :func:`lmirobust.design.moi.functionals.overshoot`.
+    functional : callable or dict
+        ``functional(response) -> float``, e.g. :func:`lmirobust.design.moi.functionals.overshoot`; or
+        ``{name: functional}``, each maximised in turn over the same responses (a response is computed
+        once, whichever search asks for it).
     starts : int
         Local searches from this many worst corners and from this many Sobol points inside the box.
     seed : int
@@ -107,7 +109,7 @@ def worst_case_step(plant, controller, box: dict, functional, *, starts: int = 3
 
     Returns
     -------
-    WorstCaseResponse
+    WorstCaseResponse, or ``{name: WorstCaseResponse}`` for a dict of functionals
 
     Raises
     ------
@@ -120,23 +122,31 @@ def worst_case_step(plant, controller, box: dict, functional, *, starts: int = 3
     (no dependency offers a worst case over frozen parameters of a sampled-data loop).
     """
     names, low, high = _box(box)
-    evaluate = _Evaluator(plant, controller, names, low, high, functional, step)
-    corners = [evaluate(np.array(c)) for c in itertools.product((-1.0, 1.0), repeat=len(names))]
+    responses = _Responses(plant, controller, names, low, high, step)
+    if isinstance(functional, dict):
+        return {name: _search(responses, f, starts, seed, max_evaluations) for name, f in functional.items()}
+    return _search(responses, functional, starts, seed, max_evaluations)
+
+
+def _search(responses, functional, starts, seed, max_evaluations) -> WorstCaseResponse:
+    """Corners, then the local searches (module docstring), for one functional."""
+    evaluate = _Evaluator(responses, functional)
+    k = len(responses.names)
+    corners = [evaluate(np.array(c)) for c in itertools.product((-1.0, 1.0), repeat=k)]
     corner = max(corners, key=lambda item: item[0])
     if np.isfinite(corner[0]):
         budget = evaluate.count + int(V.count(max_evaluations, "max_evaluations"))
         evaluate.searching = True
-        for x0 in _starting_points(corners, len(names), int(starts), seed):
+        for x0 in _starting_points(corners, k, int(starts), seed):
             if evaluate.count >= budget:
                 break
             try:
-                minimize(lambda x: -evaluate(np.clip(x, -1.0, 1.0))[0], x0, method="Powell",
-                         bounds=[(-1.0, 1.0)] * len(names),
+                minimize(lambda x: -evaluate(np.clip(x, -1.0, 1.0))[0], x0, method="Powell", bounds=[(-1.0, 1.0)] * k,
                          options={"maxfev": max(1, budget - evaluate.count), "xtol": 1e-4, "ftol": 1e-10})
             except _Unstable:            # an unstable frozen loop inside the box: nothing is worse
                 break
     value, x, response = evaluate.best
-    return WorstCaseResponse(value, evaluate.parameters(x), response, corner[0], evaluate.parameters(corner[1]),
+    return WorstCaseResponse(value, responses.parameters(x), response, corner[0], responses.parameters(corner[1]),
                              evaluate.count)
 
 
@@ -163,26 +173,39 @@ class _Unstable(Exception):
     """Raised inside the search when a frozen loop is unstable (the search stops there)."""
 
 
-class _Evaluator:
-    """``f(x)`` on normalised coordinates ``x ∈ [−1, 1]^k``, remembering the best ``(value, x, response)``."""
+class _Responses:
+    """Step responses at normalised parameters ``x ∈ [−1, 1]^k``, each computed once (``None``: unstable)."""
 
-    def __init__(self, plant, controller, names, low, high, functional, step):
-        self.plant, self.controller, self.names = plant, controller, names
+    def __init__(self, plant, controller, names, low, high, step):
+        self.plant, self.controller, self.names, self.step = plant, controller, names, step
         self.centre, self.half = (low + high) / 2.0, (high - low) / 2.0
-        self.functional, self.step = functional, step
-        self.count, self.best = 0, (-np.inf, np.zeros(len(names)), None)
-        self.searching = False           # corners are all evaluated; the search stops at an unstable point
+        self.cache = {}
 
     def parameters(self, x) -> dict:
         return {k: float(v) for k, v in zip(self.names, self.centre + self.half * np.asarray(x))}
 
     def __call__(self, x):
+        key = np.asarray(x, dtype=float).tobytes()
+        if key not in self.cache:
+            try:
+                self.cache[key] = sampled_step(self.plant(self.parameters(x)), self.controller, **self.step)
+            except AssumptionError:      # unstable at these frozen parameters: the worst there is
+                self.cache[key] = None
+        return self.cache[key]
+
+
+class _Evaluator:
+    """``f(x)`` of one functional on the shared :class:`_Responses`, remembering the best ``(value, x, response)``."""
+
+    def __init__(self, responses, functional):
+        self.responses, self.functional = responses, functional
+        self.count, self.best = 0, (-np.inf, np.zeros(len(responses.names)), None)
+        self.searching = False           # corners are all evaluated; the search stops at an unstable point
+
+    def __call__(self, x):
         self.count += 1
-        try:
-            response = sampled_step(self.plant(self.parameters(x)), self.controller, **self.step)
-            value = float(self.functional(response))
-        except AssumptionError:          # unstable at these frozen parameters: the worst there is
-            response, value = None, np.inf
+        response = self.responses(x)
+        value = np.inf if response is None else float(self.functional(response))
         if value > self.best[0]:
             self.best = (value, np.array(x, dtype=float), response)
         if self.searching and not np.isfinite(value):

@@ -70,3 +70,23 @@ def test_bad_boxes():
         lr.worst_case_step(_second_order, None, {}, F.overshoot, dt=0.1)
     with pytest.raises(lr.DimensionError, match="low ≤ high"):
         lr.worst_case_step(_second_order, None, {"zeta": (0.5, 0.2), "wn": (1, 2)}, F.overshoot, dt=0.1)
+
+
+def test_several_functionals_share_their_responses():
+    """A dict of functionals: each maximised in turn, every response computed once (the corners are shared),
+    the same values as separate searches."""
+    from lmirobust.uncertain import worst_case as W
+
+    box = {"zeta": (0.2, 0.6), "wn": (1.0, 2.0)}
+    calls = []
+
+    def counted(p):
+        calls.append(p)
+        return _second_order(p)
+
+    both = lr.worst_case_step(counted, None, box, {"y": F.max_abs_output, "over": F.overshoot}, dt=0.1,
+                              duration=20.0, max_evaluations=60)
+    assert len(calls) <= 4 + 2 * 60 and set(both) == {"y", "over"}
+    alone = lr.worst_case_step(_second_order, None, box, F.overshoot, dt=0.1, duration=20.0, max_evaluations=60)
+    assert both["over"].value == pytest.approx(alone.value, rel=1e-12)
+    assert isinstance(both["y"], W.WorstCaseResponse)

@@ -222,10 +222,9 @@ def worst_case_row(controller, stress: int, *, max_evaluations: int = 150) -> di
     def plant(p):
         return ifac1993_complete_continuous(**p)
 
-    worst = {name: worst_case_step(plant, controller, box, f, duration=20.0, starts=2,
-                                   max_evaluations=max_evaluations)
-             for name, f in (("max_abs_y", F.max_abs_output), ("max_abs_u", F.max_abs_input),
-                             ("max_rise_time", F.rise_time))}
+    worst = worst_case_step(plant, controller, box, {"max_abs_y": F.max_abs_output, "max_abs_u": F.max_abs_input,
+                                                     "max_rise_time": F.rise_time},
+                            duration=20.0, starts=2, max_evaluations=max_evaluations)
     return {**{k: float(v.value) for k, v in worst.items()}, "parameters": worst["max_abs_y"].parameters}
 
 
