@@ -227,11 +227,12 @@ def _certified_near(A, B, C, D, scale, tail, lower, solver):
     coordinates that condition the minimisation do not condition it, measured).
     """
     for realization in ((A, B, C, D), (A.T, C.T, B.T, D.T)):
+        correction = _BrlCorrection(realization[0], realization[1], realization[2].shape[0], solver)
         for delta in (5e-7, 1e-6):
             level = lower * (1 + delta) / scale - tail
             try:
                 P, info = _feasible_brl(*realization, level, solver)
-                P, certified = _refined_certificate(*realization, P, level, solver)
+                P, certified = _refined_certificate(*realization, P, level, correction)
             except SolverError:
                 continue
             value = _checked_value((certified + tail) * scale, lower)
@@ -244,7 +245,7 @@ def _certified_near(A, B, C, D, scale, tail, lower, solver):
 BRL_REFINEMENTS = 2
 
 
-def _refined_certificate(A, B, C, D, P, level, solver):
+def _refined_certificate(A, B, C, D, P, level, correction):
     """``(P, certified level)``: the solver's ``P`` at ``level``, corrected by up to :data:`BRL_REFINEMENTS` SDPs.
 
     Iterative refinement, as for the H2 bound (:class:`_Refinement`): with ``M₀ = BRL(P, level)`` and
@@ -253,7 +254,8 @@ def _refined_certificate(A, B, C, D, P, level, solver):
     ``M₀/s + L(Δ)`` — data of unit size — applies the solver's relative accuracy to the correction, not to
     ``P``.  Near the circle the fixed-level SDP leaves ``λmax(M₀)`` at a few 1e-12 *above* 0 in the
     Lyapunov block, where raising γ does not help; one correction takes it below 0 (three resonances at
-    1 − 5e-7: +2.4e-12 → −4.7e-13).  ``‖Δ‖ ≤ 10‖P‖/s`` keeps the correction a correction.
+    1 − 5e-7: +2.4e-12 → −4.7e-13).  ``‖Δ‖ ≤ 10‖P‖/s`` keeps the correction a correction.  ``correction``:
+    a :class:`_BrlCorrection` of ``(A, B)``, compiled once for every level and refinement.
     """
     for _ in range(BRL_REFINEMENTS):
         try:
@@ -262,17 +264,32 @@ def _refined_certificate(A, B, C, D, P, level, solver):
             pass
         M0 = sym_np(brl_matrix(A, B, C, D, P, level))
         s = float(np.linalg.norm(M0, 2))
-        n, m, p = A.shape[0], B.shape[1], C.shape[0]
-        delta, lam = cp.Variable((n, n), symmetric=True), cp.Variable()
-        linear = cp.bmat([[A.T @ delta @ A - delta, A.T @ delta @ B, np.zeros((n, p))],
-                          [B.T @ delta @ A, B.T @ delta @ B, np.zeros((m, p))],
-                          [np.zeros((p, n)), np.zeros((p, m)), np.zeros((p, p))]])
-        M = M0 / s + linear
-        solve(cp.Problem(cp.Minimize(lam), [(M + M.T) / 2 << lam * np.eye(M.shape[0]),
-                                            cp.norm(delta, 2) <= 10 * np.linalg.norm(P, 2) / s]),
-              solver=solver, margin=0.0, what="bounded-real certificate correction")
-        P = sym_np(P + s * delta.value)
+        P = sym_np(P + s * correction.solve(M0 / s, 10 * np.linalg.norm(P, 2) / s))
     return P, _certified_level(A, B, C, D, P, level)
+
+
+class _BrlCorrection:
+    """The correction SDP of :func:`_refined_certificate` for ``(A, B)``, compiled once (``M₀/s`` and the bound on
+    ``‖Δ‖`` are cvxpy Parameters, DPP)."""
+
+    def __init__(self, A, B, p, solver):
+        n, m = A.shape[0], B.shape[1]
+        self.delta, lam = cp.Variable((n, n), symmetric=True), cp.Variable()
+        self.residual = cp.Parameter((n + m + p, n + m + p), symmetric=True)
+        self.bound = cp.Parameter(nonneg=True)
+        linear = cp.bmat([[A.T @ self.delta @ A - self.delta, A.T @ self.delta @ B, np.zeros((n, p))],
+                          [B.T @ self.delta @ A, B.T @ self.delta @ B, np.zeros((m, p))],
+                          [np.zeros((p, n)), np.zeros((p, m)), np.zeros((p, p))]])
+        M = self.residual + linear
+        problem = cp.Problem(cp.Minimize(lam), [(M + M.T) / 2 << lam * np.eye(n + m + p),
+                                                cp.norm(self.delta, 2) <= self.bound])
+        self.problem = ParametricProblem(problem, {"residual": self.residual, "bound": self.bound}, solver=solver,
+                                         margin=0.0, what="bounded-real certificate correction")
+
+    def solve(self, residual, bound) -> np.ndarray:
+        """The correction ``Δ`` for the scaled residual ``M₀/s`` with ``‖Δ‖ ≤ bound``."""
+        self.problem.solve(residual=sym_np(residual), bound=float(bound), warm_start=False)
+        return sym_np(self.delta.value)
 
 
 def _feasible_brl(A, B, C, D, level, solver):
