@@ -316,6 +316,7 @@ def design(measure: int, tracking_type: int = 1, parameters: dict | None = None,
                       gamma=suboptimality * optimum.gamma, tracking_type=tracking_type, prefilter_type=1,
                       internal_model=internal)
     result.extras["gamma_opt"] = optimum.gamma
+    result.extras["optimum"] = optimum          # the Riccati route's optimum (synthesis_crosscheck reuses it)
     return GlassTubeDesign(measure, tracking_type, scheme, parameters, result, internal, M)
 
 
@@ -325,11 +326,13 @@ def _problem(measure: int, tracking_type: int, parameters: dict, scheme: str):
     return design_model(measure), W1, reference_model(measure, Mo, scheme), parameters["rho"], W2
 
 
-def synthesis_crosscheck(measure: int, tracking_type: int = 1, parameters: dict | None = None) -> dict:
+def synthesis_crosscheck(measure: int, tracking_type: int = 1, parameters: dict | None = None,
+                         riccati=None) -> dict:
     """The optimal γ of a design's H∞ problem (the stored design by default) by the LMI and the Riccati route.
 
     The designs themselves are computed at 1.05 γ_opt by the Riccati route (:func:`design`); this
-    compares the optimum both routes find, as the other studies' cross-checks do.
+    compares the optimum both routes find, as the other studies' cross-checks do.  ``riccati``: the
+    Riccati route's optimum when the caller has it (``design(...).result.extras["optimum"]``).
 
     Returns
     -------
@@ -345,7 +348,8 @@ def synthesis_crosscheck(measure: int, tracking_type: int = 1, parameters: dict 
     Gd, W1, M, rho, W2 = _problem(measure, tracking_type, parameters, SCHEME[measure])
     with warnings.catch_warnings():       # the optimum's own verification: see design(suboptimality=)
         warnings.simplefilter("ignore")
-        riccati = imc_2dof(Gd, W1, M, rho=rho, method="riccati", check=False, strict=False, W2=W2)
+        if riccati is None:
+            riccati = imc_2dof(Gd, W1, M, rho=rho, method="riccati", check=False, strict=False, W2=W2)
         start = time.perf_counter()
         lmi = imc_2dof(Gd, W1, M, rho=rho, method="lmi", check=False, strict=False, W2=W2)
         seconds = time.perf_counter() - start

@@ -285,12 +285,13 @@ def run_study(measure: int, tracking_type: int = 1, *, parameters: dict | None =
                           interaction=interaction_table(d), reduction=_reduce(d),
                           noise=noise_suppression(d, seed=seed), trend=trend_response(d), identification=ident,
                           gain_margin=_gain_margin(d, margin, parameters is None),
-                          crosscheck=_crosscheck(measure, tracking_type, parameters, crosscheck),
+                          crosscheck=_crosscheck(d, parameters, crosscheck),
                           crosscheck_recomputed=crosscheck)
 
 
-def _crosscheck(measure, tracking_type, parameters, compute: bool) -> dict | None:
-    """The cross-check computed now, or the stored one when the design is the stored one (else None)."""
+def _crosscheck(d, parameters, compute: bool) -> dict | None:
+    """The cross-check of design ``d`` computed now (its Riccati optimum reused), or the stored one when the
+    design is the stored one (else None)."""
     if compute:
-        return synthesis_crosscheck(measure, tracking_type, parameters)
-    return stored_crosscheck(measure, tracking_type) if parameters is None else None
+        return synthesis_crosscheck(d.measure, d.tracking_type, d.parameters, riccati=d.result.extras["optimum"])
+    return stored_crosscheck(d.measure, d.tracking_type) if parameters is None else None
