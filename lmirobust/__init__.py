@@ -41,6 +41,8 @@ _SOURCES = {
     **dict.fromkeys(['H2SeparationResult', 'control_diagnostic_syn', 'diagnostic_limits', 'h2_control_diagnostic'],
                     ".design.control_diagnostics"),
     **dict.fromkeys(['Inequality', 'MoiResult', 'moi'], ".design.moi"),
+    **dict.fromkeys(['ChannelBound', 'MultiObjectiveResult', 'h2hinfsyn'], ".multiobjective"),
+    **dict.fromkeys(['LmiRegion', 'damping', 'disc'], ".regions"),
     **dict.fromkeys(['mu_lower_bound', 'mu_sweep', 'mu_upper_bound', 'robust_performance'], ".mu"),
     **dict.fromkeys(['CoprimeFactors', 'ncf'], ".ncf"),
     **dict.fromkeys(['mu_plot', 'sigma_plot'], ".plotting"),
@@ -91,6 +93,8 @@ __all__ = [
     # synthesis
     "hinf_syn", "h2_syn", "hinf_state_feedback", "h2_state_feedback", "lqg", "mixsyn", "mixsyn_plant",
     "performance_weight", "musyn", "MusynResult",
+    # multi-objective (LMI only) and pole regions
+    "h2hinfsyn", "MultiObjectiveResult", "ChannelBound", "disc", "damping", "LmiRegion",
     # coprime factors and robust stabilization
     "ncf", "CoprimeFactors", "ncf_gamma_opt", "ncf_margin", "ncfsyn", "LoopShapingResult", "lsdp_2dof",
     "TwoDofResult",

@@ -25,7 +25,9 @@ import control
 import numpy as np
 import scipy.linalg as sla
 
-__all__ = ["StateSimilarity", "Preconditioning", "Chain", "preconditioning", "UNIT_IMBALANCE"]
+from ._balance import balancing_transform, lqg_balancing_transform
+
+__all__ = ["StateSimilarity", "Preconditioning", "Chain", "preconditioning", "retry_coordinates", "UNIT_IMBALANCE"]
 
 #: :func:`preconditioning` equalises ``‖B‖`` and ``‖C‖`` when they differ by more than this many decades.
 UNIT_IMBALANCE = 6.0
@@ -124,3 +126,25 @@ def preconditioning(gp, channels: str = "given") -> Preconditioning:
     col = np.linalg.norm(np.vstack([gp.B2 / units[:, None], gp.D12]), axis=0)
     row = np.linalg.norm(np.hstack([gp.C2 * units[None, :], gp.D21]), axis=1)
     return Preconditioning(t, np.diag(1.0 / np.where(col > 0, col, 1.0)), np.diag(1.0 / np.where(row > 0, row, 1.0)))
+
+
+def retry_coordinates(gp):
+    """``(certificate name, (T, T⁻¹))`` of the retries of the LMI syntheses (:func:`lmirobust.synthesis._in_lmi_coordinates`, :func:`lmirobust.h2hinfsyn`), computed when reached.
+
+    LQG balancing (:func:`lmirobust._balance.lqg_balancing_transform`; any plant with stabilizing
+    Riccati solutions), then, for a stable plant of full Hankel rank, the balanced realization of
+    ``(A, [B1 B2], [C1; C2])`` (:func:`lmirobust._balance.balancing_transform`): measured on the
+    44-state Type-2 glass-tube plant of measure 2, where the SDP failed in the given coordinates and no
+    LQG balancing exists (a filter Riccati equation without a stabilizing solution).
+    """
+    found = lqg_balancing_transform(gp.A, gp.B1, gp.B2, gp.C1, gp.C2)
+    if found is not None:
+        yield "lqg_balancing", found
+    if gp.nx and np.max(np.abs(np.linalg.eigvals(gp.A))) < 1:
+        B, C = np.hstack([gp.B1, gp.B2]), np.vstack([gp.C1, gp.C2])
+        try:
+            T, Ti, _ = balancing_transform(gp.A, B, C, rtol=0.0)
+        except (np.linalg.LinAlgError, ValueError):
+            return
+        if T.shape == (gp.nx, gp.nx) and np.all(np.isfinite(T)) and np.linalg.cond(T) < 1e13:
+            yield "gramian_balancing", (T, np.linalg.inv(T))

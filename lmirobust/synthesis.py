@@ -20,8 +20,7 @@ import control
 import numpy as np
 
 from . import _validation as checks
-from ._coordinates import StateSimilarity, preconditioning
-from ._balance import balancing_transform, lqg_balancing_transform
+from ._coordinates import StateSimilarity, preconditioning, retry_coordinates
 from ._assumptions import check_hinf_plant, check_rank, check_stabilizable, check_unit_circle_rank
 from .exceptions import AssumptionError, DimensionError, InfeasibleError, InvalidOptionError, SolverError
 from .lmi.h2 import h2_output_feedback, h2_state_feedback_lmi
@@ -51,7 +50,7 @@ def _in_lmi_coordinates(route, gp, *args):
     """Run an LMI ``route`` on ``gp``; if the SDP fails, again in LQG-balanced, then in Gramian-balanced
     state coordinates.
 
-    The similarities ``x = T x̃`` (:func:`_retry_coordinates`) are unique up to the signs of the states,
+    The similarities ``x = T x̃`` (:func:`lmirobust._coordinates.retry_coordinates`) are unique up to the signs of the states,
     so a retry sees the same numbers whatever coordinates the plant came in.  They are retries, not the
     first attempt: on plants with weights near z = 1 the balanced coordinates are less accurate (the
     measurements are on the "How verification works" page); a failed SDP costs its time again.  A
@@ -63,7 +62,7 @@ def _in_lmi_coordinates(route, gp, *args):
         return route(gp, *args)
     except SolverError as exc:
         failure = exc
-    for name, found in _retry_coordinates(gp):
+    for name, found in retry_coordinates(gp):
         similarity = StateSimilarity(*found)
         try:
             result = route(similarity.apply(gp), *args)
@@ -74,28 +73,6 @@ def _in_lmi_coordinates(route, gp, *args):
         return dataclasses.replace(result, controller=K, closed_loop=lft(gp, K),
                                    certificates={**result.certificates, name: similarity.T})
     raise failure
-
-
-def _retry_coordinates(gp):
-    """``(certificate name, (T, T⁻¹))`` of the retries of :func:`_in_lmi_coordinates`, computed when reached.
-
-    LQG balancing (:func:`lmirobust._balance.lqg_balancing_transform`; any plant with stabilizing
-    Riccati solutions), then, for a stable plant of full Hankel rank, the balanced realization of
-    ``(A, [B1 B2], [C1; C2])`` (:func:`lmirobust._balance.balancing_transform`): measured on the
-    44-state Type-2 glass-tube plant of measure 2, where the SDP failed in the given coordinates and no
-    LQG balancing exists (a filter Riccati equation without a stabilizing solution).
-    """
-    found = lqg_balancing_transform(gp.A, gp.B1, gp.B2, gp.C1, gp.C2)
-    if found is not None:
-        yield "lqg_balancing", found
-    if gp.nx and spectral_radius(gp.A) < 1:
-        B, C = np.hstack([gp.B1, gp.B2]), np.vstack([gp.C1, gp.C2])
-        try:
-            T, Ti, _ = balancing_transform(gp.A, B, C, rtol=0.0)
-        except (np.linalg.LinAlgError, ValueError):
-            return
-        if T.shape == (gp.nx, gp.nx) and np.all(np.isfinite(T)) and np.linalg.cond(T) < 1e13:
-            yield "gramian_balancing", (T, np.linalg.inv(T))
 
 
 def _in_original(result, gp, transform):

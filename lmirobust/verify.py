@@ -341,6 +341,11 @@ ROUTES = {
     "worst_case_gain": _one_route("bracketed by a mixed-μ upper bound and a verified worst parameter point"),
     "imc_fir_syn": _one_route("a convex FIR bound on the rational optimum, verified on its closed loop"),
     "diskmargin": Routes("lmi", "pencil", "pencil", "disk margin", NORM_TOL, value="alpha"),
+    "h2hinfsyn": _one_route("LMI only (no closed form exists): the SDP's point is re-checked LMI by LMI "
+                            "(LmiProblem.certify), each channel's norm is recomputed on the closed loop by the "
+                            "pencil and the Gramian and must not exceed its certified bound, the poles are checked "
+                            "against the region, and the objective is bracketed below by the Riccati optimum of "
+                            "each channel alone (MultiObjectiveResult.bracket)"),
     "worst_case_step": _one_route("the value returned is attained by the response returned (at least every "
                                   "corner's); a finite search does not certify that nothing inside is worse"),
 }

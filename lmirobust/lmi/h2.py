@@ -33,7 +33,7 @@ from __future__ import annotations
 import cvxpy as cp
 import numpy as np
 
-from ..exceptions import SolverError
+from ._change_of_variables import blocks, output_blocks, rebuild
 from ._core import posdef, solve, sym
 from .hinf import _lmi_balanced
 
@@ -61,17 +61,13 @@ def h2_output_feedback(gp, *, solver: str | None = None, margin: float = 1e-9):
 
 def _solve(gp, solver, margin):
     n, nw, nz, nu, ny = gp.nx, gp.nw, gp.nz, gp.nu, gp.ny
-    A, B1, B2, C1, C2, D11, D12, D21 = gp.A, gp.B1, gp.B2, gp.C1, gp.C2, gp.D11, gp.D12, gp.D21
     X = cp.Variable((n, n), symmetric=True)
     Y = cp.Variable((n, n), symmetric=True)
     Ah, Bh, Ch, Dh = cp.Variable((n, n)), cp.Variable((n, ny)), cp.Variable((nu, n)), cp.Variable((nu, ny))
     W = cp.Variable((nw, nw), symmetric=True)
-    eye, Z = np.eye(n), np.zeros
-    XI = cp.bmat([[X, eye], [eye, Y]])
-    PiA = cp.bmat([[A @ X + B2 @ Ch, A + B2 @ Dh @ C2], [Ah, Y @ A + Bh @ C2]])
-    CPi = cp.hstack([C1 @ X + D12 @ Ch, C1 + D12 @ Dh @ C2])
-    PiB = cp.vstack([B1 + B2 @ Dh @ D21, Y @ B1 + Bh @ D21])
-    Dcl = D11 + D12 @ Dh @ D21
+    Z = np.zeros
+    XI, PiA, PiB = blocks(gp, X, Y, Ah, Bh, Ch, Dh)
+    CPi, Dcl = output_blocks(gp, slice(None), X, Ch, Dh)
     gram = cp.bmat([[XI, PiA.T, CPi.T], [PiA, XI, Z((2 * n, nz))], [CPi, Z((nz, 2 * n)), np.eye(nz)]])
     cost = cp.bmat([[W, PiB.T, Dcl.T], [PiB, XI, Z((2 * n, nz))], [Dcl, Z((nz, 2 * n)), np.eye(nz)]])
     info = solve(cp.Problem(cp.Minimize(cp.trace(W)), [posdef(gram, margin), posdef(cost, margin)]), solver=solver,
@@ -80,18 +76,8 @@ def _solve(gp, solver, margin):
 
 
 def _rebuild(gp, Xv, Yv, Ahv, Bhv, Chv, Dhv, Wv, info):
-    """Invert the change of variables (module docstring)."""
-    n = gp.nx
-    A, B2, C2 = gp.A, gp.B2, gp.C2
-    U, sv, Vt = np.linalg.svd(np.eye(n) - Xv @ Yv)
-    if sv[-1] <= 1e-13 * max(1.0, sv[0]):
-        raise SolverError("I − XY is singular at the H2 LMI optimum: cannot rebuild the controller")
-    M, N = U * np.sqrt(sv), Vt.T * np.sqrt(sv)
-    Dk = Dhv
-    Ck = np.linalg.solve(M, (Chv - Dk @ C2 @ Xv).T).T
-    Bk = np.linalg.solve(N, Bhv - Yv @ B2 @ Dk)
-    rest = Ahv - N @ Bk @ C2 @ Xv - Yv @ B2 @ Ck @ M.T - Yv @ (A + B2 @ Dk @ C2) @ Xv
-    Ak = np.linalg.solve(M, np.linalg.solve(N, rest).T).T
+    """Invert the change of variables (:func:`lmirobust.lmi._change_of_variables.rebuild`)."""
+    Ak, Bk, Ck, Dk, _, _ = rebuild(gp, Xv, Yv, Ahv, Bhv, Chv, Dhv, what="H2 LMI")
     value = float(np.sqrt(max(np.trace(Wv), 0.0)))
     return Ak, Bk, Ck, Dk, value, {"X": Xv, "Y": Yv, "W": Wv}, info
 

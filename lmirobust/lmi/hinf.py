@@ -569,17 +569,25 @@ def _ranked(solves):
 
 
 def _lmi_balanced(gp, R, S):
-    """The plant in state coordinates where the solvability matrices ``R`` and ``S`` are equal and diagonal.
+    """The plant in state coordinates where the solvability matrices ``R`` and ``S`` are equal and diagonal
+    (:func:`balancing_similarity`; the plant as it is when no such coordinates are safe)."""
+    similarity = balancing_similarity(R, S)
+    return gp if similarity is None else similarity.apply(gp)
+
+
+def balancing_similarity(R, S) -> StateSimilarity | None:
+    """``x = T x̃`` that makes the solvability matrices ``R`` and ``S`` equal and diagonal, or ``None``.
 
     ``R`` transforms as ``T⁻¹RT⁻ᵀ`` and ``S`` as ``TᵀST``; with ``R = LLᵀ`` and
     ``LᵀSL = UΣ²Uᵀ``, ``T = LUΣ^{-1/2}`` makes both ``Σ``.  Near the optimum
     the first solve's ``R`` and ``S`` spread over several decades in opposite
     directions, which stalls the interior-point method (measured: γ 3e-5 too
     high on a random 5-state plant); the same SDP in balanced coordinates
-    reaches the Riccati optimum to 1e-8.
+    reaches the Riccati optimum to 1e-8.  ``None`` when ``R``, ``S`` are not finite or ``T``
+    would have a condition number above 1e10.
     """
     if not (np.all(np.isfinite(R)) and np.all(np.isfinite(S))):
-        return gp
+        return None
     w, V = np.linalg.eigh(R)
     floor = 1e-12 * max(np.max(w), 1e-300)
     L = V * np.sqrt(np.clip(w, floor, None))
@@ -587,8 +595,8 @@ def _lmi_balanced(gp, R, S):
     s2 = np.clip(s2, 1e-12 * max(np.max(s2), 1e-300), None)
     T = L @ U * s2[None, :] ** -0.25
     if not np.all(np.isfinite(T)) or np.linalg.cond(T) > 1e10:
-        return gp
-    return StateSimilarity(T, np.linalg.inv(T)).apply(gp)
+        return None
+    return StateSimilarity(T, np.linalg.inv(T))
 
 
 def _fixed_level_cap(solver):
