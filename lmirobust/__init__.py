@@ -43,6 +43,7 @@ _SOURCES = {
     **dict.fromkeys(['Inequality', 'MoiResult', 'moi'], ".design.moi"),
     **dict.fromkeys(['ChannelBound', 'MultiObjectiveResult', 'h2hinfsyn'], ".multiobjective"),
     **dict.fromkeys(['LmiRegion', 'damping', 'disc'], ".regions"),
+    **dict.fromkeys(['PolytopicResult', 'VertexCheck', 'polytopic_state_feedback'], ".polytopic"),
     **dict.fromkeys(['mu_lower_bound', 'mu_sweep', 'mu_upper_bound', 'robust_performance'], ".mu"),
     **dict.fromkeys(['CoprimeFactors', 'ncf'], ".ncf"),
     **dict.fromkeys(['mu_plot', 'sigma_plot'], ".plotting"),
@@ -95,6 +96,7 @@ __all__ = [
     "performance_weight", "musyn", "MusynResult",
     # multi-objective (LMI only) and pole regions
     "h2hinfsyn", "MultiObjectiveResult", "ChannelBound", "disc", "damping", "LmiRegion",
+    "polytopic_state_feedback", "PolytopicResult", "VertexCheck",
     # coprime factors and robust stabilization
     "ncf", "CoprimeFactors", "ncf_gamma_opt", "ncf_margin", "ncfsyn", "LoopShapingResult", "lsdp_2dof",
     "TwoDofResult",
