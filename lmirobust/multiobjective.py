@@ -69,6 +69,12 @@ class ChannelBound(_ReprMixin):
     optimum: float | None = None
 
     def summary(self) -> str:
+        """A few lines: the certified and achieved levels.
+
+        Returns
+        -------
+        str
+        """
         opt = "" if self.optimum is None else f", channel optimum alone {self.optimum:.6g}"
         name = "H∞" if self.norm == "hinf" else "H2"
         return f"{name} (z rows {list(self.rows)}): achieved {self.achieved:.6g} ≤ certified {self.bound:.6g}{opt}"
@@ -119,6 +125,12 @@ class MultiObjectiveResult(_ReprMixin):
         return (hi - lo) / hi if hi > 0 else 0.0
 
     def summary(self) -> str:
+        """A few lines: the certified and achieved levels.
+
+        Returns
+        -------
+        str
+        """
         k = self.controller
         a, b = self.weights
         lines = [f"MultiObjectiveResult: J = {a:g}‖T∞‖² + {b:g}‖T2‖² in [{self.bracket[0]:.6g}, {self.bracket[1]:.6g}] "

@@ -78,6 +78,12 @@ class PolytopicResult(_ReprMixin):
     certificates: dict | None = None
 
     def summary(self) -> str:
+        """A few lines: the certified and achieved levels.
+
+        Returns
+        -------
+        str
+        """
         name = "H∞" if self.objective == "hinf" else "H2"
         lines = [f"PolytopicResult: {name} ≤ {self.bound:.6g} on all {len(self.vertices)} plants and their convex hull "
                  f"({self.lyapunov} Lyapunov); worst vertex achieves {self.bracket[1]:.6g}, no gain below "

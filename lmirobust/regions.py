@@ -60,16 +60,47 @@ class LmiRegion(_ReprMixin):
         object.__setattr__(self, "M", M)
 
     def characteristic(self, z: complex) -> np.ndarray:
-        """``f(z) = L + M z + Mᵀ z̄`` (Hermitian)."""
+        """The characteristic function ``f(z) = L + M z + Mᵀ z̄``.
+
+        Parameters
+        ----------
+        z : complex
+
+        Returns
+        -------
+        ndarray
+            Hermitian ``k × k``; negative definite iff ``z`` is in the region.
+        """
         return self.L + self.M * z + self.M.T * np.conj(z)
 
     def margin(self, z) -> np.ndarray:
-        """``−λ_max(f(z))`` per point: positive inside the region, negative outside."""
+        """How far inside the region each point is.
+
+        Parameters
+        ----------
+        z : complex or array_like of complex
+
+        Returns
+        -------
+        ndarray
+            ``−λ_max(f(z))`` per point: positive inside the region, negative outside.
+        """
         z = np.atleast_1d(np.asarray(z, dtype=complex))
         return np.array([-np.linalg.eigvalsh(self.characteristic(p))[-1] for p in z])
 
     def contains(self, z, tol: float = 0.0) -> bool:
-        """Whether every point of ``z`` lies in the region (``margin > −tol``)."""
+        """Whether every point of ``z`` lies in the region.
+
+        Parameters
+        ----------
+        z : complex or array_like of complex
+        tol : float
+            Accept points with ``margin > −tol``.
+
+        Returns
+        -------
+        bool
+        """
         return bool(np.all(self.margin(z) > -tol))
 
     def __and__(self, other: "LmiRegion") -> "LmiRegion":
@@ -93,6 +124,16 @@ def intersection(regions) -> LmiRegion:
 
 def disc(center: float = 0.0, radius: float = 1.0) -> LmiRegion:
     """The disc ``|z − center| < radius`` (real centre: the region must be symmetric about the real axis).
+
+    Parameters
+    ----------
+    center : float
+    radius : float
+        Positive.
+
+    Returns
+    -------
+    LmiRegion
 
     Examples
     --------
@@ -126,6 +167,10 @@ def damping(zeta: float, segments: int = 8) -> LmiRegion:
         In (0, 1).
     segments : int
         Edges of the polygon in the upper half plane (each with its mirror: one 2 × 2 block each).
+
+    Returns
+    -------
+    LmiRegion
 
     Examples
     --------

@@ -346,6 +346,10 @@ ROUTES = {
                             "pencil and the Gramian and must not exceed its certified bound, the poles are checked "
                             "against the region, and the objective is bracketed below by the Riccati optimum of "
                             "each channel alone (MultiObjectiveResult.bracket)"),
+    "polytopic_state_feedback": _one_route("LMI only: the SDP's point is re-checked LMI by LMI, every plant's "
+                                           "closed loop (and 32 random points of their convex hull) is recomputed "
+                                           "by the pencil or the Gramian and must not exceed the certified level, "
+                                           "and the level is bracketed below by each plant's own Riccati optimum"),
     "worst_case_step": _one_route("the value returned is attained by the response returned (at least every "
                                   "corner's); a finite search does not certify that nothing inside is worse"),
 }
