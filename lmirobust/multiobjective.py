@@ -272,7 +272,17 @@ def _in_sdp_coordinates(gp, hinf_rows, h2_rows, options):
             continue
         certificates = {**out[5], "T": similarity.T @ out[5]["T"]}
         return (*out[:5], certificates, out[6])
-    raise failure
+    raise SolverError(f"{failure}{_singular_hint(gp, hinf_rows, h2_rows)}") from failure
+
+
+def _singular_hint(gp, hinf_rows, h2_rows) -> str:
+    """Why the SDP may have failed when a channel is singular (``D12`` of its rows without full column rank)."""
+    for name, rows in (("H∞", hinf_rows), ("H2", h2_rows)):
+        if rows and np.linalg.matrix_rank(gp.D12[list(rows)]) < gp.nu:
+            return (f". The {name} channel is singular (D12 of its outputs has rank "
+                    f"{np.linalg.matrix_rank(gp.D12[list(rows)])} < {gp.nu} controls): its optimum need not be attained, "
+                    "and the SDP then runs off towards unbounded controller gains; penalise u in that channel")
+    return ""
 
 
 def _channels(gp: GeneralizedPlant, nz2) -> tuple:

@@ -148,6 +148,4 @@ def _pose(gp, hinf_rows, h2_rows, weights, hinf_max, h2_max, region, margin) -> 
 
 def region_lmi(region, XI, PiA):
     """``L ⊗ Π₁ᵀPΠ₁ + M ⊗ Π₂ᵀA_clΠ₁ + Mᵀ ⊗ (Π₂ᵀA_clΠ₁)ᵀ`` (negative definite iff the poles are in the region)."""
-    L, M = region.L, region.M
-    k = L.shape[0]
-    return cp.bmat([[L[i, j] * XI + M[i, j] * PiA + M[j, i] * PiA.T for j in range(k)] for i in range(k)])
+    return cp.kron(region.L, XI) + cp.kron(region.M, PiA) + cp.kron(region.M.T, PiA.T)
