@@ -350,6 +350,10 @@ ROUTES = {
                                            "closed loop (and 32 random points of their convex hull) is recomputed "
                                            "by the pencil or the Gramian and must not exceed the certified level, "
                                            "and the level is bracketed below by each plant's own Riccati optimum"),
+    "gapmetric": _one_route("the ν-gap is the pencil's peak of the chordal distance, bracketed by its value at the "
+                            "peak frequency, with the winding number of det G2~G1 counted from generalized "
+                            "eigenvalues (not a grid); the gap is bracketed by two H∞ model-matching syntheses "
+                            "(the level their Q reaches on the closed loop, the highest level proved infeasible)"),
     "worst_case_step": _one_route("the value returned is attained by the response returned (at least every "
                                   "corner's); a finite search does not certify that nothing inside is worse"),
 }

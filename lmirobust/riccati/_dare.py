@@ -151,6 +151,11 @@ def solve_dare(A, B, Q, R, S=None, *, residual_tol: float = 1e-5) -> DareSolutio
     """
     n, m = B.shape
     S = np.zeros((n, m)) if S is None else S
+    if n == 0:                                  # no states (a static system): X is empty, LAPACK refuses n = 0
+        X = np.zeros((0, 0))
+        X, Delta, F, residual = _refine(A, B, Q, R, S, X, residual_tol)
+        reason = None if F is not None else "R is singular"
+        return DareSolution(X, F, Delta, 0.0, 0.0, reason)
     try:
         X = sym(sla.solve_discrete_are(A, B, sym(Q), sym(R), s=S))
     except (np.linalg.LinAlgError, ValueError) as exc:
