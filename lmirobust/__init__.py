@@ -44,6 +44,7 @@ _SOURCES = {
     **dict.fromkeys(['ChannelBound', 'MultiObjectiveResult', 'h2hinfsyn'], ".multiobjective"),
     **dict.fromkeys(['LmiRegion', 'damping', 'disc'], ".regions"),
     **dict.fromkeys(['GapMetric', 'gapmetric'], ".gap"),
+    **dict.fromkeys(['ModelVerdict', 'RobustnessReport', 'robustness_report'], ".report"),
     **dict.fromkeys(['PolytopicResult', 'VertexCheck', 'polytopic_state_feedback'], ".polytopic"),
     **dict.fromkeys(['mu_lower_bound', 'mu_sweep', 'mu_upper_bound', 'robust_performance'], ".mu"),
     **dict.fromkeys(['CoprimeFactors', 'ncf'], ".ncf"),
@@ -91,7 +92,8 @@ __all__ = [
     "as_discrete", "tf2ss", "minreal", "c2d", "discretize_weight", "GeneralizedPlant", "lft", "feedback_loop",
     "spectral_radius",
     # analysis
-    "hinf_norm", "h2_norm", "diskmargin", "DiskMargin", "gapmetric", "GapMetric",
+    "hinf_norm", "h2_norm", "diskmargin", "DiskMargin", "gapmetric", "GapMetric", "robustness_report",
+    "RobustnessReport", "ModelVerdict",
     # synthesis
     "hinf_syn", "h2_syn", "hinf_state_feedback", "h2_state_feedback", "lqg", "mixsyn", "mixsyn_plant",
     "performance_weight", "musyn", "MusynResult",

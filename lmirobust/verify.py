@@ -354,6 +354,9 @@ ROUTES = {
                             "peak frequency, with the winding number of det G2~G1 counted from generalized "
                             "eigenvalues (not a grid); the gap is bracketed by two H∞ model-matching syntheses "
                             "(the level their Q reaches on the closed loop, the highest level proved infeasible)"),
+    "robustness_report": _one_route("a report of other functions' certified numbers: every closed-loop norm by both "
+                                    "routes (crosscheck), disk margins, b(G, K), ν-gaps with the closed loop of each "
+                                    "model checked, the box margin certified as robust_stability's"),
     "worst_case_step": _one_route("the value returned is attained by the response returned (at least every "
                                   "corner's); a finite search does not certify that nothing inside is worse"),
 }
