@@ -96,7 +96,7 @@ class RobustnessReport(_ReprMixin):
         if not self.stable:
             return f"RobustnessReport: the loop is UNSTABLE (spectral radius {self.spectral_radius:.6g})"
         norms = ", ".join(f"‖{name}‖∞ = {entry['hinf'].gamma_closed_form:.5g}" for name, entry in self.norms.items())
-        lines = [f"RobustnessReport: stable (spectral radius {self.spectral_radius:.4g}); {norms} "
+        lines = [f"RobustnessReport: stable (spectral radius {self.spectral_radius:.6f}); {norms} "
                  f"(pencil and LMI agree: {all(e['hinf'].agree for e in self.norms.values())})",
                  f"  b(G, K) = {self.ncf_margin:.4g}; input {self.input_margin.summary()}",
                  f"  output {self.output_margin.summary()}"]

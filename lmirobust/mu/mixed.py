@@ -19,7 +19,8 @@ Lower bound
     through the vertices of the real box (real μ is often attained at a vertex) and random
     chords; the number is bounded (``n_segments``).  A search that finds no real eigenvalue
     returns 0, which is a valid (if weak) bound: real μ of a complex M may be 0, and it is
-    discontinuous in M, so no local method is exact.
+    discontinuous in M, so no local method is exact.  The best segment point is then moved to a local
+    minimum of σ̄(Δ) on det(I − MΔ) = 0 (:mod:`lmirobust.mu.refine`; exact on rank-one problems).
 """
 
 from __future__ import annotations
@@ -37,6 +38,7 @@ from ..riccati.mixed_mu import mixed_fast_upper_bound
 from ..verify import compare_routes
 from ..blocks import BlockStructure, _blockdiag, as_structure, dg_bound, transformed
 from .lower import power_iteration
+from .refine import block_norm, refine_destabilising
 
 __all__ = ["mixed_upper_bound", "mixed_lower_bound", "real_spectral_radius", "track_eigenvalues",
            "bisect_real_crossing"]
@@ -255,7 +257,14 @@ def mixed_lower_bound(M: np.ndarray, structure: BlockStructure, *, n_segments: i
         return MuResult(value=0.0, D=None, bound="lower", method="segments", blocks=structure.as_array(),
                         certificate=info)
     Delta, residual = best[1]
-    return MuResult(value=best[0], D=None, bound="lower", method="segments", delta=Delta, residual=residual,
+    method = "segments"
+    refined = refine_destabilising(M, structure, Delta)
+    if refined is not None:
+        Delta, residual = refined
+        method = "segments + local refinement"
+        info["refined_from"] = best[0]
+    value = 1.0 / block_norm(structure, Delta)
+    return MuResult(value=value, D=None, bound="lower", method=method, delta=Delta, residual=residual,
                     blocks=structure.as_array(), certificate=info)
 
 

@@ -175,3 +175,28 @@ def test_mu_sweep_takes_real_blocks_and_an_executor():
     assert np.allclose(serial.upper, parallel.upper, rtol=1e-9)
     assert np.all(serial.lower <= serial.upper * (1 + 1e-9))
     assert serial.peak_check.crosscheck.quantity == "mixed-μ upper bound"
+
+
+@pytest.mark.parametrize("blocks", [[[-1, 0], [2, 2]], [[-2, 0], [1, 2]], [[-1, 0], [-1, 0], [2, 1]],
+                                    [[-1, 0], [2, 0], [1, 1]], [[-3, 0], [-1, 0]]])
+def test_lower_bound_is_exact_on_rank_one_problems(blocks):
+    """With the local refinement (lmirobust.mu.refine) the lower bound reaches μ's closed form on rank-one M to
+    1e-6 (it is a convex problem there), with a verified destabilising Δ of the right structure."""
+    structure = as_structure(blocks)
+    rng = np.random.default_rng(sum(map(sum, blocks)) + 11)
+    for _ in range(8):
+        a = rng.standard_normal(structure.m_rows) + 1j * rng.standard_normal(structure.m_rows)
+        b = rng.standard_normal(structure.m_cols) + 1j * rng.standard_normal(structure.m_cols)
+        M = np.outer(a, b.conj())
+        exact = _rank_one_mu(a, b, blocks)
+        lower = lr.mu_lower_bound(M, blocks)
+        assert lower.value == pytest.approx(exact, rel=1e-6), (lower.method, lower.value, exact)
+        D = lower.delta
+        assert np.linalg.svd(np.eye(structure.m_rows) - M @ D, compute_uv=False)[-1] < 1e-8
+        for block, rs, cs in zip(structure.blocks, structure.row_slices, structure.col_slices):
+            part = D[cs, rs]
+            if block.real:
+                assert np.allclose(part, part[0, 0].real * np.eye(block.rows), atol=1e-14)
+            elif block.scalar:
+                assert np.allclose(part, part[0, 0] * np.eye(block.rows), atol=1e-14)
+        assert np.linalg.norm(D, 2) == pytest.approx(1 / lower.value, rel=1e-9)
