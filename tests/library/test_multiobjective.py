@@ -21,12 +21,6 @@ def random_plant(seed, n=None, nw=2, nu=1, nz=3, ny=1):
     return control.ss(A, rng.standard_normal((n, nw + nu)), rng.standard_normal((nz + ny, n)), D, 1.0)
 
 
-def channel(P, rows, nmeas=1, ncon=1):
-    gp = lr.GeneralizedPlant(P, nmeas, ncon)
-    return lr.GeneralizedPlant.from_blocks(gp.A, gp.B1, gp.B2, gp.C1[rows], gp.C2, gp.D11[rows], gp.D12[rows],
-                                           gp.D21, gp.D22, gp.dt)
-
-
 SEEDS = range(20)
 
 
