@@ -37,9 +37,9 @@ def test_one_plant_is_the_riccati_optimum(seed):
 def test_extended_never_worse_than_common_and_strictly_better_on_some(objective):
     """Over 20 random vertex sets the extended conditions' certified level is never above the common Lyapunov
     one (a common solution is an extended one), and is strictly lower (by 1e-3 relative) on most.  Measured
-    (H∞ and H2 alike): 14 sets solved by both forms, the extended one lower on 13 (H∞) and 14 (H2), up to 2×;
-    2 sets solved by the extended form only; 4 by neither (no gain stabilises all three plants with either
-    Lyapunov structure — the common form refuses whatever the extended one does)."""
+    (H∞ and H2 alike): 15 sets solved by both forms, the extended one lower on 14 (H∞) and 15 (H2), up to 2×;
+    2 sets solved by the extended form only; 3 by neither (the common form refuses whatever the extended one
+    does)."""
     better = solved = 0
     for seed in range(20):
         plants = vertex_set(100 + seed)
