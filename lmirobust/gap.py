@@ -132,9 +132,11 @@ def gapmetric(P1, P2, *, gap: bool = True) -> GapMetric:
     >>> round(lr.gapmetric(10 * P1, 10 * P2).nugap, 6)    # high gain: feedback hardly tells them apart
     0.019998
     """
+    from .ncf import ncf
     S1, S2 = _plants(P1, P2)
-    G1, G2 = _right_graph(S1), _right_graph(S2)
-    nugap, nu_bracket, frequency, wno = _nugap(S1, S2, G1, G2)
+    f1, f2 = ncf(S1), ncf(S2)
+    G1, G2 = _right_graph(f1, S1.dt), _right_graph(f2, S2.dt)
+    nugap, nu_bracket, frequency, wno = _nugap(S1, G1, G2, _left_graph(f2, S2.dt))
     if not gap:
         return GapMetric(None, nugap, None, nu_bracket, frequency, wno, (None, None))
     d12, d21 = _directed_gap(G1, G2), _directed_gap(G2, G1)
@@ -155,20 +157,16 @@ def _plants(P1, P2):
     return S1, S2
 
 
-def _right_graph(S) -> control.StateSpace:
-    """``[N; M]`` of the normalized right coprime factorization (stable, ``G~G = I``)."""
-    from .ncf import ncf
-    f = ncf(S)
+def _right_graph(f, dt) -> control.StateSpace:
+    """``[N; M]`` of the normalized right coprime factors ``f`` (stable, ``G~G = I``)."""
     N, M = f.N_right, f.M_right
-    return control.StateSpace(N.A, N.B, np.vstack([N.C, M.C]), np.vstack([N.D, M.D]), S.dt)
+    return control.StateSpace(N.A, N.B, np.vstack([N.C, M.C]), np.vstack([N.D, M.D]), dt)
 
 
-def _left_graph(S) -> control.StateSpace:
-    """``[−M̃, Ñ]`` of the normalized left coprime factorization."""
-    from .ncf import ncf
-    f = ncf(S)
+def _left_graph(f, dt) -> control.StateSpace:
+    """``[−M̃, Ñ]`` of the normalized left coprime factors ``f``."""
     N, M = f.N, f.M
-    return control.StateSpace(N.A, np.hstack([-M.B, N.B]), N.C, np.hstack([-M.D, N.D]), S.dt)
+    return control.StateSpace(N.A, np.hstack([-M.B, N.B]), N.C, np.hstack([-M.D, N.D]), dt)
 
 
 def nugap_winding_number(G1, G2) -> int | None:
@@ -201,13 +199,13 @@ def nugap_winding_number(G1, G2) -> int | None:
     return int(np.sum(radius < 1.0)) - n1
 
 
-def _nugap(S1, S2, G1, G2):
-    """``(δν, bracket, frequency, winding number)``."""
+def _nugap(S1, G1, G2, left2):
+    """``(δν, bracket, frequency, winding number)`` from the right graphs and ``P₂``'s left graph."""
     from .analysis import hinf_norm
     wno = nugap_winding_number(G1, G2)
     if wno != 0:
         return 1.0, (1.0, 1.0), None, wno
-    psi = control.series(G1, _left_graph(S2))             # G̃₂G₁
+    psi = control.series(G1, left2)                       # G̃₂G₁
     norm = hinf_norm(psi)
     dt = 1.0 if S1.dt is True else float(S1.dt)
     theta = (norm.frequency or 0.0) * dt
@@ -218,7 +216,7 @@ def _nugap(S1, S2, G1, G2):
 
 def _directed_gap(G1, G2) -> tuple:
     """``[lower, upper]`` of ``min_{Q ∈ H∞} ‖G₁ − G₂Q‖∞`` (model matching by the Riccati H∞ synthesis)."""
-    from .riccati.hinf import NUMERICAL
+    from .riccati.hinf import proven_infeasible_level
     from .synthesis import hinf_syn
     from .systems import GeneralizedPlant
     A1, B1, C1, D1 = (np.asarray(x, float) for x in (G1.A, G1.B, G1.C, G1.D))
@@ -234,6 +232,5 @@ def _directed_gap(G1, G2) -> tuple:
         res = hinf_syn(plant, method="riccati", check=False)
     except (AssumptionError, InfeasibleError):         # never expected: both graph symbols are stable and inner
         return 0.0, 1.0
-    rejected = [g for g, ok, why in res.history if not ok and not str(why).startswith(NUMERICAL)]
     achieved = float(res.verification.achieved)
-    return float(min(max(rejected, default=0.0), achieved)), min(1.0, achieved)
+    return min(proven_infeasible_level(res.history), achieved), min(1.0, achieved)

@@ -38,6 +38,7 @@ from .regions import LmiRegion, intersection
 from .results import SolverInfo, _ReprMixin
 from .riccati.hinf import loop_shift
 from .riccati.norms import h2_norm_gramian, hinf_norm_pencil
+from .synthesis import _without_d22
 from .systems import GeneralizedPlant, generalized_plant, lft, spectral_radius
 
 __all__ = ["h2hinfsyn", "MultiObjectiveResult", "ChannelBound"]
@@ -215,14 +216,15 @@ def h2hinfsyn(P, nmeas: int | None, ncon: int | None, nz2: int, *, weights=(1.0,
               "h2": _h2_optimum(gp, h2_rows) if h2_rows else None}
     units = {key: value if value is not None and value > 0 else 1.0 for key, value in optima.items()}
     transform = preconditioning(gp)
-    scaled = _per_unit(_without_d22(transform.apply(gp)), hinf_rows, h2_rows, units)
+    preconditioned = transform.apply(gp)
+    scaled = _per_unit(_without_d22(preconditioned), hinf_rows, h2_rows, units)
     a_u, b_u = a * units["hinf"] ** 2, b * units["h2"] ** 2
     options = dict(weights=(a_u / (a_u + b_u), b_u / (a_u + b_u)), region=region, solver=solver,
                    hinf_max=None if hinf_max is None else hinf_max / units["hinf"],
                    h2_max=None if h2_max is None else h2_max / units["h2"])
     Ak, Bk, Ck, Dk, bounds, certificates, prob = _in_sdp_coordinates(scaled, hinf_rows, h2_rows, options)
     bounds = {key: value * units[key] for key, value in bounds.items()}
-    K = transform.invert(_shifted(Ak, Bk, Ck, Dk, transform.apply(gp).D22, gp.dt))
+    K = transform.invert(_shifted(Ak, Bk, Ck, Dk, preconditioned.D22, gp.dt))
     closed = lft(gp, K)
     channels, failures = _channel_results(closed, hinf_rows, h2_rows, bounds, optima)
     sdp_certificate = prob.certify(exact=exact)
@@ -317,11 +319,6 @@ def _region(region):
     return intersection(regions)
 
 
-def _without_d22(gp):
-    return GeneralizedPlant.from_blocks(gp.A, gp.B1, gp.B2, gp.C1, gp.C2, gp.D11, gp.D12, gp.D21,
-                                        np.zeros_like(gp.D22), gp.dt)
-
-
 def _shifted(Ak, Bk, Ck, Dk, D22, dt) -> control.StateSpace:
     """The controller of the plant with ``D22``: ``K = K₀(I + D22K₀)⁻¹`` (``u = K₀ ỹ``, ``ỹ = y − D22u``)."""
     return control.StateSpace(*loop_shift(Ak, Bk, Ck, Dk, D22), dt)
@@ -337,15 +334,14 @@ def _hinf_optimum(gp, rows) -> float | None:
     """A lower bound of the H∞ channel's optimum over all controllers: the highest level the Riccati
     γ-iteration rejected because an existence condition failed (a numerical rejection proves nothing), at
     least Parrott's bound."""
-    from .riccati.hinf import NUMERICAL, parrott_lower_bound
+    from .riccati.hinf import parrott_lower_bound, proven_infeasible_level
     from .synthesis import hinf_syn
     channel = _channel_plant(gp, rows)
     try:
         res = hinf_syn(channel, method="riccati", check=False)
     except (AssumptionError, InfeasibleError):
         return None
-    rejected = [g for g, ok, reason in res.history if not ok and not str(reason).startswith(NUMERICAL)]
-    return float(max(rejected + [parrott_lower_bound(channel)]))
+    return proven_infeasible_level(res.history, default=parrott_lower_bound(channel))
 
 
 def _h2_optimum(gp, rows) -> float | None:

@@ -324,6 +324,12 @@ def parrott_lower_bound(gp) -> float:
 NUMERICAL = "numerical:"
 
 
+def proven_infeasible_level(history, default: float = 0.0) -> float:
+    """The highest level a γ-iteration's ``history`` (``(γ, accepted, reason)``) rejected because an existence
+    condition failed — a certified lower bound of the optimum; a :data:`NUMERICAL` rejection proves nothing."""
+    return float(max([g for g, ok, why in history if not ok and not str(why).startswith(NUMERICAL)], default=default))
+
+
 @dataclass
 class GammaIteration:
     """Outcome of the bisection: the best accepted level, its controller and the history."""
