@@ -148,9 +148,12 @@ def polytopic_state_feedback(plants, ncon: int, *, objective: str = "hinf", lyap
     systems, vertices = _vertices(plants, ncon)
     optima = [_vertex_optimum(P, ncon, objective) for P in systems]
     unit = max([o for o in optima if o is not None and o > 0] or [1.0])
-    scaled = [(A, B1, B2, C1 / unit, D11 / unit, D12 / unit) for A, B1, B2, C1, D11, D12 in vertices]
+    t, su = _common_scaling(vertices)
+    scaled = [(A * t[None, :] / t[:, None], B1 / t[:, None], B2 * su[None, :] / t[:, None], C1 * t[None, :] / unit,
+               D11 / unit, D12 * su[None, :] / unit) for A, B1, B2, C1, D11, D12 in vertices]
     K, bound, per_vertex, certificates, prob = polytopic_state_feedback_lmi(scaled, objective, lyapunov,
                                                                              solver=solver)
+    K = su[:, None] * K / t[None, :]                  # u = S_u ũ, x = diag(t) x̃: K = S_u K̃ diag(t)⁻¹
     bound, per_vertex = bound * unit, [b * unit for b in per_vertex]
     checks = [VertexCheck(b, *_closed_loop_level(v, K, objective, systems[0].dt), o)
               for v, b, o in zip(vertices, per_vertex, optima)]
@@ -178,7 +181,7 @@ def _vertices(plants, ncon):
     if not plants:
         raise InvalidOptionError("plants: give at least one plant")
     out, systems = [], []
-    for i, P in enumerate(plants):
+    for P in plants:
         ss, A, B1, B2, C1, D11, D12 = _sf_blocks(P, ncon)
         systems.append(ss)
         out.append((A, B1, B2, C1, D11, D12))
@@ -193,16 +196,29 @@ def _vertices(plants, ncon):
     return systems, out
 
 
+def _common_scaling(vertices):
+    """One diagonal state scaling ``x = diag(t) x̃`` (``scipy.linalg.matrix_balance`` of ``Σ|A_i|``, powers of 2)
+    and unit-norm control columns ``u = S_u ũ`` (largest column norm of ``[B2; D12]`` over the plants) for all
+    plants — the preconditioning of :func:`lmirobust._coordinates.preconditioning`, shared by the set (measured:
+    with control gains scaled by 1e2 and states of condition 1e4 clarabel failed without it)."""
+    import scipy.linalg as sla
+    A = sum(np.abs(v[0]) for v in vertices)
+    _, (t, _) = sla.matrix_balance(A, permute=False, separate=True)
+    t = np.asarray(t, dtype=float)
+    col = np.max([np.linalg.norm(np.vstack([v[2] / t[:, None], v[5]]), axis=0) for v in vertices], axis=0)
+    return t, 1.0 / np.where(col > 0, col, 1.0)
+
+
 def _vertex_optimum(P, ncon, objective) -> float | None:
     """The plant's own optimal state-feedback level (Riccati), a lower bound of the set's worst case."""
     from .exceptions import AssumptionError, InfeasibleError
-    from .riccati.hinf import NUMERICAL
+    from .riccati.hinf import proven_infeasible_level
     from .synthesis import h2_state_feedback, hinf_state_feedback
     try:
         if objective == "hinf":
             res = hinf_state_feedback(P, ncon, method="riccati", check=False)
-            rejected = [g for g, ok, why in res.history if not ok and not str(why).startswith(NUMERICAL)]
-            return float(max(rejected)) if rejected else None
+            level = proven_infeasible_level(res.history)
+            return level if level > 0 else None
         return float(h2_state_feedback(P, ncon, method="riccati", check=False).gamma_opt) * (1 - 1e-9)
     except (AssumptionError, InfeasibleError):
         return None

@@ -89,3 +89,23 @@ def test_bad_inputs():
     flipped = control.ss([[1.5, 0.0], [0.0, 0.5]], [[1.0, 0.0], [0.0, -1.0]], np.eye(2), np.zeros((2, 2)), 1.0)
     with pytest.raises(lr.InfeasibleError):
         lr.polytopic_state_feedback([unstabilisable, flipped], 1)
+
+
+@pytest.mark.parametrize("lyapunov", ["common", "extended"])
+def test_level_is_invariant_under_state_coordinates_and_control_scaling(lyapunov):
+    """One similarity x = T x̃ (condition 1e4) for every plant and u = k ũ leave the certified level alone (the
+    gain becomes T⁻¹-transformed and scaled; the closed loops are the same)."""
+    from conftest import scaled_similarity
+    plants = vertex_set(3)
+    base = lr.polytopic_state_feedback(plants, 1, lyapunov=lyapunov)
+    T, Ti = scaled_similarity(np.random.default_rng(5), 3, np.log2(1e4))
+    k = 1e2
+    moved = []
+    for P in plants:
+        B = Ti @ np.asarray(P.B)
+        D = np.asarray(P.D).copy()
+        B[:, 2:] *= k
+        D[:, 2:] *= k
+        moved.append(control.ss(Ti @ P.A @ T, B, P.C @ T, D, 1.0))
+    other = lr.polytopic_state_feedback(moved, 1, lyapunov=lyapunov)
+    assert other.bound == pytest.approx(base.bound, rel=1e-4)
