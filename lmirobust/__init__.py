@@ -60,6 +60,7 @@ _SOURCES = {
     **dict.fromkeys(['RobustStabilityMargin', 'WorstCaseGain', 'robust_stability', 'worst_case_gain'],
                     ".uncertain.robust"),
     **dict.fromkeys(['WorstCaseResponse', 'worst_case_step'], ".uncertain.worst_case"),
+    **dict.fromkeys(['sampled_stability_margin'], ".uncertain.sampled_margin"),
     **dict.fromkeys(['h2_state_feedback', 'h2_syn', 'hinf_state_feedback', 'hinf_syn', 'lqg'], ".synthesis"),
     **dict.fromkeys(['GeneralizedPlant', 'as_discrete', 'c2d', 'discretize_weight', 'feedback_loop', 'lft', 'minreal',
                      'spectral_radius', 'tf2ss'], ".systems"),
@@ -108,7 +109,7 @@ __all__ = [
     "MuSweep", "RobustAnalysis",
     # uncertain parameters (real μ)
     "ureal", "uss", "UncertainMatrix", "UncertainSystem", "worst_case_gain", "RobustStabilityMargin", "WorstCaseGain",
-    "worst_case_step", "WorstCaseResponse",
+    "worst_case_step", "WorstCaseResponse", "sampled_stability_margin",
     # the method of inequalities (chapter 4)
     "moi", "MoiResult", "Inequality",
     # integrated control and diagnostics (chapter 9)

@@ -338,6 +338,10 @@ ROUTES = {
     "robust_stability": _one_route("certified by one D-G upper bound of mixed μ per frequency arc (the arcs "
                                    "cover the whole circle) and the worst parameters verified by a pole on the "
                                    "circle or a stability crossing"),
+    "sampled_stability_margin": _one_route("certified by a cover of the parameter box with cells, each passing a "
+                                           "small-gain test on the exact ZOH loop at its centre against a bound of "
+                                           "the sampled plant's variation over the cell; the destabilising "
+                                           "parameters verified by a crossing of the spectral radius"),
     "worst_case_gain": _one_route("bracketed by a mixed-μ upper bound and a verified worst parameter point"),
     "imc_fir_syn": _one_route("a convex FIR bound on the rational optimum, verified on its closed loop"),
     "diskmargin": Routes("lmi", "pencil", "pencil", "disk margin", NORM_TOL, value="alpha"),
