@@ -62,12 +62,15 @@ class InfeasibleError(LmiRobustError, RuntimeError):
         The performance level that was tried.
     status : str or None
         The solver status (or the failed existence condition).
+    certificate : InfeasibilityCertificate or None
+        For an LMI problem of :mod:`lmirobust.lmi`: the solver's dual point checked on the original data.
     """
 
-    def __init__(self, message: str, *, gamma: float | None = None, status: str | None = None):
+    def __init__(self, message: str, *, gamma: float | None = None, status: str | None = None, certificate=None):
         super().__init__(message)
         self.gamma = gamma
         self.status = status
+        self.certificate = certificate
 
 
 class SolverError(LmiRobustError, RuntimeError):

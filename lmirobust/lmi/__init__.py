@@ -6,6 +6,8 @@ the LMI route's back-ends of the library's problems (internal: use the front doo
 ``lmirobust.hinf_norm``, ...).
 """
 
-from .layer import Lmi, LmiCertificate, LmiCheck, LmiProblem, block, exactly_positive_definite, trace
+from .layer import (InfeasibilityCertificate, Lmi, LmiCertificate, LmiCheck, LmiProblem, block,
+                    exactly_positive_definite, trace)
 
-__all__ = ["LmiProblem", "Lmi", "LmiCertificate", "LmiCheck", "block", "trace", "exactly_positive_definite"]
+__all__ = ["LmiProblem", "Lmi", "LmiCertificate", "LmiCheck", "InfeasibilityCertificate", "block", "trace",
+           "exactly_positive_definite"]

@@ -12,7 +12,9 @@ cvxpy is what an LMI needs before anyone may rely on its answer:
   (the expression the user wrote, not the solver's scaled cone form) and reports its smallest
   eigenvalue against its margin; ``exact=True`` decides the definiteness of each evaluated matrix in
   rational arithmetic (an LDLᵀ over :class:`fractions.Fraction`), so the verdict does not depend on
-  an eigensolver's rounding.
+  an eigensolver's rounding;
+* an infeasible problem's :class:`~lmirobust.InfeasibleError` carries the solver's dual point checked
+  as a Farkas certificate on the same data (:mod:`lmirobust.lmi.infeasibility`).
 
 Written by hand: MATLAB's LMI Lab and YALMIP's ``check`` do the same in their languages; cvxpy has
 no residual report per constraint for matrix inequalities (``constraint.violation()`` gives the
@@ -43,11 +45,13 @@ from fractions import Fraction
 import cvxpy as cp
 import numpy as np
 
-from ..exceptions import DimensionError, InvalidOptionError, VerificationError
+from ..exceptions import DimensionError, InfeasibleError, InvalidOptionError, VerificationError
 from ..results import SolverInfo, _ReprMixin
 from ._core import DEFAULT_MARGIN, solve, sym
+from .infeasibility import InfeasibilityCertificate, infeasibility_certificate
 
-__all__ = ["LmiProblem", "Lmi", "LmiCertificate", "LmiCheck", "block", "trace", "exactly_positive_definite"]
+__all__ = ["LmiProblem", "Lmi", "LmiCertificate", "LmiCheck", "InfeasibilityCertificate", "block", "trace",
+           "exactly_positive_definite"]
 
 trace = cp.trace
 
@@ -229,6 +233,7 @@ class LmiProblem:
         self.constraints: list = []
         self.objective = None
         self.info: SolverInfo | None = None
+        self.infeasibility: InfeasibilityCertificate | None = None
         self._problem = None
 
     def symmetric(self, n: int, name: str | None = None) -> cp.Variable:
@@ -279,9 +284,21 @@ class LmiProblem:
 
     def solve(self, *, solver: str | None = None, options: dict | None = None, **kwargs) -> "LmiProblem":
         """Solve (clarabel by default; raises :class:`InfeasibleError` or :class:`SolverError`) and return
-        the problem, so that ``prob.solve().certify()`` reads as it says."""
-        self.info = solve(self.problem(), solver=solver, margin=self.margin, options=options, what=self.name,
-                          **kwargs)
+        the problem, so that ``prob.solve().certify()`` reads as it says.
+
+        On infeasibility the solver's dual point is checked as a Farkas certificate on the original data
+        (:mod:`lmirobust.lmi.infeasibility`); the :class:`InfeasibleError` carries it as ``certificate``
+        (also ``self.infeasibility``) and its message says what it proves."""
+        try:
+            self.info = solve(self.problem(), solver=solver, margin=self.margin, options=options, what=self.name,
+                              **kwargs)
+        except InfeasibleError as exc:
+            posed = self.problem().constraints[:len(self.lmis)]
+            self.infeasibility = infeasibility_certificate(self.name, list(zip(self.lmis, posed)))
+            if self.infeasibility is None:
+                raise
+            raise InfeasibleError(f"{exc}; {self.infeasibility.summary()}", gamma=exc.gamma, status=exc.status,
+                                  certificate=self.infeasibility) from exc
         return self
 
     def centre(self, slack: float = 1e-6, *, solver: str | None = None, options: dict | None = None,
