@@ -208,8 +208,9 @@ def _add_ifac93(sub) -> None:
     ifac.add_argument("--seed", type=int, default=0, help="seed of the parameter variations and the noise")
     ifac.add_argument("--redesign", action="store_true", help="rerun MOI instead of loading the stored design "
                       "(minutes per method)")
-    ifac.add_argument("--margins", action="store_true", help="compute the real-μ stability margin over the "
-                      "parameter box now (stored designs carry theirs; about 2 min per design, measured 127–141 s)")
+    ifac.add_argument("--margins", action="store_true", help="certify the stability margin of the sampled (ZOH) "
+                      "loop over the parameter box now (stored designs carry theirs; 1–3 min per design, measured "
+                      "56–173 s)")
     ifac.add_argument("--crosscheck", action="store_true", help="solve each design's synthesis step again by the "
                       "LMI and the Riccati route now and print both levels and the gap (stored designs carry theirs; "
                       "about a second per design)")

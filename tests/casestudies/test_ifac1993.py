@@ -1,5 +1,6 @@
 """The IFAC 1993 benchmark: plant readings, vertices, the time-varying simulator, stored MOI designs, the CLI."""
 
+import itertools
 import json
 
 import control
@@ -356,3 +357,35 @@ def test_every_stored_design_has_a_held_out_validation():
     K = Bm.method_controller("lsdp", 2).controller
     again = validate("lsdp", 2, K, runs=50, seed=HOLDOUT["seed"])
     assert again["max_abs_y"] <= records["lsdp"]["2"]["holdout"]["max_abs_y"] * (1 + 1e-9)
+
+
+def _sampled_radius(K, values):
+    """Spectral radius of the frozen ZOH loop (4.2) at parameter values, closed by the simulator's own map."""
+    from lmirobust.sampled_data import closed_loop_at_samples
+
+    return lr.spectral_radius(closed_loop_at_samples(ifac1993_complete_continuous(**values), K).A)
+
+
+@pytest.mark.parametrize("method,stress", STORED)
+def test_stored_margin_of_the_sampled_loop_holds_on_a_grid_and_is_destabilised_where_it_says(method, stress, rng):
+    """``zoh_margin`` (``regenerate --margins``): every corner and 40 random points of certified·box give a stable
+    ZOH loop; the worst parameters put a pole on the circle (stable at 99.9 %, unstable at 100.1 % of the ray).
+    Level 1: the whole box is certified."""
+    record = stored_designs()[method][str(stress)]["zoh_margin"]
+    lower, upper = record["certified"], record["destabilising"]
+    assert 0 < lower <= upper
+    if stress == 1:
+        assert lower >= 1
+    K = method_controller(method, stress).controller
+    half = {k: v for k, v in STRESS_LEVELS[stress].items() if v > 0}
+    corners = list(itertools.product((-1.0, 1.0), repeat=len(half)))
+    points = corners + [tuple(rng.uniform(-1, 1, len(half))) for _ in range(40)]
+    radii = [_sampled_radius(K, {**NOMINAL_PARAMETERS, **{k: NOMINAL_PARAMETERS[k] + lower * h * d
+                                                         for (k, h), d in zip(half.items(), p)}}) for p in points]
+    assert max(radii) < 1
+    worst = record["worst_parameters"]
+
+    def toward(scale):
+        return {k: NOMINAL_PARAMETERS[k] + scale * (worst.get(k, NOMINAL_PARAMETERS[k]) - NOMINAL_PARAMETERS[k])
+                for k in NOMINAL_PARAMETERS}
+    assert _sampled_radius(K, toward(0.999)) < 1 <= _sampled_radius(K, toward(1.001))

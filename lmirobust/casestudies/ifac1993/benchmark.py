@@ -28,7 +28,7 @@ from .simulation import simulate_benchmark
 
 __all__ = ["THESIS_TABLES", "READINGS", "published_controllers", "benchmark_row", "corner_stability",
            "controller_json", "MethodDesign", "method_controller", "format_row", "benchmark_plot", "HEADER",
-           "parametric_margin", "worst_case_row"]
+           "parametric_margin", "bilinear_family_margin", "worst_case_row"]
 
 INF = float("inf")
 THESIS_TABLES = {
@@ -184,7 +184,7 @@ def method_controller(method: str, stress: int, *, redesign: bool = False, seed:
 
 def format_row(row: dict, thesis=None, margin=None) -> str:
     """One line of a table (at most 100 characters): our numbers, the thesis's (overshoot, undershoot, rise)
-    if any, and the real-μ box margin ``[certified, destabilising]`` if given (:data:`HEADER`)."""
+    if any, and the box margin of the sampled loop ``[certified, destabilising]`` if given (:data:`HEADER`)."""
     text = (f"{row['method']:<14} {row['max_overshoot']:5.3f} {row['max_undershoot']:5.3f} "
             f"{row['max_rise_time']:5.2f} {row['max_rise_time_from_step']:5.2f} {row['max_settling_time']:5.2f} "
             f"{row['max_abs_y']:5.3f} {row['max_abs_u']:5.2f} {'yes' if row['within_limit'] else 'NO':>4} "
@@ -198,13 +198,13 @@ def format_row(row: dict, thesis=None, margin=None) -> str:
 
 #: The header of :func:`format_row`'s columns (explained by :data:`LEGEND`).
 HEADER = (f"{'method':<14} {'over.':>5} {'undr.':>5} {'rise':>5} {'rise₀':>5} {'settl':>5} {'|y|':>5} {'|u|':>5} "
-          f"{'≤1.5':>4} {'crnr':>4} |{' ov.  un. rise':<16} μ box margin")
+          f"{'≤1.5':>4} {'crnr':>4} |{' ov.  un. rise':<16} box margin")
 #: What the columns of :data:`HEADER` are.
 LEGEND = ("Columns, each the worst over the runs: overshoot, undershoot, rise (the thesis's −0.8 → +0.8), rise₀ "
           "(4.38, from the step), settling time (within the 10-s half-period of the set-point square wave: 9.98 means "
           "not settled before the next step), max |y|, max |u|; |y| ≤ 1.5 in every run; stable at every corner "
-          "of the box; | the thesis's overshoot, undershoot and rise; the real-μ margin over the box (bilinear "
-          "family; certified, destabilising).")
+          "of the box; | the thesis's overshoot, undershoot and rise; the stability margin of the sampled (ZOH) loop "
+          "over the box (certified at every frozen parameter, destabilising).")
 
 
 def worst_case_row(controller, stress: int, *, max_evaluations: int = 150) -> dict:
@@ -228,16 +228,52 @@ def worst_case_row(controller, stress: int, *, max_evaluations: int = 150) -> di
     return {**{k: float(v.value) for k, v in worst.items()}, "parameters": worst["max_abs_y"].parameters}
 
 
-def parametric_margin(controller, stress: int):
-    """The real-μ stability margin of the loop over the stress level's parameter box.
+def parametric_margin(controller, stress: int, *, level: float | None = None, max_cells: int = 1500,
+                      max_levels: int = 8):
+    """The stability margin of the sampled-data loop that runs, over the stress level's parameter box.
+
+    The complete plant (4.2) with every parameter of :data:`STRESS_LEVELS` uncertain, held by a
+    zero-order hold at the controller's sample time: :func:`lmirobust.sampled_stability_margin`
+    certifies stability at every frozen parameter of ``margin``·box by a cover of cells (its module
+    notes), and finds destabilising parameters on the rays to the corners (verified by the crossing
+    of the spectral radius).  The stored margins (``regenerate --margins``) use the defaults: at most
+    ``max_cells`` cells per level and ``max_levels`` levels, so a level the cells cannot settle within
+    that budget is reported below the true margin, never above it.
+
+    Parameters
+    ----------
+    controller : StateSpace
+        ``[r; y] → u``; the loop is closed through its ``y`` column.
+    stress : {1, 2, 3}
+    level : float, optional
+        Certify this level only (e.g. 1: the box itself).
+    max_cells, max_levels : int
+        The budget of :func:`~lmirobust.sampled_stability_margin`.
+
+    Returns
+    -------
+    RobustStabilityMargin
+    """
+    from ...uncertain.sampled_margin import sampled_stability_margin
+    from .plant import EXTRA_LAG, STRESS_LEVELS, ifac1993_uncertain
+
+    K = control.ss(controller)
+    box = {k: v for k, v in STRESS_LEVELS[stress].items() if v > 0}
+    G = ifac1993_uncertain(box, dt=None, extra_lag=EXTRA_LAG)
+    return sampled_stability_margin(G, K[:, 1:], level=level, max_cells=max_cells, max_levels=max_levels)
+
+
+def bilinear_family_margin(controller, stress: int):
+    """The real-μ stability margin of the *bilinear neighbour* of the loop over the stress level's box.
 
     The plant family is (4.2) with every parameter of :data:`STRESS_LEVELS` uncertain, discretised by
-    the bilinear map, which keeps the family an exact LFT of the parameters.  The designs are judged on
-    the ZOH-sampled plant, whose family is not an LFT of the parameters, and the two maps differ by
+    the bilinear map, which keeps the family an exact LFT of the parameters.  The designs run on the
+    ZOH-sampled plant, whose family is not an LFT of the parameters, and the two maps differ by
     more than frequency warping (the hold adds about half a sample of phase lag: 14° at the 5 rad/s
     resonance).  So this is the margin of a neighbouring family, not a certificate for the sampled-data
-    loop: measured on the stored LSDP + prefilter design at level 2, the bilinear family is destabilised
-    at 79 % of the box while the ZOH loop at those frozen parameters has pole modulus 0.984.
+    loop (that is :func:`parametric_margin`): measured on the stored LSDP + prefilter design at level 2,
+    the bilinear family is destabilised at 0.77 of the box, while the ZOH loop is certified over 0.70 of it
+    and no ray to a corner destabilises it before 1.016.
 
     Parameters
     ----------

@@ -6,8 +6,10 @@ Each method is designed at stress level 1 from its parameterisation's start poin
 and 3 from the design of the level below (:func:`lmirobust.casestudies.ifac1993.designs.design`);
 with ``--levels`` only those levels are redesigned, a level above 1 starting from the stored design
 of the level below.  Each record keeps the result of the validation runs
-(:func:`~lmirobust.casestudies.ifac1993.designs.validate`); the real-μ margins of a redesigned level
-must be recomputed (``--margins``), and so must the cross-check of its synthesis step by the LMI route
+(:func:`~lmirobust.casestudies.ifac1993.designs.validate`); the margins of a redesigned level must be
+recomputed — of the sampled loop that runs (``--margins``: each record's ``zoh_margin``, certified by
+:func:`lmirobust.sampled_stability_margin`) and of its bilinear neighbour (``--bilinear-margins``:
+``real_mu_margin``) — and so must the cross-check of its synthesis step by the LMI route
 (``--crosscheck``: each record's ``crosscheck``, which ``lmirobust ifac93`` shows in its ``--json`` rows), and
 its worst frozen-parameter step over the box (``--worst-case``: each record's ``worst_case``), and its
 held-out validation (``--holdout``: 1000 time-varying runs with a seed no design step used).
@@ -65,12 +67,31 @@ def design_method(method: str, seed: int = 0, levels=None) -> dict:
 
 
 def margins(method: str, levels=None) -> dict:
-    """``{stress: [lower, upper]}``: the real-μ margins of a method's stored designs over their boxes."""
+    """``{stress: zoh_margin}``: the certified margins of a method's stored sampled (ZOH) loops over their boxes.
+
+    ``zoh_margin`` = ``{"certified", "destabilising", "worst_parameters", "levels", "seconds"}``
+    (:func:`~.benchmark.parametric_margin` with its stored budget; ``levels`` the levels tried, each
+    ``[level, status, cells]``).
+    """
     from .benchmark import method_controller, parametric_margin
     out = {}
     for stress in [s for s in LEVELS.get(method, (1, 2, 3)) if levels is None or s in levels]:
         K, _, _ = method_controller(method, stress)
+        t0 = time.perf_counter()
         m = parametric_margin(K, stress)
+        out[str(stress)] = {"certified": m.margin, "destabilising": m.margin_upper,
+                            "worst_parameters": m.worst_parameters, "levels": [list(t) for t in m.certificate["levels"]],
+                            "seconds": round(time.perf_counter() - t0, 1)}
+        print(f"{method} stress {stress}: {m.summary()} ({out[str(stress)]['seconds']} s)", flush=True)
+    return out
+
+
+def bilinear_margins(method: str, levels=None) -> dict:
+    """``{stress: [lower, upper]}``: the real-μ margins of the bilinear neighbours of a method's stored loops."""
+    from .benchmark import bilinear_family_margin, method_controller
+    out = {}
+    for stress in [s for s in LEVELS.get(method, (1, 2, 3)) if levels is None or s in levels]:
+        m = bilinear_family_margin(method_controller(method, stress).controller, stress)
         out[str(stress)] = [m.margin, m.margin_upper]
         print(f"{method} stress {stress}: {m.summary()}", flush=True)
     return out
@@ -115,8 +136,10 @@ def main(argv=None):
                         "levels (a level above 1 starts from the stored design of the level below)")
     parser.add_argument("--jobs", type=int, default=1)
     parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument("--margins", action="store_true", help="only (re)compute the real-μ stability margins "
-                        "of the stored designs over their parameter boxes")
+    parser.add_argument("--margins", action="store_true", help="only (re)compute the stability margins of the "
+                        "stored designs' sampled (ZOH) loops over their parameter boxes (certified by cells)")
+    parser.add_argument("--bilinear-margins", action="store_true", help="only (re)compute the real-μ margins of "
+                        "the bilinear neighbours of the stored loops")
     parser.add_argument("--crosscheck", action="store_true", help="only (re)compute the cross-check of the stored "
                         "designs' synthesis steps by the LMI route")
     parser.add_argument("--worst-case", action="store_true", help="only (re)compute the worst frozen-parameter step "
@@ -124,13 +147,14 @@ def main(argv=None):
     parser.add_argument("--holdout", action="store_true", help="only (re)compute the held-out validation of the "
                         "stored designs (1000 time-varying runs, a seed no design step used)")
     args = parser.parse_args(argv)
-    only = ("real_mu_margin" if args.margins else "crosscheck" if args.crosscheck
+    only = ("zoh_margin" if args.margins else "real_mu_margin" if args.bilinear_margins
+            else "crosscheck" if args.crosscheck
             else "worst_case" if args.worst_case else "holdout" if args.holdout else None)
     # one BLAS thread per worker: OpenBLAS threads of several processes on few cores spin against each other
     # (measured: a 15-run benchmark simulation 0.9 s alone, 37 s beside two busy workers)
     os.environ["OPENBLAS_NUM_THREADS"] = os.environ["OMP_NUM_THREADS"] = "1"
     with ProcessPoolExecutor(args.jobs, mp_context=multiprocessing.get_context("spawn")) as pool:
-        work = {"real_mu_margin": margins, "crosscheck": crosschecks, "worst_case": worst_cases,
+        work = {"zoh_margin": margins, "real_mu_margin": bilinear_margins, "crosscheck": crosschecks, "worst_case": worst_cases,
                 "holdout": holdouts, None: design_method}[only]
         futures = {pool.submit(work, m, *((args.levels,) if only else (args.seed, args.levels))): m
                    for m in args.methods}

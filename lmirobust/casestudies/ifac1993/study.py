@@ -78,10 +78,12 @@ def _method_row(method, stress, runs, seed, redesign, margins, crosscheck, worst
         row["worst_case"] = info["worst_case"]
     if isinstance(info, dict) and "holdout" in info and not adaptive:
         row["validation"] = {k: info["holdout"][k] for k in ("runs", "seed", "max_abs_y", "max_abs_u", "passed")}
-    if margins:
+    if margins and not adaptive:
         margin = B.parametric_margin(K, stress)
-        row["real_mu_margin"] = [margin.margin, margin.margin_upper]
-    elif isinstance(info, dict) and "real_mu_margin" in info and not adaptive:
+        row["zoh_margin"] = [margin.margin, margin.margin_upper]
+    elif isinstance(info, dict) and "zoh_margin" in info and not adaptive:
+        row["zoh_margin"] = [info["zoh_margin"]["certified"], info["zoh_margin"]["destabilising"]]
+    if isinstance(info, dict) and "real_mu_margin" in info and not adaptive:
         row["real_mu_margin"] = info["real_mu_margin"]
     if crosscheck and redesign:
         parameterisation = design_problem(method, stress).parameterisation
@@ -142,7 +144,8 @@ def run_study(stress: int, methods=None, *, runs: int = 15, seed: int = 0, redes
     redesign : bool
         Rerun MOI instead of loading the stored designs (minutes per method).
     margins : bool
-        Certify the real-μ margin over the box now (about 2 min per design) instead of reading it.
+        Certify the margin of the sampled (ZOH) loop over the box now (:func:`~.benchmark.parametric_margin`)
+        instead of reading the stored one; ``row["zoh_margin"]`` = ``[certified, destabilising]``.
     crosscheck : bool
         Solve each design's synthesis step again now by the LMI and the Riccati route (about a second per
         design) instead of reading the stored cross-check; the report shows both levels and the gap.
@@ -184,7 +187,7 @@ def run_study(stress: int, methods=None, *, runs: int = 15, seed: int = 0, redes
             continue
         study.rows.append(row)
         study.results[method] = result
-        say(B.format_row(row, thesis.get(method), row.get("real_mu_margin")))
+        say(B.format_row(row, thesis.get(method), row.get("zoh_margin")))
         if "worst_case" in row:
             say(_worst_case_text(row["worst_case"]))
         if "validation" in row:
