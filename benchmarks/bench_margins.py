@@ -16,12 +16,12 @@ For random stable loops L = P·C of each order (P random, C a static gain that s
 from __future__ import annotations
 
 import argparse
-import time
 
 import control
 import numpy as np
 
 import lmirobust as lr
+from bench_norms import best_time                  # run as a script: benchmarks/ is on the path
 
 
 def random_plant(n: int, m: int, seed: int) -> control.StateSpace:
@@ -40,15 +40,6 @@ def stabilising_gain(P, seed: int):
             return k
         k /= 2
     return 0.0
-
-
-def best_time(fn, repeat: int):
-    best, value = np.inf, None
-    for _ in range(repeat):
-        start = time.perf_counter()
-        value = fn()
-        best = min(best, time.perf_counter() - start)
-    return best, value
 
 
 def chordal_grid(P1, P2, grid: int) -> float:

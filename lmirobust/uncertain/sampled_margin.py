@@ -21,8 +21,8 @@ Derivation (written out because it is the whole certificate).
    the rest, F₂ = UENE(I − NE)⁻¹V, is bounded row block by row block R (:func:`_second_order`): its
    second-order part UENEV pair by pair of parameters, Σᵢⱼ wᵢwⱼ‖RUᵢNᵢⱼVⱼ‖, and the remainder, with
    W = diag(wᵢI_{rᵢ}), E = W^{1/2}ÊW^{1/2}, ‖Ê‖ ≤ 1, N_w = W^{1/2}NW^{1/2} and a diagonal channel
-   scaling Σ (it commutes with Ê), by ‖RUW^{1/2}Σ⁻¹‖·‖ΣW^{1/2}V‖·‖(Σ|N_w|Σ⁻¹)²‖/(1 − ‖ΣN_wΣ⁻¹‖)
-   (push-through identity; entrywise |N_wÊN_wÊ| ≤ |N_w|²).  Products of parameters make N
+   scaling Σ (it commutes with Ê), by ``‖RUW^{1/2}Σ⁻¹‖·‖ΣW^{1/2}V‖·‖(Σ|N_w|Σ⁻¹)²‖/(1 − ‖ΣN_wΣ⁻¹‖)``
+   (push-through identity; entrywise ``|N_wÊN_wÊ| ≤ |N_w|²``).  Products of parameters make N
    nilpotent, so for them this last term vanishes.  R = the state rows gives ‖F₂^X‖ and
    β_X ≥ ‖X(δ) − X(δ_c)‖ for X = [[A, B], [0, 0]]; R = the output rows gives ‖F₂^Y‖ for [C, D].
 2. **Through the hold.**  [A_d, B_d] are the first rows of e^{hX} (Van Loan).  With
@@ -145,10 +145,10 @@ def _rescaled(loop: _Loop, logs: np.ndarray) -> _Loop:
 
 
 def _tuned(loop: _Loop, level: float) -> _Loop:
-    """The loop in the diagonal coordinates that minimise β·γ on a cell of half-width 0.1·level at the centre.
+    """The loop in the diagonal coordinates that minimise the value of a cell of half-width 0.1·level at 0.
 
-    The certificate holds in any coordinates; these make the small-gain test of item 3 least
-    conservative where it matters (measured on the IFAC PI loop, level 1: β·γ 1.60 → 1.03 on that cell).
+    The certificate holds in any coordinates; these make the small-gain test of item 4 less
+    conservative (measured on that cell: IFAC PI loop at level 1 0.32 → 0.17, LSDP at level 2 0.85 → 0.30).
     A bounded Nelder–Mead search (:data:`TUNING_EVALUATIONS`), from the balancing coordinates.
     """
     import scipy.optimize
@@ -311,7 +311,7 @@ def _perturbation_cover(loop: _Loop, cell: _Cell, X, U, N, V) -> _Cover:
 
 
 def _cell_value(loop: _Loop, cell: _Cell):
-    """``(‖𝒬T𝒫‖∞ upper bound, cover)`` of a cell: < 1 certifies it (item 3); ``(inf, None)`` if the centre is unstable."""
+    """``(‖𝒬T𝒫‖∞ upper bound, cover)`` of a cell: < 1 certifies it (item 4); ``(inf, None)``: unstable centre."""
     from ..riccati.norms import hinf_bracket
 
     Phi, X, U, N, V = _sampled_at(loop, cell.centre)

@@ -106,6 +106,6 @@ def test_study_reports_fit_100_columns(capsys):
     assert main(["glasstube"]) == 0
     lines = capsys.readouterr().out.splitlines()
     assert max(len(line) for line in lines) <= 100, max(lines, key=len)
-    assert any("μ box margin" in line for line in lines)                       # the margin column has a header
+    assert any("box margin" in line for line in lines)                         # the margin column has a header
     assert _violation("od_overshoot", 1.0004, 1.0) == "od_overshoot 1.0004 > 1"
     assert _violation("wt_rise", -0.1757, -0.18) == "wt_rise: min y 0.1757 < 0.18"

@@ -80,7 +80,8 @@ def margins(method: str, levels=None) -> dict:
         t0 = time.perf_counter()
         m = parametric_margin(K, stress)
         out[str(stress)] = {"certified": m.margin, "destabilising": m.margin_upper,
-                            "worst_parameters": m.worst_parameters, "levels": [list(t) for t in m.certificate["levels"]],
+                            "worst_parameters": m.worst_parameters,
+                            "levels": [list(t) for t in m.certificate["levels"]],
                             "seconds": round(time.perf_counter() - t0, 1)}
         print(f"{method} stress {stress}: {m.summary()} ({out[str(stress)]['seconds']} s)", flush=True)
     return out
@@ -154,8 +155,8 @@ def main(argv=None):
     # (measured: a 15-run benchmark simulation 0.9 s alone, 37 s beside two busy workers)
     os.environ["OPENBLAS_NUM_THREADS"] = os.environ["OMP_NUM_THREADS"] = "1"
     with ProcessPoolExecutor(args.jobs, mp_context=multiprocessing.get_context("spawn")) as pool:
-        work = {"zoh_margin": margins, "real_mu_margin": bilinear_margins, "crosscheck": crosschecks, "worst_case": worst_cases,
-                "holdout": holdouts, None: design_method}[only]
+        work = {"zoh_margin": margins, "real_mu_margin": bilinear_margins, "crosscheck": crosschecks,
+                "worst_case": worst_cases, "holdout": holdouts, None: design_method}[only]
         futures = {pool.submit(work, m, *((args.levels,) if only else (args.seed, args.levels))): m
                    for m in args.methods}
         for future in as_completed(futures):          # each method is saved as soon as it is done
