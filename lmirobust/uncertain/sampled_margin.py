@@ -55,9 +55,11 @@ Derivation (written out because it is the whole certificate).
    that fails is split in two along the parameter with the largest first-order share wᵢ‖Φᵢ‖.  A
    cell whose centre is unstable is a destabilising point.
 
-Coordinates: the certificate holds in any state coordinates and input/output scales; the ones used
-minimise the cell value on a cell of 0.1·α around the nominal point (:func:`_tuned`, a bounded
-Nelder–Mead search from the coordinates that balance X at the nominal point).
+Coordinates: the certificate holds in any state coordinates and input/output scales; the ones used at
+a level α minimise the value of a cell of 0.1·α around the nominal point (:func:`_tuned`, a bounded
+Nelder–Mead search from the coordinates that balance X at the nominal point), chosen again at each
+level tried (measured on the IFAC PI loop at level 1: certified 1.34 with coordinates per level, 1.26
+with those of the first level only, at the same budget).
 
 What is certified and what not: stability of the loop at every *frozen* parameter in the box
 (the loop of :func:`lmirobust.sampled_data.closed_loop_at_samples` at each δ), with rounding in
@@ -485,9 +487,8 @@ def sampled_stability_margin(plant: UncertainSystem, controller, *, nmeas: int =
     worst = rho * direction if np.isfinite(rho) else direction
     tries, lo, hi = [], 0.0, rho
     a = level if level is not None else (min(rho / (1 + tol), max_level) if np.isfinite(rho) else max_level)
-    tuned = _tuned(loop, a)                                # coordinates chosen once, at the first level tried
-    while len(tries) < max_levels:
-        status, detail = _certify_level(tuned, a, max_cells)
+    while len(tries) < max_levels:                         # coordinates tuned for each level (module notes)
+        status, detail = _certify_level(_tuned(loop, a), a, max_cells)
         tries.append((float(a), status, int(detail) if status != "unstable" else None))
         if status == "unstable":                           # a cell centre: refine along its ray
             d = np.asarray(detail) / np.max(np.abs(detail))

@@ -389,3 +389,21 @@ def test_stored_margin_of_the_sampled_loop_holds_on_a_grid_and_is_destabilised_w
         return {k: NOMINAL_PARAMETERS[k] + scale * (worst.get(k, NOMINAL_PARAMETERS[k]) - NOMINAL_PARAMETERS[k])
                 for k in NOMINAL_PARAMETERS}
     assert _sampled_radius(K, toward(0.999)) < 1 <= _sampled_radius(K, toward(1.001))
+
+
+def test_margins_flag_certifies_the_sampled_loop_now(monkeypatch):
+    """``ifac93 --margins`` recomputes ``zoh_margin`` for each row by ``parametric_margin`` (here one level, to be
+    quick); the row carries the certificate's [certified, destabilising] and the table shows it."""
+    from lmirobust.casestudies.ifac1993 import benchmark as Bm, study
+
+    real = Bm.parametric_margin
+    calls = []
+
+    def one_level(K, stress):
+        calls.append(stress)
+        return real(K, stress, level=0.5)
+    monkeypatch.setattr(Bm, "parametric_margin", one_level)
+    report = study.run_study(1, ["pi"], runs=1, margins=True)
+    row = report.rows[0]
+    assert calls == [1] and row["zoh_margin"][0] == 0.5
+    assert row["zoh_margin"][1] == pytest.approx(stored_designs()["pi"]["1"]["zoh_margin"]["destabilising"], rel=1e-9)
