@@ -121,21 +121,28 @@ def test_stored_design_rebuilds_and_is_stable_on_every_corner(method, stress):
         assert record["admissible"], record["relaxation"]
 
 
-@pytest.mark.parametrize("stress", [1, 2])
+@pytest.mark.parametrize("stress", [1, 2, 3])
 def test_stored_designs_keep_the_limits_on_the_validation_runs(stress):
-    """Independent runs (not the tables' seed 0): every design of levels 1–2 keeps |y| ≤ 1.5 and |u| ≤ 5."""
-    failed = {}
+    """Independent runs (not the tables' seed 0), stored with every record and recomputed here: every design of
+    levels 1–2 keeps |y| ≤ 1.5 and |u| ≤ 5; at level 3 the records say which do not (honest numbers)."""
+    failed, stored_failed = {}, set()
     for method, levels in stored_designs().items():
         record = levels.get(str(stress))
         if record is None:
             continue
+        assert "validation" in record, (method, stress)
+        if not record["validation"]["passed"]:
+            stored_failed.add(method)
         for name in [method, "adaptive"] if method == "mixsyn" else [method]:    # adaptive: mixsyn + Fig. 4.4
             check = validate(name, stress, method_controller(name, stress)[0])
-            if "validation" in record and name == method:       # a record of the validated regeneration
+            if name == method:
                 assert check == pytest.approx(record["validation"], rel=1e-9), name
             if not check["passed"]:
                 failed[name] = (check["max_abs_y"], check["max_abs_u"])
-    assert not failed, failed
+    if stress < 3:
+        assert not failed, failed
+    else:
+        assert set(failed) - {"adaptive"} == stored_failed, (failed, stored_failed)
 
 
 def test_design_steps_back_when_a_point_fails_validation(monkeypatch):

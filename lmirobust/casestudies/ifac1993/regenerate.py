@@ -12,7 +12,8 @@ recomputed — of the sampled loop that runs (``--margins``: each record's ``zoh
 ``real_mu_margin``) — and so must the cross-check of its synthesis step by the LMI route
 (``--crosscheck``: each record's ``crosscheck``, which ``lmirobust ifac93`` shows in its ``--json`` rows), and
 its worst frozen-parameter step over the box (``--worst-case``: each record's ``worst_case``), and its
-held-out validation (``--holdout``: 1000 time-varying runs with a seed no design step used).
+held-out validation (``--holdout``: 1000 time-varying runs with a seed no design step used);
+``--validation`` recomputes the 30 validation runs of records stored before the design step validated.
 Methods run in parallel processes with ``--jobs``; the file is updated, not replaced, so methods
 can be regenerated one at a time.
 """
@@ -121,6 +122,20 @@ def holdouts(method: str, levels=None) -> dict:
     return out
 
 
+def validations(method: str, levels=None) -> dict:
+    """``{stress: validation}``: the :data:`~.designs.VALIDATION` runs of a method's stored designs.
+
+    A record designed with validation keeps the result of its accepted point; this recomputes it for
+    records stored before the design step validated (the same runs, seed 1993).
+    """
+    from .benchmark import method_controller
+    out = {}
+    for stress in [s for s in LEVELS.get(method, (1, 2, 3)) if levels is None or s in levels]:
+        out[str(stress)] = validate(method, stress, method_controller(method, stress).controller)
+        print(f"{method} stress {stress}: {out[str(stress)]}", flush=True)
+    return out
+
+
 def crosschecks(method: str, levels=None) -> dict:
     """``{stress: crosscheck}``: the synthesis steps of a method's stored designs by both routes."""
     out = {}
@@ -147,16 +162,20 @@ def main(argv=None):
                         "of the stored designs over their parameter boxes")
     parser.add_argument("--holdout", action="store_true", help="only (re)compute the held-out validation of the "
                         "stored designs (1000 time-varying runs, a seed no design step used)")
+    parser.add_argument("--validation", action="store_true", help="only (re)compute the validation runs of the "
+                        "stored designs (the 30 runs of seed 1993 the design step accepts on)")
     args = parser.parse_args(argv)
     only = ("zoh_margin" if args.margins else "real_mu_margin" if args.bilinear_margins
             else "crosscheck" if args.crosscheck
-            else "worst_case" if args.worst_case else "holdout" if args.holdout else None)
+            else "worst_case" if args.worst_case else "holdout" if args.holdout
+            else "validation" if args.validation else None)
     # one BLAS thread per worker: OpenBLAS threads of several processes on few cores spin against each other
     # (measured: a 15-run benchmark simulation 0.9 s alone, 37 s beside two busy workers)
     os.environ["OPENBLAS_NUM_THREADS"] = os.environ["OMP_NUM_THREADS"] = "1"
     with ProcessPoolExecutor(args.jobs, mp_context=multiprocessing.get_context("spawn")) as pool:
         work = {"zoh_margin": margins, "real_mu_margin": bilinear_margins, "crosscheck": crosschecks,
-                "worst_case": worst_cases, "holdout": holdouts, None: design_method}[only]
+                "worst_case": worst_cases, "holdout": holdouts, "validation": validations,
+                None: design_method}[only]
         futures = {pool.submit(work, m, *((args.levels,) if only else (args.seed, args.levels))): m
                    for m in args.methods}
         for future in as_completed(futures):          # each method is saved as soon as it is done
