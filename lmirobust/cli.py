@@ -210,7 +210,7 @@ def _add_ifac93(sub) -> None:
                       "(minutes per method)")
     ifac.add_argument("--margins", action="store_true", help="certify the stability margin of the sampled (ZOH) "
                       "loop over the parameter box now (stored designs carry theirs; 1–3 min per design, measured "
-                      "56–173 s)")
+                      "58–153 s)")
     ifac.add_argument("--crosscheck", action="store_true", help="solve each design's synthesis step again by the "
                       "LMI and the Riccati route now and print both levels and the gap (stored designs carry theirs; "
                       "about a second per design)")

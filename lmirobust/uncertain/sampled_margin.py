@@ -48,7 +48,9 @@ Derivation (written out because it is the whole certificate).
 4. **Small gain on the cell.**  The sampled plant is the centre's loop with the injection
    w = [w_x; w_y] = (Φ(δ) − Φ(δ_c))z, z = [x; u].  If the loop at δ_c is stable and
    ‖𝒬T_{zw}𝒫‖∞ < 1 (the certified upper end of the pencil bracket,
-   :func:`lmirobust.riccati.norms.hinf_bracket`), every loop in the cell is stable (and well posed):
+   :func:`lmirobust.riccati.norms.hinf_bracket`) — or ‖D_out𝒬T_{zw}𝒫D_in⁻¹‖∞ < 1 for constant diagonal
+   scalings that commute with Δ̂ (a scalar per block; :func:`_block_scaling` balances the block norms at
+   the peak frequency, measured 25 % fewer cells) — every loop in the cell is stable (and well posed):
    the parameters enter through their own channels, not as one full block on [x; u] → [x⁺; y],
    which on the IFAC PI loop needed 20 times the cells (5,673 against 279 at level 1).
 5. **The box.**  A level α is certified when every cell of a subdivision of α·box passes; a cell
@@ -78,6 +80,7 @@ import control
 import numpy as np
 import scipy.linalg
 
+from .._frequency import frequency_response
 from ..exceptions import AssumptionError, DimensionError, IterationLimitError, TimebaseError
 from ..systems import spectral_radius
 from .robust import RobustStabilityMargin
@@ -89,6 +92,8 @@ __all__ = ["sampled_stability_margin", "SAFETY"]
 SAFETY = 1e-6
 #: Grid points per sample period of the bound on max ‖e^{sX_c}‖ (item 2 of the module notes).
 HOLD_GRID = 16
+#: Cells whose unscaled value is at most this get a second norm with a block scaling (:func:`_block_scaling`).
+SCALING_RETRY = 4.0
 #: Singular values of a first-order term below this fraction of its largest go to the remainder.
 RANK_TOL = 1e-9
 #: Evaluations of β·γ spent choosing the coordinates (:func:`_tuned`).
@@ -329,7 +334,33 @@ def _cell_value(loop: _Loop, cell: _Cell):
     Dm = right @ Dzw @ left
     if _norms([Dm])[0] >= 1:
         return np.inf, cover
-    return hinf_bracket(Acl, Bw @ left, right @ Cz, Dm, tol=1e-3)[2] * (1 + SAFETY), cover
+    Bm, Cm = Bw @ left, right @ Cz
+    value, theta, upper = hinf_bracket(Acl, Bm, Cm, Dm, tol=1e-3)[:3]
+    if 1 <= upper <= SCALING_RETRY:                        # a constant block scaling at the peak (item 4)
+        sizes = [q.shape[0] for q in cover.Q]
+        d_in, d_out = _block_scaling(frequency_response(Acl, Bm, Cm, Dm, theta), sizes, Phi.shape)
+        upper = min(upper, hinf_bracket(Acl, Bm / d_in[None, :], d_out[:, None] * Cm,
+                                        d_out[:, None] * Dm / d_in[None, :], tol=1e-3)[2])
+    return upper * (1 + SAFETY), cover
+
+
+def _block_scaling(M: np.ndarray, sizes, shape, sweeps: int = 20):
+    """Diagonal scalings (d_in, d_out) commuting with diag(êᵢI, R̂): Osborne balancing of M's block norms at one
+    frequency (any positive choice is valid; this one makes σ̄(D_out M D_in⁻¹) small there)."""
+    rows = np.cumsum([0] + list(sizes) + [shape[1]])           # outputs of M: Σqᵢ + (n + m)
+    cols = np.cumsum([0] + list(sizes) + [shape[0]])           # inputs of M: Σqᵢ + (n + p)
+    k = len(sizes) + 1
+    norms = np.array([[np.linalg.norm(M[rows[i]:rows[i + 1], cols[j]:cols[j + 1]], 2) for j in range(k)]
+                      for i in range(k)])
+    d = np.ones(k)
+    for _ in range(sweeps):
+        for i in range(k):
+            out = sum(norms[i, j] * d[i] / d[j] for j in range(k) if j != i)
+            into = sum(norms[j, i] * d[j] / d[i] for j in range(k) if j != i)
+            if out > 0 and into > 0:
+                d[i] *= np.sqrt(into / out)
+    d /= d[-1]
+    return np.repeat(d, np.diff(cols)), np.repeat(d, np.diff(rows))
 
 
 def _cell_test(loop: _Loop, cell: _Cell):

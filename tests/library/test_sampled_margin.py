@@ -132,3 +132,15 @@ def test_ifac_loop_closed_independently_matches_the_certificate_loop():
         ours = S._radius(loop, delta)
         theirs = lr.spectral_radius(closed_loop_at_samples(ifac1993_complete_continuous(**values), K).A)
         assert ours == pytest.approx(theirs, rel=1e-9)
+
+
+def test_block_scaling_commutes_with_the_cell_structure(rng):
+    """D_in Δ̂ = Δ̂ D_out for every Δ̂ = diag(ê₁I, ê₂I, R̂): the scaled small-gain test is the same test."""
+    sizes, shape = [2, 1], (3, 4)                     # Φ is 3 × 4: R̂ maps z (4) to w (3)
+    M = rng.standard_normal((sum(sizes) + shape[1], sum(sizes) + shape[0]))
+    d_in, d_out = S._block_scaling(M, sizes, shape)
+    assert np.all(d_in > 0) and np.all(d_out > 0)
+    e = rng.uniform(-1, 1, 2)
+    R = rng.standard_normal((shape[0], shape[1]))
+    Delta = scipy.linalg.block_diag(e[0] * np.eye(2), e[1] * np.eye(1), R)   # maps M's outputs to its inputs
+    assert np.allclose(np.diag(d_in) @ Delta, Delta @ np.diag(d_out))

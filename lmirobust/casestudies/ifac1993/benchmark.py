@@ -272,7 +272,7 @@ def bilinear_family_margin(controller, stress: int):
     more than frequency warping (the hold adds about half a sample of phase lag: 14° at the 5 rad/s
     resonance).  So this is the margin of a neighbouring family, not a certificate for the sampled-data
     loop (that is :func:`parametric_margin`): measured on the stored LSDP + prefilter design at level 2,
-    the bilinear family is destabilised at 0.77 of the box, while the ZOH loop is certified over 0.70 of it
+    the bilinear family is destabilised at 0.77 of the box, while the ZOH loop is certified over 0.74 of it
     and no ray to a corner destabilises it before 1.016.
 
     Parameters
