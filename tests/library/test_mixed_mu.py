@@ -10,6 +10,13 @@ import lmirobust as lr
 from lmirobust.blocks import as_structure
 
 
+def _rank_one_problem(structure, rng):
+    """``(a, b, M = a b^H)``: a random complex rank-one M of the structure's shape."""
+    a = rng.standard_normal(structure.m_rows) + 1j * rng.standard_normal(structure.m_rows)
+    b = rng.standard_normal(structure.m_cols) + 1j * rng.standard_normal(structure.m_cols)
+    return a, b, np.outer(a, b.conj())
+
+
 def _rank_one_mu(a, b, blocks):
     """μ(a bᴴ) = inf_x Σ_real |Re zᵢ + x Im zᵢ| + sqrt(1 + x²) Σ_complex |zᵢ| (zᵢ = bᵢᴴaᵢ, ‖aᵢ‖‖bᵢ‖ for full).
 
@@ -42,9 +49,7 @@ def _rank_one_mu(a, b, blocks):
 def test_rank_one_closed_form(blocks, rng):
     structure = as_structure(blocks)
     for _ in range(3):
-        a = rng.standard_normal(structure.m_rows) + 1j * rng.standard_normal(structure.m_rows)
-        b = rng.standard_normal(structure.m_cols) + 1j * rng.standard_normal(structure.m_cols)
-        M = np.outer(a, b.conj())
+        a, b, M = _rank_one_problem(structure, rng)
         exact = _rank_one_mu(a, b, blocks)
         upper = lr.mu_upper_bound(M, blocks)
         lower = lr.mu_lower_bound(M, blocks)
@@ -185,9 +190,7 @@ def test_lower_bound_is_exact_on_rank_one_problems(blocks):
     structure = as_structure(blocks)
     rng = np.random.default_rng(sum(map(sum, blocks)) + 11)
     for _ in range(8):
-        a = rng.standard_normal(structure.m_rows) + 1j * rng.standard_normal(structure.m_rows)
-        b = rng.standard_normal(structure.m_cols) + 1j * rng.standard_normal(structure.m_cols)
-        M = np.outer(a, b.conj())
+        a, b, M = _rank_one_problem(structure, rng)
         exact = _rank_one_mu(a, b, blocks)
         lower = lr.mu_lower_bound(M, blocks)
         assert lower.value == pytest.approx(exact, rel=1e-6), (lower.method, lower.value, exact)
