@@ -96,7 +96,7 @@ def infeasibility_certificate(name: str, lmis) -> InfeasibilityCertificate | Non
     duals = [c.dual_value for _, c in lmis]
     if not lmis or any(Z is None for Z in duals):
         return None
-    duals = [sym_array(Z) for Z in duals]
+    duals = [_symmetric(Z) for Z in duals]
     scale = sum(float(np.trace(Z)) for Z in duals)
     if not scale > 0:
         return None
@@ -122,7 +122,7 @@ def infeasibility_certificate(name: str, lmis) -> InfeasibilityCertificate | Non
                                     bool(psd and psi_strict < 0), psi, gradient, min_eig)
 
 
-def sym_array(Z) -> np.ndarray:
+def _symmetric(Z) -> np.ndarray:
     Z = np.atleast_2d(np.asarray(Z, dtype=float))
     return (Z + Z.T) / 2
 

@@ -83,7 +83,7 @@ import scipy.linalg
 from .._frequency import frequency_response
 from ..exceptions import AssumptionError, DimensionError, IterationLimitError, TimebaseError
 from ..systems import spectral_radius
-from .robust import RobustStabilityMargin
+from .robust import VERIFY_TOL, RobustStabilityMargin
 from .system import UncertainSystem
 
 __all__ = ["sampled_stability_margin", "SAFETY"]
@@ -98,8 +98,6 @@ SCALING_RETRY = 4.0
 RANK_TOL = 1e-9
 #: Evaluations of β·γ spent choosing the coordinates (:func:`_tuned`).
 TUNING_EVALUATIONS = 300
-#: Relative step of the crossing test of a destabilising point (as ``robust.VERIFY_TOL``).
-VERIFY_TOL = 1e-6
 
 
 @dataclass(frozen=True)
@@ -170,13 +168,14 @@ def _tuned(loop: _Loop, level: float) -> _Loop:
 
     size = loop.S0.shape[0] + loop.S0.shape[1] - loop.n
     start = np.zeros(size)
-    if not np.isfinite(cost(start)) or cost(start) >= 50:
+    at_start = cost(start)
+    if at_start >= 50:
         return loop
     simplex = np.vstack([start, start + 0.5 * np.eye(size)])   # the default simplex around 0 is 1e-4 wide
     best = scipy.optimize.minimize(cost, start, method="Nelder-Mead",
                                    options={"maxfev": TUNING_EVALUATIONS, "xatol": 1e-2, "fatol": 1e-3,
                                             "initial_simplex": simplex})
-    return _rescaled(loop, np.clip(best.x, -8, 8)) if best.fun < cost(start) else loop
+    return _rescaled(loop, np.clip(best.x, -8, 8)) if best.fun < at_start else loop
 
 
 def _channel_delta(loop: _Loop, values) -> np.ndarray:

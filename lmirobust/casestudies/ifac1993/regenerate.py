@@ -53,7 +53,7 @@ def _record(method, stress, result, seconds):
 def design_method(method: str, seed: int = 0, levels=None) -> dict:
     """The records of one method at its stress levels (all, or ``levels``)."""
     evaluations, tighten = BUDGET.get(method, DEFAULT_BUDGET)
-    levels = [s for s in LEVELS.get(method, (1, 2, 3)) if levels is None or s in levels]
+    levels = _stored_levels(method, levels)
     out = {}
     for stress in levels:
         below = out.get(str(stress - 1)) or stored_designs().get(method, {}).get(str(stress - 1))
@@ -67,6 +67,11 @@ def design_method(method: str, seed: int = 0, levels=None) -> dict:
     return out
 
 
+def _stored_levels(method: str, levels=None) -> list:
+    """The stress levels of a method's stored designs, restricted to ``levels`` when given."""
+    return [s for s in LEVELS.get(method, (1, 2, 3)) if levels is None or s in levels]
+
+
 def margins(method: str, levels=None) -> dict:
     """``{stress: zoh_margin}``: the certified margins of a method's stored sampled (ZOH) loops over their boxes.
 
@@ -76,7 +81,7 @@ def margins(method: str, levels=None) -> dict:
     """
     from .benchmark import method_controller, parametric_margin
     out = {}
-    for stress in [s for s in LEVELS.get(method, (1, 2, 3)) if levels is None or s in levels]:
+    for stress in _stored_levels(method, levels):
         K, _, _ = method_controller(method, stress)
         t0 = time.perf_counter()
         m = parametric_margin(K, stress)
@@ -92,7 +97,7 @@ def bilinear_margins(method: str, levels=None) -> dict:
     """``{stress: [lower, upper]}``: the real-μ margins of the bilinear neighbours of a method's stored loops."""
     from .benchmark import bilinear_family_margin, method_controller
     out = {}
-    for stress in [s for s in LEVELS.get(method, (1, 2, 3)) if levels is None or s in levels]:
+    for stress in _stored_levels(method, levels):
         m = bilinear_family_margin(method_controller(method, stress).controller, stress)
         out[str(stress)] = [m.margin, m.margin_upper]
         print(f"{method} stress {stress}: {m.summary()}", flush=True)
@@ -103,7 +108,7 @@ def worst_cases(method: str, levels=None) -> dict:
     """``{stress: worst_case}``: the worst frozen-parameter step of a method's stored designs over their boxes."""
     from .benchmark import method_controller, worst_case_row
     out = {}
-    for stress in [s for s in LEVELS.get(method, (1, 2, 3)) if levels is None or s in levels]:
+    for stress in _stored_levels(method, levels):
         K, adaptive, _ = method_controller(method, stress)
         if not adaptive:
             out[str(stress)] = worst_case_row(K, stress)
@@ -116,7 +121,7 @@ def holdouts(method: str, levels=None) -> dict:
     from .benchmark import method_controller
     from .designs import HOLDOUT
     out = {}
-    for stress in [s for s in LEVELS.get(method, (1, 2, 3)) if levels is None or s in levels]:
+    for stress in _stored_levels(method, levels):
         out[str(stress)] = validate(method, stress, method_controller(method, stress).controller, **HOLDOUT)
         print(f"{method} stress {stress}: {out[str(stress)]}", flush=True)
     return out
@@ -130,7 +135,7 @@ def validations(method: str, levels=None) -> dict:
     """
     from .benchmark import method_controller
     out = {}
-    for stress in [s for s in LEVELS.get(method, (1, 2, 3)) if levels is None or s in levels]:
+    for stress in _stored_levels(method, levels):
         out[str(stress)] = validate(method, stress, method_controller(method, stress).controller)
         print(f"{method} stress {stress}: {out[str(stress)]}", flush=True)
     return out
@@ -139,7 +144,7 @@ def validations(method: str, levels=None) -> dict:
 def crosschecks(method: str, levels=None) -> dict:
     """``{stress: crosscheck}``: the synthesis steps of a method's stored designs by both routes."""
     out = {}
-    for stress in [s for s in LEVELS.get(method, (1, 2, 3)) if levels is None or s in levels]:
+    for stress in _stored_levels(method, levels):
         out[str(stress)] = synthesis_crosscheck(method, stress)
         print(f"{method} stress {stress}: {out[str(stress)]}", flush=True)
     return out
