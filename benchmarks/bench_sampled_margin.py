@@ -23,17 +23,15 @@ import numpy as np
 
 from lmirobust.casestudies.ifac1993 import benchmark as B
 from lmirobust.casestudies.ifac1993.designs import METHODS
-from lmirobust.casestudies.ifac1993.plant import EXTRA_LAG, STRESS_LEVELS, ifac1993_uncertain
 from lmirobust.uncertain import sampled_margin as S
 
 
 def brute_force(controller, stress: int, grid: int) -> float:
     """The largest spectral radius of the frozen ZOH loop on a grid of the box."""
-    box = {k: v for k, v in STRESS_LEVELS[stress].items() if v > 0}
-    G = ifac1993_uncertain(box, dt=None, extra_lag=EXTRA_LAG)
+    G = B.uncertain_box_plant(stress)
     loop = S._split_loop(G, control.ss(controller)[:, 1:], 1, 1)
     points = np.linspace(-1, 1, grid)
-    return max(S._radius(loop, d) for d in itertools.product(points, repeat=len(box)))
+    return max(S._radius(loop, d) for d in itertools.product(points, repeat=len(G.parameters)))
 
 
 def main(argv=None):

@@ -28,7 +28,7 @@ from .simulation import simulate_benchmark
 
 __all__ = ["THESIS_TABLES", "READINGS", "published_controllers", "benchmark_row", "corner_stability",
            "controller_json", "MethodDesign", "method_controller", "format_row", "benchmark_plot", "HEADER",
-           "parametric_margin", "bilinear_family_margin", "worst_case_row"]
+           "parametric_margin", "bilinear_family_margin", "uncertain_box_plant", "worst_case_row"]
 
 INF = float("inf")
 THESIS_TABLES = {
@@ -255,12 +255,10 @@ def parametric_margin(controller, stress: int, *, level: float | None = None, ma
     RobustStabilityMargin
     """
     from ...uncertain.sampled_margin import sampled_stability_margin
-    from .plant import EXTRA_LAG, STRESS_LEVELS, ifac1993_uncertain
 
     K = control.ss(controller)
-    box = {k: v for k, v in STRESS_LEVELS[stress].items() if v > 0}
-    G = ifac1993_uncertain(box, dt=None, extra_lag=EXTRA_LAG)
-    return sampled_stability_margin(G, K[:, 1:], level=level, max_cells=max_cells, max_levels=max_levels)
+    return sampled_stability_margin(uncertain_box_plant(stress), K[:, 1:], level=level, max_cells=max_cells,
+                                    max_levels=max_levels)
 
 
 def bilinear_family_margin(controller, stress: int):
@@ -286,10 +284,25 @@ def bilinear_family_margin(controller, stress: int):
     RobustStabilityMargin
     """
     from ...uncertain.robust import parametric_stability_margin
-    from .plant import EXTRA_LAG, STRESS_LEVELS, ifac1993_uncertain
 
     K = control.ss(controller)
-    Ky = K[:, 1:]
+    return parametric_stability_margin(uncertain_box_plant(stress, dt=float(K.dt)).lft(K[:, 1:], 1, 1))
+
+
+def uncertain_box_plant(stress: int, dt: float | None = None):
+    """The complete plant (4.2) with the parameters of the stress level's box uncertain: continuous
+    (``dt=None``, for the ZOH loop) or its exact bilinear LFT at ``dt``.
+
+    Parameters
+    ----------
+    stress : {1, 2, 3}
+    dt : float, optional
+
+    Returns
+    -------
+    UncertainSystem
+    """
+    from .plant import EXTRA_LAG, STRESS_LEVELS, ifac1993_uncertain
+
     box = {k: v for k, v in STRESS_LEVELS[stress].items() if v > 0}
-    G = ifac1993_uncertain(box, dt=float(K.dt), extra_lag=EXTRA_LAG)
-    return parametric_stability_margin(G.lft(Ky, 1, 1))
+    return ifac1993_uncertain(box, dt=dt, extra_lag=EXTRA_LAG)
