@@ -59,3 +59,13 @@ def test_infeasibility_caused_by_a_plain_constraint_is_not_claimed_for_the_lmis(
     assert alone.certify().passed
     P = next(v for m in alone.lmis for v in m.matrix.variables())
     assert cert is None or np.linalg.norm(P.value) >= cert.radius
+
+
+def test_certificate_holds_in_ill_conditioned_coordinates(rng):
+    """The same unstable A in state coordinates of condition 1e3: still certified infeasible (strictly)."""
+    A = np.array([[1.1, 0.4, 0.0], [0.0, 0.6, 0.2], [0.1, 0.0, 0.3]])
+    T = np.linalg.qr(rng.standard_normal((3, 3)))[0] @ np.diag([1e1, 1.0, 1e-2])
+    for M in (A, np.linalg.solve(T, A @ T)):
+        with pytest.raises(lr.InfeasibleError) as info:
+            _lyapunov(M).solve()
+        assert info.value.certificate.holds and info.value.certificate.strict
